@@ -1,0 +1,26 @@
+"""Everything `derive all` writes into generated/, in one place so the staleness test can replay it.
+
+Each generator takes the output root and returns the paths it wrote. Output must be deterministic:
+sorted keys, fixed float formatting, no timestamps.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Callable
+
+Generator = Callable[[Path], list[Path]]
+
+
+def generators() -> list[tuple[str, Generator]]:
+    """(name, generator) in the order `derive all` runs them."""
+    from derive import verify
+
+    out: list[tuple[str, Generator]] = [("verification", verify.write_reports)]
+    return out
+
+
+def generate_all(root: Path) -> dict[str, list[Path]]:
+    """Run every generator into ``root`` (normally the repository's generated/)."""
+    root.mkdir(parents=True, exist_ok=True)
+    return {name: gen(root) for name, gen in generators()}

@@ -1,0 +1,129 @@
+"""The sagittal mirror between the left and the right arm, derived from their two DH tables.
+
+The document measured mass properties on the left arm only. The right arm is the mirror image of
+the left through the robot's sagittal plane. We find, by computation, the reflection M of the base
+frame (which axis flips) and the joint sign map s such that every DH frame origin of the right arm
+at s*q is the mirror of the left arm's at q, then the constant axis flips D_i = R'_i^T M R_i of each
+link frame. Points fixed in link i map by D_i; inertias by D_i I D_i.
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass, replace
+from functools import lru_cache
+from types import MappingProxyType
+
+import numpy as np
+import sympy as sp
+
+from derive.algebra import canonical, is_zero
+from derive.model import ArmModel, Body, FixedFrame
+from derive.symbols import DISTANCES, Q
+
+_AXES = "xyz"
+
+
+@dataclass(frozen=True)
+class MirrorMap:
+    """right(s * q) = M left(q) M-frame-wise. ``plane_normal``: the base axis M negates;
+    ``joint_signs``: s; ``frame_flips[i]``: diagonal of D_i for frames 0..4."""
+
+    plane_normal: str
+    joint_signs: tuple[int, int, int, int]
+    frame_flips: tuple[tuple[int, int, int], ...]
+
+
+def _chains(left: ArmModel, right: ArmModel, signs: tuple[int, ...]) -> tuple[list[sp.Matrix], list[sp.Matrix]]:
+    from derive.kinematics import dh_chain  # kinematics imports model; keep mirror importable from model
+
+    def accumulate(ts: list[sp.Matrix]) -> list[sp.Matrix]:
+        out, acc = [sp.eye(4)], sp.eye(4)
+        for t in ts:
+            acc = acc * t
+            out.append(acc)
+        return out
+
+    return accumulate(dh_chain(left.dh)), accumulate(dh_chain(right.dh, tuple(s * q for s, q in zip(signs, Q))))
+
+
+def _numeric_residual(left_t: list[sp.Matrix], right_t: list[sp.Matrix], m: np.ndarray, values: dict, rng: np.random.Generator) -> float:
+    """Worst violation, at random q, of: right origin = M left origin, and R'^T M R the same at every q."""
+    f = sp.lambdify(Q, [t.xreplace(values) for t in left_t + right_t], "numpy")
+    worst, flips = 0.0, None
+    for _ in range(3):
+        mats = [np.array(t, dtype=float) for t in f(*rng.uniform(-np.pi, np.pi, 4))]
+        now = []
+        for nl, nr in zip(mats[: len(left_t)], mats[len(left_t) :]):
+            worst = max(worst, float(np.abs(nr[:3, 3] - m @ nl[:3, 3]).max()))
+            now.append(nr[:3, :3].T @ m @ nl[:3, :3])
+        if flips is not None:
+            worst = max(worst, max(float(np.abs(a - b).max()) for a, b in zip(now, flips)))
+        flips = now
+    return worst
+
+
+def _derive(left: ArmModel, right: ArmModel) -> MirrorMap:
+    values = {DISTANCES[k]: v for k, v in left.distances.items()}
+    rng = np.random.default_rng(0)
+    found = []
+    for axis, signs in itertools.product(range(3), itertools.product((1, -1), repeat=4)):
+        m = np.eye(3)
+        m[axis, axis] = -1
+        lt, rt = _chains(left, right, signs)
+        if _numeric_residual(lt, rt, m, values, rng) < 1e-12:
+            found.append((axis, signs, lt, rt))
+    if len(found) != 1:
+        raise ValueError(f"mirror: expected exactly one reflection/joint-sign map, found {len(found)}")
+    axis, signs, lt, rt = found[0]
+    m_sym = sp.eye(3)
+    m_sym[axis, axis] = -1
+    flips = []
+    for tl, tr in zip(lt, rt):
+        if not all(is_zero(e) for e in tr[:3, 3] - m_sym * tl[:3, 3]):
+            raise ValueError("mirror: frame origins agree numerically but not symbolically")
+        d = (tr[:3, :3].T * m_sym * tl[:3, :3]).applyfunc(canonical)
+        if d.free_symbols or d != sp.diag(*d.diagonal()):
+            raise ValueError(f"mirror: axis map R'^T M R is not a constant diagonal: {d}")
+        flips.append(tuple(int(v) for v in d.diagonal()))
+    return MirrorMap(_AXES[axis], signs, tuple(flips))
+
+
+@lru_cache(maxsize=None)
+def mirror_map() -> MirrorMap:
+    """The left -> right mirror derived from the two DH tables of the model data (module docstring)."""
+    from derive.model import load_model
+
+    return _derive(load_model("left"), load_model("right"))
+
+
+def _fixed_frame_flip(frame: FixedFrame, d4: np.ndarray) -> np.ndarray:
+    """D_X for a frame fixed to link 4, keeping its rotation R_4X: R_4X^T D_4 R_4X (a diagonal,
+    as R_4X is a signed permutation). The mirrored frame keeps right-handedness by negating the
+    one axis parallel to the link-4 axis that D_4 flips."""
+    r = np.array(frame.rotation)
+    d = r.T @ d4 @ r
+    if not np.allclose(d, np.diag(np.diag(d))):
+        raise ValueError("mirror: fixed frame is not axis-aligned with frame 4; cannot pick its mirrored axes")
+    return d
+
+
+def mirror_model(left: ArmModel, right: ArmModel) -> ArmModel:
+    """``right`` (DH table, limits) completed with the mirror of the left arm's frames and bodies."""
+    mm = _derive(left, right)
+    flips = {str(i): np.diag(f) for i, f in enumerate(mm.frame_flips)}
+    frames = {}
+    for name, frame in left.frames.items():
+        frames[name] = FixedFrame(tuple(float(v) for v in flips["4"] @ np.array(frame.origin)), frame.rotation)  # type: ignore[arg-type]
+        flips[name] = _fixed_frame_flip(frame, flips["4"])
+    bodies = {}
+    for name, body in left.bodies.items():
+        d = flips[body.frame]
+        bodies[name] = Body(
+            name=name,
+            frame=body.frame,
+            mass=body.mass,
+            com=tuple(float(v) for v in d @ np.array(body.com)),  # type: ignore[arg-type]
+            inertia=tuple(tuple(float(v) for v in row) for row in d @ np.array(body.inertia) @ d),  # type: ignore[arg-type]
+        )
+    return replace(right, frames=MappingProxyType(frames), bodies=MappingProxyType(bodies))

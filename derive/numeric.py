@@ -1,0 +1,145 @@
+"""NumPy evaluation of the symbolic model, vectorised over a batch of joint vectors (SPEC §6).
+
+Each function is compiled once per arm from the SymPy expressions (common subexpressions
+eliminated) with the model numbers substituted; nothing here re-types the model.
+q: shape (4,) or (N, 4), radians, document DH convention. Bad shapes or non-finite input: ValueError.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+from typing import Callable
+
+import numpy as np
+import sympy as sp
+
+from derive import gravity as grav
+from derive import kinematics as kin
+from derive import pointing as pnt
+from derive.model import check_arm, load_model
+from derive.symbols import PAYLOAD, Q, parameter_values
+
+ArrayFn = Callable[..., np.ndarray]
+
+
+def compile_matrix(expr: sp.Matrix, args: tuple[sp.Symbol, ...], arm: str) -> ArrayFn:
+    """Compile ``expr`` (model numbers of ``arm`` substituted) to f(*arrays) -> (N, rows, cols)."""
+    values = parameter_values(load_model(arm))
+    flat = [e.xreplace(values) for e in expr]
+    f = sp.lambdify(args, flat, modules="numpy", cse=True)
+    shape = expr.shape
+
+    def evaluate(*arrays: np.ndarray) -> np.ndarray:
+        n = np.broadcast(*arrays).shape
+        cols = [np.broadcast_to(np.asarray(v, dtype=float), n) for v in f(*arrays)]
+        return np.stack(cols, axis=-1).reshape(n + shape)
+
+    return evaluate
+
+
+_SOURCES = {
+    "fk": lambda arm: kin.fk(arm),
+    "where": lambda arm: kin.where(arm),
+    "jacobian_base": lambda arm: kin.jacobian_base(arm),
+    "jacobian_tool": lambda arm: kin.jacobian_tool(arm),
+    "gravity": lambda arm: grav.gravity_torque(arm),
+}
+
+
+@lru_cache(maxsize=None)
+def _compiled(name: str, arm: str) -> ArrayFn:
+    args = tuple(Q) + ((PAYLOAD,) if name == "gravity" else ())
+    return compile_matrix(_SOURCES[name](arm), args, arm)
+
+
+def as_joint_array(q: object, name: str = "q") -> tuple[np.ndarray, bool]:
+    """Validate q: returns (array of shape (N, 4), whether the input was a single (4,) vector)."""
+    a = np.asarray(q, dtype=float)
+    if a.ndim == 1 and a.shape[0] == 4:
+        single = True
+        a = a[None, :]
+    elif a.ndim == 2 and a.shape[1] == 4:
+        single = False
+    else:
+        raise ValueError(f"{name} must have shape (4,) or (N, 4), got {a.shape}")
+    if not np.all(np.isfinite(a)):
+        raise ValueError(f"{name} contains non-finite values (NaN or inf)")
+    return a, single
+
+
+def _evaluate(name: str, q: object, arm: str, *extra: float) -> np.ndarray:
+    check_arm(arm)
+    a, single = as_joint_array(q)
+    out = _compiled(name, arm)(*a.T, *extra)
+    return out[0] if single else out
+
+
+def fk(q: object, arm: str = "left") -> np.ndarray:
+    """0_4T: frame 4 in the base frame, (4, 4) or (N, 4, 4); metres."""
+    return _evaluate("fk", q, arm)
+
+
+def where(q: object, arm: str = "left", station: np.ndarray | None = None) -> np.ndarray:
+    """Craig's WHERE: the tool frame in the station frame (default: station = base), (4, 4) or (N, 4, 4)."""
+    t = _evaluate("where", q, arm)
+    if station is None:
+        return t
+    s = np.asarray(station, dtype=float)
+    if s.shape != (4, 4) or not np.all(np.isfinite(s)):
+        raise ValueError(f"station must be a finite (4, 4) transform, got shape {s.shape}")
+    inv = np.eye(4)
+    inv[:3, :3] = s[:3, :3].T
+    inv[:3, 3] = -s[:3, :3].T @ s[:3, 3]
+    return inv @ t
+
+
+def jacobian(q: object, arm: str = "left", frame: str = "base") -> np.ndarray:
+    """6x4 Jacobian of the tool origin. frame="base": rows (vx, vy, vz, wx, wy, wz) in the base frame;
+    frame="tool": the document's form, rows (wx, wy, wz, vx, vy, vz) in the tool frame. m/s and rad/s per rad/s."""
+    if frame not in ("base", "tool"):
+        raise ValueError(f"frame must be 'base' or 'tool', got {frame!r}")
+    return _evaluate("jacobian_" + frame, q, arm)
+
+
+def gravity_torque(q: object, arm: str = "left", payload_kg: float = 0.0) -> np.ndarray:
+    """Holding torque tau = dV/dq (N*m), (4,) or (N, 4), with a point payload (kg) at the tool origin.
+    The document's M_i (torque applied by gravity) is -tau."""
+    p = float(payload_kg)
+    if not np.isfinite(p) or p < 0:
+        raise ValueError(f"payload_kg must be finite and >= 0, got {payload_kg!r}")
+    return _evaluate("gravity", q, arm, p)[..., 0]
+
+
+@lru_cache(maxsize=None)
+def _compiled_pointing(arm: str, solution: int) -> ArrayFn:
+    return compile_matrix(sp.Matrix(pnt.pointing(arm)[solution]), pnt.TARGET, arm)
+
+
+def as_target_array(target: object, name: str = "target_xyz") -> tuple[np.ndarray, bool]:
+    """Validate a target: returns (array (N, 3), whether the input was a single (3,) point)."""
+    a = np.asarray(target, dtype=float)
+    if a.ndim == 1 and a.shape[0] == 3:
+        single = True
+        a = a[None, :]
+    elif a.ndim == 2 and a.shape[1] == 3:
+        single = False
+    else:
+        raise ValueError(f"{name} must have shape (3,) or (N, 3), got {a.shape}")
+    if not np.all(np.isfinite(a)):
+        raise ValueError(f"{name} contains non-finite values (NaN or inf)")
+    return a, single
+
+
+def point(target_xyz: object, arm: str = "left", solution: int = 1) -> np.ndarray:
+    """(pan, tilt) in rad that aim the frame-2 y axis at the target (base frame, m). Shape (2,) or (N, 2).
+    Raises ValueError for a target within |d2| of the pan axis (no pointing solution exists)."""
+    check_arm(arm)
+    if solution not in (1, 2):
+        raise ValueError(f"solution must be 1 or 2, got {solution!r}")
+    a, single = as_target_array(target_xyz)
+    delta = abs(load_model(arm).distances["d2"])
+    rho = np.hypot(a[:, 0], a[:, 1])
+    if np.any(rho <= delta):
+        raise ValueError(f"target within {delta} m of the pan axis: the y_2 axis cannot point at it")
+    out = _compiled_pointing(arm, solution)(*a.T)[..., 0]
+    return out[0] if single else out

@@ -14,9 +14,10 @@ Generator = Callable[[Path], list[Path]]
 
 def generators() -> list[tuple[str, Generator]]:
     """(name, generator) in the order `derive all` runs them."""
-    from derive import verify
+    from derive import urdf, verify
 
     out: list[tuple[str, Generator]] = [("verification", verify.write_reports)]
+    out.append(("urdf", urdf.write_urdf))
     return out
 
 

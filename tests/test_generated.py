@@ -1,0 +1,16 @@
+"""generated/ is committed and byte-reproducible: a fresh `derive all` into a temp dir gives the same bytes."""
+
+from pathlib import Path
+
+from derive.generate import generate_all
+
+REPO = Path(__file__).resolve().parent.parent
+
+
+def test_generated_is_fresh(tmp_path):
+    generate_all(tmp_path)
+    fresh = {p.relative_to(tmp_path) for p in tmp_path.rglob("*") if p.is_file()}
+    committed = {p.relative_to(REPO / "generated") for p in (REPO / "generated").rglob("*") if p.is_file()}
+    assert fresh == committed, f"missing: {sorted(fresh - committed)}, extra: {sorted(committed - fresh)}"
+    stale = [str(p) for p in sorted(fresh) if (tmp_path / p).read_bytes() != (REPO / "generated" / p).read_bytes()]
+    assert not stale, f"generated/ is stale (run `make all`): {stale}"

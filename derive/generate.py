@@ -17,6 +17,7 @@ def generators() -> list[tuple[str, Generator]]:
     from derive import urdf, verify
 
     out: list[tuple[str, Generator]] = [("verification", verify.write_reports)]
+    out.append(("c", __import__("derive.codegen", fromlist=["write_c"]).write_c))
     out.append(("urdf", urdf.write_urdf))
     return out
 
@@ -25,3 +26,14 @@ def generate_all(root: Path) -> dict[str, list[Path]]:
     """Run every generator into ``root`` (normally the repository's generated/)."""
     root.mkdir(parents=True, exist_ok=True)
     return {name: gen(root) for name, gen in generators()}
+
+
+def sync_readme(root: Path) -> bool:
+    """Rewrite the README's errata block from ``root``/verification.json; True when it changed."""
+    import json
+
+    from derive.readme import sync_block
+    from derive.verify import errata_markdown
+
+    items = json.loads((root / "verification.json").read_text(encoding="utf-8"))
+    return sync_block("errata", errata_markdown(items))

@@ -52,19 +52,23 @@ def _compiled(name: str, arm: str) -> ArrayFn:
     return compile_matrix(_SOURCES[name](arm), args, arm)
 
 
-def as_joint_array(q: object, name: str = "q") -> tuple[np.ndarray, bool]:
-    """Validate q: returns (array of shape (N, 4), whether the input was a single (4,) vector)."""
-    a = np.asarray(q, dtype=float)
-    if a.ndim == 1 and a.shape[0] == 4:
-        single = True
-        a = a[None, :]
-    elif a.ndim == 2 and a.shape[1] == 4:
+def _as_batch(x: object, width: int, name: str) -> tuple[np.ndarray, bool]:
+    """Validate ``x`` as shape (width,) or (N, width) of finite floats; returns ((N, width), single)."""
+    a = np.asarray(x, dtype=float)
+    if a.ndim == 1 and a.shape[0] == width:
+        single, a = True, a[None, :]
+    elif a.ndim == 2 and a.shape[1] == width:
         single = False
     else:
-        raise ValueError(f"{name} must have shape (4,) or (N, 4), got {a.shape}")
+        raise ValueError(f"{name} must have shape ({width},) or (N, {width}), got {a.shape}")
     if not np.all(np.isfinite(a)):
         raise ValueError(f"{name} contains non-finite values (NaN or inf)")
     return a, single
+
+
+def as_joint_array(q: object, name: str = "q") -> tuple[np.ndarray, bool]:
+    """Validate q: returns (array of shape (N, 4), whether the input was a single (4,) vector)."""
+    return _as_batch(q, 4, name)
 
 
 def _evaluate(name: str, q: object, arm: str, *extra: float) -> np.ndarray:
@@ -117,17 +121,7 @@ def _compiled_pointing(arm: str, solution: int) -> ArrayFn:
 
 def as_target_array(target: object, name: str = "target_xyz") -> tuple[np.ndarray, bool]:
     """Validate a target: returns (array (N, 3), whether the input was a single (3,) point)."""
-    a = np.asarray(target, dtype=float)
-    if a.ndim == 1 and a.shape[0] == 3:
-        single = True
-        a = a[None, :]
-    elif a.ndim == 2 and a.shape[1] == 3:
-        single = False
-    else:
-        raise ValueError(f"{name} must have shape (3,) or (N, 3), got {a.shape}")
-    if not np.all(np.isfinite(a)):
-        raise ValueError(f"{name} contains non-finite values (NaN or inf)")
-    return a, single
+    return _as_batch(target, 3, name)
 
 
 def point(target_xyz: object, arm: str = "left", solution: int = 1) -> np.ndarray:

@@ -10,7 +10,8 @@ valid in every quadrant (the document's atan(xa/ya) is not), angles in rad, pan 
 Simplified IK (document, a3 = d4 = dz = 0, theta3 = 0): with l = |A - O_2|, the upper arm d3 and the
 forearm ty (the tool offset along y_4),
     theta4 = +/-(pi - acos((ty^2 + d3^2 - l^2) / (2 ty d3))),  theta2 = tilt -/+ acos((l^2 + d3^2 - ty^2) / (2 l d3))
-(solution 1 'natural': elbow positive; solution 2: elbow reversed).
+(solution 1 'natural': elbow positive; solution 2: elbow reversed). Outside the simplified arm's reach
+(l not in [|d3 - ty|, d3 + ty]) the acos arguments leave [-1, 1] and the numeric result is NaN.
 """
 
 from __future__ import annotations

@@ -1,0 +1,235 @@
+"""Benchmark of position IK on 1,000 reachable targets (not a test).
+
+Targets: the tool origin at joint vectors drawn uniformly within the limits (fixed seed); seeds:
+other uniform in-limit joint vectors (fixed seed). Every solver gets the same target and seed, and
+every result is judged the same way, with derive's NumPy model: success = position error <= 1e-8 m
+and q within the joint limits. Solvers, all in one run:
+
+- derive.solve_ik(target, q0=seed)  (IPOPT via CasADi; secondary objective |q - seed|^2)
+- derive.solve_ik(target)           (no seed: secondary objective |q - rest|^2)
+- C ade_ik from generated/c (through derive.cbridge), if generated/c exists
+- Robotics Toolbox for Python ikine_LM (position mask, tol = 5e-17 = |e|^2/2 at |e| = 1e-8 m,
+  joint_limits=True), robot built from our DH table and tool frame
+- ikpy inverse_kinematics (position only), chain built from our DH table and tool frame
+
+Both libraries' models are checked against derive.where at random q before timing.
+Times are wall-clock per target (median and 95th percentile) measured in this run.
+
+    .venv/bin/python bench/bench_ik.py [--n 1000] [--arm left] [--skip-ikpy] [--json out.json]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from typing import Callable
+
+import numpy as np
+
+import derive
+from derive import ik
+
+TOL = 1e-8
+
+
+def _dh_numbers(arm: str) -> list[tuple[float, float, float, float]]:
+    """(alpha, a, theta_offset, d) per joint, floats, from the model's DH table."""
+    from derive.symbols import DISTANCES
+
+    m = derive.load_model(arm)
+    values = {DISTANCES[k]: v for k, v in m.distances.items()}
+    return [(r.alpha, float(r.a.xreplace(values)), r.theta_offset, float(r.d.xreplace(values))) for r in m.dh]
+
+
+def _tool(arm: str) -> np.ndarray:
+    f = derive.load_model(arm).frames["tool"]
+    t = np.eye(4)
+    t[:3, :3] = np.array(f.rotation)
+    t[:3, 3] = f.origin
+    return t
+
+
+def rtb_robot(arm: str):  # type: ignore[no-untyped-def]
+    import roboticstoolbox as rtb
+    from spatialmath import SE3
+
+    m = derive.load_model(arm)
+    links = [rtb.RevoluteMDH(alpha=al, a=a, offset=off, d=d, qlim=[lo, hi])
+             for (al, a, off, d), lo, hi in zip(_dh_numbers(arm), m.q_min, m.q_max)]
+    return rtb.DHRobot(links, name=f"ade_{arm}", tool=SE3(_tool(arm), check=False))
+
+
+def _rot_x(a: float) -> np.ndarray:
+    c, s = np.cos(a), np.sin(a)
+    return np.array([[1, 0, 0], [0, c, -s], [0, s, c]])
+
+
+def _rot_z(a: float) -> np.ndarray:
+    c, s = np.cos(a), np.sin(a)
+    return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])
+
+
+def ikpy_chain(arm: str):  # type: ignore[no-untyped-def]
+    """Modified DH as URDF-style links: origin = RotX(alpha) TransX(a) TransZ(d) RotZ(theta_offset)
+    (RotZ commutes with TransZ), then the joint turns about the local z; a fixed tool link last."""
+    from ikpy.chain import Chain
+    from ikpy.link import OriginLink, URDFLink
+    from scipy.spatial.transform import Rotation
+
+    m = derive.load_model(arm)
+    links = [OriginLink()]
+    for i, ((al, a, off, d), lo, hi) in enumerate(zip(_dh_numbers(arm), m.q_min, m.q_max)):
+        rpy = Rotation.from_matrix(_rot_x(al) @ _rot_z(off)).as_euler("xyz")
+        links.append(URDFLink(name=f"joint{i + 1}", origin_translation=_rot_x(al) @ np.array([a, 0.0, d]),
+                              origin_orientation=rpy, rotation=[0, 0, 1], bounds=(lo, hi)))
+    tool = _tool(arm)
+    links.append(URDFLink(name="tool", origin_translation=tool[:3, 3],
+                          origin_orientation=Rotation.from_matrix(tool[:3, :3]).as_euler("xyz"), joint_type="fixed"))
+    return Chain(links, active_links_mask=[False, True, True, True, True, False], name=f"ade_{arm}")
+
+
+def _check_model(name: str, fk: Callable[[np.ndarray], np.ndarray], arm: str) -> None:
+    m = derive.load_model(arm)
+    q = np.random.default_rng(7).uniform(m.q_min, m.q_max, (20, 4))
+    diff = max(np.abs(fk(qi) - derive.where(qi, arm)).max() for qi in q)
+    if diff > 1e-12:
+        raise SystemExit(f"{name}: model differs from derive.where by {diff:.2e}")
+    print(f"{name}: model matches derive.where (max |dT| = {diff:.1e})")
+
+
+def _judge(name: str, q: np.ndarray, times: np.ndarray, targets: np.ndarray, seeds: np.ndarray, arm: str,
+           own_success: np.ndarray | None = None) -> dict:
+    m = derive.load_model(arm)
+    finite = np.all(np.isfinite(q), axis=1)
+    qf = np.where(finite[:, None], q, 0.0)
+    err = np.where(finite, np.linalg.norm(derive.where(qf, arm)[:, :3, 3] - targets, axis=1), np.inf)
+    inside = finite & np.all((qf >= np.array(m.q_min) - 1e-12) & (qf <= np.array(m.q_max) + 1e-12), axis=1)
+    ok = (err <= TOL) & inside
+    row = {
+        "solver": name,
+        "success_rate": float(ok.mean()),
+        "success_rate_0.1mm": float(((err <= 1e-4) & inside).mean()),
+        "in_limits_rate": float(inside.mean()),
+        "time_median_ms": float(np.median(times) * 1e3),
+        "time_p95_ms": float(np.percentile(times, 95) * 1e3),
+        "err_median_m": float(np.median(err)),
+        "err_p95_m": float(np.percentile(err, 95)),
+        "dist_to_seed_median_rad": float(np.median(np.linalg.norm(qf - seeds, axis=1)[ok])) if ok.any() else float("nan"),
+    }
+    if own_success is not None:
+        row["own_success_flag_rate"] = float(np.mean(own_success))
+    return row
+
+
+def run_derive(targets: np.ndarray, seeds: np.ndarray | None, arm: str) -> tuple[np.ndarray, np.ndarray]:
+    ik.solve_ik(targets[0], arm)  # build the solvers before timing
+    qs, ts = [], []
+    for i, t in enumerate(targets):
+        start = time.perf_counter()
+        r = ik.solve_ik(t, arm, q0=None if seeds is None else seeds[i])
+        ts.append(time.perf_counter() - start)
+        qs.append(r.q)
+    return np.array(qs), np.array(ts)
+
+
+def run_c(targets: np.ndarray, seeds: np.ndarray, arm: str) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+    try:
+        from derive import cbridge
+
+        lib = cbridge.load("double")
+    except Exception as exc:  # noqa: BLE001 - the C library is optional here
+        print(f"C ade_ik: skipped ({type(exc).__name__}: {exc})")
+        return None
+    qs, ts, st = [], [], []
+    for t, s in zip(targets, seeds):
+        start = time.perf_counter()
+        q, _, status = lib.ik(t[None], s[None], arm)
+        ts.append(time.perf_counter() - start)
+        qs.append(q[0])
+        st.append(status[0] == 0)
+    return np.array(qs), np.array(ts), np.array(st)
+
+
+def run_rtb(targets: np.ndarray, seeds: np.ndarray, arm: str) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+    try:
+        robot = rtb_robot(arm)
+        from spatialmath import SE3
+    except ImportError as exc:
+        print(f"roboticstoolbox: skipped ({exc}); pip install roboticstoolbox-python")
+        return None
+    _check_model("roboticstoolbox", lambda q: robot.fkine(q).A, arm)
+    qs, ts, own = [], [], []
+    for t, s in zip(targets, seeds):
+        pose = SE3(*t)
+        start = time.perf_counter()
+        sol = robot.ikine_LM(pose, q0=s, mask=[1, 1, 1, 0, 0, 0], tol=5e-17, joint_limits=True, seed=0)
+        ts.append(time.perf_counter() - start)
+        qs.append(np.asarray(sol.q, dtype=float))
+        own.append(bool(sol.success))
+    return np.array(qs), np.array(ts), np.array(own)
+
+
+def run_ikpy(targets: np.ndarray, seeds: np.ndarray, arm: str) -> tuple[np.ndarray, np.ndarray] | None:
+    try:
+        chain = ikpy_chain(arm)
+    except ImportError as exc:
+        print(f"ikpy: skipped ({exc}); pip install ikpy")
+        return None
+    _check_model("ikpy", lambda q: chain.forward_kinematics(np.r_[0.0, q, 0.0]), arm)
+    qs, ts = [], []
+    for t, s in zip(targets, seeds):
+        start = time.perf_counter()
+        full = chain.inverse_kinematics(target_position=t, initial_position=np.r_[0.0, s, 0.0])
+        ts.append(time.perf_counter() - start)
+        qs.append(np.asarray(full[1:5], dtype=float))
+    return np.array(qs), np.array(ts)
+
+
+def table(rows: list[dict]) -> str:
+    head = ("| solver | success (err <= 1e-8 m, in limits) | success at 1e-4 m | median time (ms) | p95 time (ms) "
+            "| median time / derive (q0 = seed) | median err (m) | p95 err (m) | median norm(q - seed) (rad) | own success flag |")
+    lines = [head, "|" + " --- |" * 10]
+    ref = rows[0]["time_median_ms"]
+    for r in rows:
+        own = f"{r['own_success_flag_rate']:.1%}" if "own_success_flag_rate" in r else "-"
+        lines.append(f"| {r['solver']} | {r['success_rate']:.1%} | {r['success_rate_0.1mm']:.1%} "
+                     f"| {r['time_median_ms']:.3f} | {r['time_p95_ms']:.3f} | {r['time_median_ms'] / ref:.3g} "
+                     f"| {r['err_median_m']:.1e} | {r['err_p95_m']:.1e} | {r['dist_to_seed_median_rad']:.3f} | {own} |")
+    return "\n".join(lines)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--n", type=int, default=1000)
+    parser.add_argument("--arm", default="left", choices=("left", "right"))
+    parser.add_argument("--skip-ikpy", action="store_true")
+    parser.add_argument("--json", help="also write the rows to this JSON file")
+    args = parser.parse_args()
+    m = derive.load_model(args.arm)
+    targets = derive.where(np.random.default_rng(2012).uniform(m.q_min, m.q_max, (args.n, 4)), args.arm)[:, :3, 3]
+    seeds = np.random.default_rng(122).uniform(m.q_min, m.q_max, (args.n, 4))
+    rows = []
+    q, t = run_derive(targets, seeds, args.arm)
+    rows.append(_judge("derive.solve_ik (q0 = seed)", q, t, targets, seeds, args.arm))
+    q, t = run_derive(targets, None, args.arm)
+    rows.append(_judge("derive.solve_ik (no q0: rest posture)", q, t, targets, seeds, args.arm))
+    out = run_c(targets, seeds, args.arm)
+    if out is not None:
+        rows.append(_judge("C ade_ik (seed), via ctypes", out[0], out[1], targets, seeds, args.arm, out[2]))
+    out = run_rtb(targets, seeds, args.arm)
+    if out is not None:
+        rows.append(_judge("roboticstoolbox ikine_LM (q0 = seed)", out[0], out[1], targets, seeds, args.arm, out[2]))
+    if not args.skip_ikpy:
+        out = run_ikpy(targets, seeds, args.arm)
+        if out is not None:
+            rows.append(_judge("ikpy inverse_kinematics (seed)", out[0], out[1], targets, seeds, args.arm))
+    print(f"\n{args.n} reachable targets, {args.arm} arm (targets seed 2012, IK seeds seed 122)\n")
+    print(table(rows))
+    if args.json:
+        with open(args.json, "w", encoding="utf-8") as fh:
+            json.dump(rows, fh, indent=2, sort_keys=True)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,175 @@
+"""CasADi functions of the arm model, converted from the SymPy expressions (never re-typed).
+
+A small tree walker (:func:`to_casadi`) maps each SymPy node (Add, Mul, Pow, sin, cos, atan2, ...)
+to the same CasADi SX operation, after the model numbers of the arm are substituted
+(:func:`derive.symbols.parameter_values`). The resulting functions therefore compute exactly the
+expressions of :mod:`derive.kinematics` and :mod:`derive.gravity`:
+
+- ``where_function(arm)``: q (4x1, rad) -> 0_TT (4x4): the tool frame in the base frame (m).
+- ``jacobian_function(arm, frame)``: q -> 6x4; "base": rows (vx, vy, vz, wx, wy, wz) in the base
+  frame; "tool": the document's form, rows (wx, wy, wz, vx, vy, vz) in the tool frame.
+- ``gravity_function(arm)``: (q, payload_kg) -> holding torque tau = dV/dq (4x1, N*m).
+- ``fk_function(arm)``: q -> 0_4T (4x4).
+
+Each function is built once per arm (cached) and is differentiable by CasADi's AD (used by the IK).
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+from typing import Callable, Iterable, Sequence
+
+import casadi as ca
+import sympy as sp
+
+from derive import gravity as grav
+from derive import kinematics as kin
+from derive.model import check_arm, load_model
+from derive.symbols import PAYLOAD, Q, parameter_values
+
+_UNARY: dict[type, Callable[[ca.SX], ca.SX]] = {
+    sp.sin: ca.sin,
+    sp.cos: ca.cos,
+    sp.tan: ca.tan,
+    sp.asin: ca.asin,
+    sp.acos: ca.acos,
+    sp.atan: ca.atan,
+    sp.exp: ca.exp,
+    sp.log: ca.log,
+    sp.Abs: ca.fabs,
+    sp.sinh: ca.sinh,
+    sp.cosh: ca.cosh,
+    sp.tanh: ca.tanh,
+}
+
+
+class _Walker:
+    """Memoised SymPy -> CasADi SX conversion (shared subtrees are converted once)."""
+
+    def __init__(self, symbols: dict[sp.Symbol, ca.SX]) -> None:
+        self.memo: dict[sp.Basic, ca.SX] = dict(symbols)
+
+    def __call__(self, e: sp.Basic) -> ca.SX:
+        hit = self.memo.get(e)
+        if hit is None:
+            hit = self._convert(e)
+            self.memo[e] = hit
+        return hit
+
+    def _convert(self, e: sp.Basic) -> ca.SX:
+        if e.is_Number or isinstance(e, sp.NumberSymbol):
+            return ca.SX(float(e))
+        if e.is_Symbol:
+            raise ValueError(f"to_casadi: free symbol {e} has no CasADi counterpart (substitute its value)")
+        if e.is_Add:
+            return _fold(ca.SX.__add__, (self(a) for a in e.args))
+        if e.is_Mul:
+            return _fold(ca.SX.__mul__, (self(a) for a in e.args))
+        if e.is_Pow:
+            return self._pow(e)
+        if isinstance(e, (sp.Max, sp.Min)):
+            op = ca.fmax if isinstance(e, sp.Max) else ca.fmin
+            return _fold(op, (self(a) for a in e.args))
+        if isinstance(e, sp.atan2):
+            return ca.atan2(self(e.args[0]), self(e.args[1]))
+        fn = _UNARY.get(type(e))
+        if fn is not None:
+            return fn(self(e.args[0]))
+        raise ValueError(f"to_casadi: unsupported SymPy node {type(e).__name__}: {e}")
+
+    def _pow(self, e: sp.Pow) -> ca.SX:
+        base, expo = e.args
+        b = self(base)
+        if expo == sp.Rational(1, 2):
+            return ca.sqrt(b)
+        if expo == sp.Rational(-1, 2):
+            return 1 / ca.sqrt(b)
+        if expo.is_Integer:
+            n = int(expo)
+            return ca.constpow(b, n) if n >= 0 else 1 / ca.constpow(b, -n)
+        return ca.power(b, self(expo))
+
+
+def _fold(op: Callable[[ca.SX, ca.SX], ca.SX], items: Iterable[ca.SX]) -> ca.SX:
+    it = iter(items)
+    acc = next(it)
+    for x in it:
+        acc = op(acc, x)
+    return acc
+
+
+def to_casadi(exprs: sp.Matrix, symbols: Sequence[sp.Symbol], sx: Sequence[ca.SX]) -> ca.SX:
+    """Convert a SymPy matrix whose only free symbols are ``symbols`` into an SX matrix of the same
+    shape, with ``symbols[i]`` replaced by the scalar SX ``sx[i]``."""
+    walker = _Walker(dict(zip(symbols, sx)))
+    rows, cols = exprs.shape
+    out = ca.SX.zeros(rows, cols)
+    for r in range(rows):
+        for c in range(cols):
+            out[r, c] = walker(exprs[r, c])
+    return out
+
+
+def matrix_function(name: str, expr: sp.Matrix, symbols: Sequence[sp.Symbol], arm: str) -> ca.Function:
+    """A casadi.Function of one vector input (the ``symbols``, in order) returning ``expr`` with the
+    model numbers of ``arm`` substituted."""
+    x = ca.SX.sym("x", len(symbols))
+    out = to_casadi(numeric_expr(expr, arm), symbols, [x[i] for i in range(len(symbols))])
+    return ca.Function(f"{name}_{arm}", [x], [out])
+
+
+def numeric_expr(expr: sp.Matrix, arm: str) -> sp.Matrix:
+    """``expr`` with the model numbers of ``arm`` substituted (only joint/payload symbols remain)."""
+    return expr.xreplace(parameter_values(load_model(arm)))
+
+
+def _q_sx() -> ca.SX:
+    return ca.SX.sym("q", 4)
+
+
+def _function(name: str, expr: sp.Matrix, arm: str, with_payload: bool = False) -> ca.Function:
+    q = _q_sx()
+    symbols: list[sp.Symbol] = list(Q)
+    scalars = [q[i] for i in range(4)]
+    inputs = [q]
+    if with_payload:
+        m = ca.SX.sym("payload_kg")
+        symbols.append(PAYLOAD)
+        scalars.append(m)
+        inputs.append(m)
+    out = to_casadi(numeric_expr(expr, arm), symbols, scalars)
+    names = ["q", "payload_kg"][: len(inputs)]
+    return ca.Function(f"{name}_{arm}", inputs, [out], names, [name])
+
+
+@lru_cache(maxsize=None)
+def where_function(arm: str = "left") -> ca.Function:
+    """Craig's WHERE (station = base): q (rad) -> 0_TT, the tool frame in the base frame (4x4, m)."""
+    check_arm(arm)
+    return _function("where", kin.where(arm), arm)
+
+
+@lru_cache(maxsize=None)
+def fk_function(arm: str = "left") -> ca.Function:
+    """q (rad) -> 0_4T, frame 4 in the base frame (4x4, m)."""
+    check_arm(arm)
+    return _function("fk", kin.fk(arm), arm)
+
+
+@lru_cache(maxsize=None)
+def jacobian_function(arm: str = "left", frame: str = "base") -> ca.Function:
+    """q (rad) -> 6x4 Jacobian. frame="base": rows (vx, vy, vz, wx, wy, wz), base frame;
+    frame="tool": the document's form, rows (wx, wy, wz, vx, vy, vz), tool frame."""
+    check_arm(arm)
+    if frame not in ("base", "tool"):
+        raise ValueError(f"frame must be 'base' or 'tool', got {frame!r}")
+    expr = kin.jacobian_base(arm) if frame == "base" else kin.jacobian_tool(arm)
+    return _function(f"jacobian_{frame}", expr, arm)
+
+
+@lru_cache(maxsize=None)
+def gravity_function(arm: str = "left") -> ca.Function:
+    """(q rad, payload_kg) -> holding torque tau = dV/dq (4x1, N*m); payload is a point mass at the
+    tool origin. The document's M_i is -tau."""
+    check_arm(arm)
+    return _function("gravity", grav.gravity_torque(arm), arm, with_payload=True)

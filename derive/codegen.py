@@ -1,0 +1,268 @@
+"""C99 code generation (SPEC §7): SymPy expressions -> a codegen spec -> Jinja2 templates (templates/c).
+
+The C bodies are the SymPy expressions of derive.kinematics, derive.gravity and derive.pointing after
+``sympy.cse`` (each sine/cosine computed once per call), printed with every model number replaced by
+a named per-arm constant (``ADE_LEFT_D2`` ...) and every literal wrapped in ``ADE_R()`` so that the
+same source compiles in double and, under ``ADE_SINGLE_PRECISION``, in float with f-suffixed
+literals and float math functions only.
+
+The embedded IK uses the structure of these arms, derived here and checked by
+:func:`ik_structure` (tested in tests/test_c_ik_structure.py):
+  * the roll axis z_3 passes through the frame-2 origin O_2 and the tilt axis z_2 does too, so in
+    frame 2 the tool point p_2(theta3, theta4) has |p_2|^2 = K0 + Kc cos theta4 + Ks sin theta4 (no theta3);
+  * the frame-2 component p_2z = P(theta4) cos theta3 + S(theta4) sin theta3 + R(theta4);
+  * frame 1 -> frame 2 is RotX(-90 deg) RotZ(theta2) with O_2 = (0, delta, 0) in frame 1.
+For a fixed pan angle theta1 the target seen from O_2 in frame 1, u, then gives theta4 from |u|^2 (two
+branches), theta3 from u_y = p_2z (two branches) and theta2 from an atan2: a closed-form solution
+parametrised by the redundant pan angle, searched over the pan range in C (templates/c/ade_arm.c.j2).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
+
+import jinja2
+import sympy as sp
+from sympy.printing.c import C99CodePrinter
+
+import derive
+from derive import gravity as grav
+from derive import kinematics as kin
+from derive import pointing as pnt
+from derive.model import ARMS, load_model
+from derive.symbols import COM, DISTANCES, FRAME_ORIGIN, G, LINK_NAMES, MASS, PAYLOAD, Q, model_symbols, parameter_values
+
+#: Bump when the generated C changes for a reason other than the model data.
+GENERATOR_VERSION = f"derive {derive.__version__} / codegen c-1"
+TEMPLATE_DIR = Path(__file__).resolve().parent.parent / "templates" / "c"
+OUTPUT_FILES = ("ade_arm.h", "ade_arm.c", "CMakeLists.txt", "Makefile")
+
+_FUNCS = {"sin": "ADE_SIN", "cos": "ADE_COS", "atan2": "ADE_ATAN2", "acos": "ADE_ACOS", "sqrt": "ADE_SQRT"}
+#: Local symbols of the IK helpers: cos/sin of theta3 and theta4.
+C3, S3, C4, S4 = sp.symbols("c3 s3 c4 s4", real=True)
+
+_BODY_PAGES = {"pan": "p. 23", "tilt": "p. 24", "roll": "p. 25", "forearm": "'Avant bras (avec la pince)' p. 27"}
+_DISTANCE_SOURCES = {
+    "d2": "'Distance entre le repere 1 et le repere 2' (p. 32-34)",
+    "d3": "'Distance entre le repere 2 et le repere 3' (p. 32-34)",
+    "a3": "'Distance entre le repere 3 et le repere 4' (p. 32-34)",
+    "d4": "'Distance entre le repere 3 et le repere 4' (p. 32-34)",
+}
+_FRAME_SOURCES = {
+    "tool": "'Distance entre le repere 4 et le repere Outil' (p. 34)",
+    "finger_upper": "'Distance entre le repere 4 et le repere de la pince du haut' (p. 33)",
+    "finger_lower": "'Distance entre le repere 4 et le repere de la pince du bas' (p. 34)",
+}
+
+
+class AdePrinter(C99CodePrinter):
+    """C99 printer for precision-generic code: literals as ADE_R(x), math through ADE_* macros."""
+
+    def __init__(self) -> None:
+        super().__init__({"user_functions": _FUNCS})
+
+    def _print_Float(self, expr: sp.Float) -> str:
+        return f"ADE_R({float(expr)!r})"
+
+    def _print_Integer(self, expr: sp.Integer) -> str:
+        return f"ADE_R({float(int(expr))!r})"
+
+    def _print_Rational(self, expr: sp.Rational) -> str:
+        return f"(ADE_R({float(expr.p)!r})/ADE_R({float(expr.q)!r}))"
+
+    def _print_Pi(self, expr: sp.Expr) -> str:
+        return "ADE_PI"
+
+    def _print_Pow(self, expr: sp.Pow) -> str:
+        base, exp = expr.base, expr.exp
+        b = self.parenthesize(base, 100)
+        if exp == sp.Rational(1, 2):
+            return f"ADE_SQRT({self._print(base)})"
+        if exp == -sp.Rational(1, 2):
+            return f"(ADE_R(1.0)/ADE_SQRT({self._print(base)}))"
+        if exp.is_Integer and 1 < int(exp) <= 4:
+            return "(" + "*".join([b] * int(exp)) + ")"
+        if exp.is_Integer and -4 <= int(exp) < 0:
+            return "(ADE_R(1.0)/(" + "*".join([b] * -int(exp)) + "))"
+        raise ValueError(f"codegen: power {expr} has no exact C form")
+
+
+_PRINTER = AdePrinter()
+
+
+def c_code(expr: sp.Expr) -> str:
+    """One expression as precision-generic C."""
+    return _PRINTER.doprint(expr)
+
+
+def const_name(arm: str, sym: sp.Symbol) -> str:
+    """C macro of a model symbol for an arm: d2 -> ADE_LEFT_D2, c_pan_x -> ADE_RIGHT_C_PAN_X."""
+    return f"ADE_{arm.upper()}_{sym.name.upper()}"
+
+
+@dataclass(frozen=True)
+class Constant:
+    name: str
+    value: str
+    comment: str
+
+
+def _symbol_source(arm: str, sym: sp.Symbol) -> str:
+    mirrored = " -- right arm: sagittal mirror of the left value (derive/mirror.py)" if arm == "right" else ""
+    for key, s in DISTANCES.items():
+        if s == sym:
+            return f"m, {_DISTANCE_SOURCES[key]}"
+    for frame, syms in FRAME_ORIGIN.items():
+        if sym in syms:
+            return f"m, frame-4 origin of frame '{frame}', {_FRAME_SOURCES[frame]}{mirrored}"
+    for link in LINK_NAMES:
+        if sym == MASS[link]:
+            return f"kg, 'Proprietes de masse', {link} link, {_BODY_PAGES[link]}{mirrored}"
+        if sym in COM[link]:
+            return f"m, COM of the {link} link in its frame, 'Proprietes de masse' {_BODY_PAGES[link]}{mirrored}"
+    if sym == G:
+        return "m/s^2, 'Compensation de gravite' (p. 17)"
+    raise ValueError(f"codegen: no source for model symbol {sym}")
+
+
+def constants(arm: str) -> list[Constant]:
+    """Every model number of ``arm`` as a named C constant, in the fixed order of model_symbols()."""
+    model = load_model(arm)
+    values = parameter_values(model)
+    out = [Constant(const_name(arm, s), f"ADE_R({values[s]!r})", _symbol_source(arm, s)) for s in model_symbols()]
+    for i in range(4):
+        for kind, lim in (("MIN", model.q_min), ("MAX", model.q_max)):
+            out.append(Constant(f"ADE_{arm.upper()}_Q{i + 1}_{kind}", f"ADE_R({lim[i]!r})",
+                                f"rad, joint {i + 1} {kind.lower()} limit, 'Limitations des axes' (p. 5)"))
+    return out
+
+
+@dataclass(frozen=True)
+class Body:
+    """A straight-line C body: local inputs, CSE temporaries, and output assignments."""
+
+    inputs: tuple[tuple[str, str], ...]
+    temps: tuple[tuple[str, str], ...]
+    outputs: tuple[tuple[str, str], ...]
+
+
+def _to_c_symbols(arm: str, exprs: list[sp.Expr]) -> list[sp.Expr]:
+    mapping = {s: sp.Symbol(const_name(arm, s), real=True) for s in model_symbols()}
+    return [sp.sympify(e).xreplace(mapping) for e in exprs]
+
+
+def make_body(arm: str, exprs: list[sp.Expr], outputs: list[str], inputs: list[tuple[sp.Symbol, str]]) -> Body:
+    """CSE the expressions (model numbers as named constants) into a C body."""
+    flat = _to_c_symbols(arm, exprs)
+    temps, reduced = sp.cse(flat, symbols=sp.numbered_symbols("t"), order="canonical")
+    used: set[sp.Symbol] = set()
+    for _, e in temps:
+        used |= e.free_symbols
+    for e in reduced:
+        used |= e.free_symbols
+    ins = tuple((str(s), init) for s, init in inputs if s in used and str(s) != init)
+    return Body(ins, tuple((str(t), c_code(e)) for t, e in temps), tuple((o, c_code(e)) for o, e in zip(outputs, reduced)))
+
+
+def _matrix_body(arm: str, m: sp.Matrix, out: str, extra: tuple[tuple[sp.Symbol, str], ...] = ()) -> Body:
+    rows, cols = m.shape
+    names = [f"{out}[{cols * r + c}]" for r in range(rows) for c in range(cols)]
+    inputs = [(q, f"q[{i}]") for i, q in enumerate(Q)] + list(extra)
+    return make_body(arm, list(m), names, inputs)
+
+
+@lru_cache(maxsize=None)
+def ik_structure(arm: str) -> dict[str, sp.Expr]:
+    """The closed-form IK building blocks of ``arm`` (see the module docstring), with checks.
+
+    Returns K0, Kc, Ks (|p_2|^2 = K0 + Kc c4 + Ks s4), P, S, R (p_2z = P c3 + S s3 + R, functions of
+    c4, s4), p2x, p2y (functions of c3, s3, c4, s4) and delta (O_2 = (0, delta, 0) in frame 1).
+    Raises ValueError if the arm does not have this structure.
+    """
+    links = kin.link_transforms(arm)
+    p2 = kin.simplify_matrix(links[2] * links[3] * kin.fixed_frame(arm, "tool"))[:3, 3]
+    trig = {sp.cos(Q[2]): C3, sp.sin(Q[2]): S3, sp.cos(Q[3]): C4, sp.sin(Q[3]): S4}
+    p2 = p2.applyfunc(lambda e: sp.expand(e.xreplace(trig)))
+    if any(e.has(*Q) for e in p2):
+        raise ValueError("codegen: p_2 is not a polynomial in cos/sin of theta3, theta4")
+    norm = sp.Poly(sp.expand(p2.dot(p2)), C3, S3, C4, S4)
+    norm = sp.expand(norm.as_expr().subs(S3**2, 1 - C3**2).subs(S4**2, 1 - C4**2))
+    if norm.has(C3, S3):
+        raise ValueError("codegen: |p_2| depends on theta3: the roll axis does not pass through O_2")
+    poly4 = sp.Poly(norm, C4, S4)
+    if poly4.total_degree() > 1:
+        raise ValueError(f"codegen: |p_2|^2 is not linear in cos/sin theta4: {norm}")
+    pz = sp.Poly(p2[2], C3, S3)
+    if pz.total_degree() > 1:
+        raise ValueError("codegen: p_2z is not linear in cos/sin theta3")
+    r12 = links[1][:3, :3]
+    expected = sp.Matrix([[sp.cos(Q[1]), -sp.sin(Q[1]), 0], [0, 0, 1], [-sp.sin(Q[1]), -sp.cos(Q[1]), 0]])
+    if (r12 - expected).applyfunc(sp.simplify) != sp.zeros(3, 3):
+        raise ValueError("codegen: frame 1 -> 2 is not RotX(-90 deg) RotZ(theta2)")
+    return {
+        "K0": poly4.coeff_monomial(1), "Kc": poly4.coeff_monomial(C4), "Ks": poly4.coeff_monomial(S4),
+        "P": pz.coeff_monomial(C3), "S": pz.coeff_monomial(S3), "R": pz.coeff_monomial(1),
+        "p2x": p2[0], "p2y": p2[1], "delta": pnt.frame2_offset(arm),
+    }
+
+
+def _ik_bodies(arm: str) -> dict[str, Body]:
+    s = ik_structure(arm)
+    cs = [(C3, "c3"), (S3, "s3"), (C4, "c4"), (S4, "s4")]
+    return {
+        "ik_const": make_body(arm, [s["K0"], s["Kc"], s["Ks"], s["delta"]], ["k[0]", "k[1]", "k[2]", "k[3]"], []),
+        "ik_plane": make_body(arm, [s["P"], s["S"], s["R"]], ["out[0]", "out[1]", "out[2]"], cs),
+        "ik_p2xy": make_body(arm, [s["p2x"], s["p2y"]], ["out[0]", "out[1]"], cs),
+    }
+
+
+@lru_cache(maxsize=None)
+def arm_spec(arm: str) -> dict[str, object]:
+    """Everything the templates need for one arm."""
+    target = [(s, f"target[{i}]") for i, s in enumerate(pnt.TARGET)]
+    points = {sol: make_body(arm, list(pnt.pointing(arm)[sol]), ["out[0]", "out[1]"], target) for sol in (1, 2)}
+    return {
+        "name": arm,
+        "upper": arm.upper(),
+        "constants": constants(arm),
+        "fk": _matrix_body(arm, kin.fk(arm), "T"),
+        "where": _matrix_body(arm, kin.where(arm), "T"),
+        "jacobian": _matrix_body(arm, kin.jacobian_base(arm), "J"),
+        "jacobian_tool": _matrix_body(arm, kin.jacobian_tool(arm), "J"),
+        "gravity": _matrix_body(arm, grav.gravity_torque(arm), "tau", ((PAYLOAD, "payload_kg"),)),
+        "point1": points[1],
+        "point2": points[2],
+        **_ik_bodies(arm),
+    }
+
+
+def spec() -> dict[str, object]:
+    """The full codegen spec (both arms), deterministic."""
+    hashes = sorted({load_model(a).data_hash for a in ARMS})
+    return {"version": GENERATOR_VERSION, "data_hash": ", ".join(hashes), "arms": [arm_spec(a) for a in ARMS]}
+
+
+def render(name: str, context: dict[str, object]) -> str:
+    env = jinja2.Environment(
+        loader=jinja2.FileSystemLoader(str(TEMPLATE_DIR)),
+        undefined=jinja2.StrictUndefined,
+        keep_trailing_newline=True,
+        trim_blocks=True,
+        lstrip_blocks=True,
+    )
+    return env.get_template(name + ".j2").render(**context)
+
+
+def write_c(out_root: Path) -> list[Path]:
+    """Write generated/c/{ade_arm.h, ade_arm.c, CMakeLists.txt, Makefile} under ``out_root``."""
+    out_dir = Path(out_root) / "c"
+    out_dir.mkdir(parents=True, exist_ok=True)
+    context = spec()
+    written = []
+    for name in OUTPUT_FILES:
+        path = out_dir / name
+        path.write_text(render(name, context), encoding="utf-8", newline="\n")
+        written.append(path)
+    return written

@@ -1,0 +1,115 @@
+"""Shared pieces of the verification: constants, report numbers, the document's notation, item records.
+
+Conventions used by every item module:
+- the document's matrices are for the LEFT arm (table 1), so every check uses ``ARM = "left"``;
+- lengths in m, masses in kg, angles in rad, torques in N*m;
+- an item is {"id", "section", "status" (match|mismatch|approximate), "document", "derived", "detail"};
+  "derived" always has "correct" (the correct expression or value, in the document's notation:
+  C_i/S_i = cos/sin(theta_i), dx/dy/dz = tool offsets in frame 4).
+"""
+
+from __future__ import annotations
+
+from typing import Any, Mapping
+
+import numpy as np
+import sympy as sp
+
+from derive import kinematics as kin
+from derive.algebra import canonical, to_trig
+from derive.model import load_model
+from derive.symbols import FRAME_ORIGIN, Q
+
+ARM = "left"
+SEED = 20120122
+STATUSES = ("match", "mismatch", "approximate")
+
+Doc = Mapping[str, Mapping[str, Any]]
+
+
+# ----------------------------------------------------------------------------- report numbers
+def num(x: float, digits: int = 9) -> float:
+    """Deterministic float for the reports: ``digits`` significant digits, |x| < 1e-12 (round-off
+    level for the m, rad, N*m quantities here) shown as 0, no negative zero."""
+    if abs(float(x)) < 1e-12:
+        return 0.0
+    v = float(f"{float(x):.{digits}g}")
+    return 0.0 if v == 0 else v
+
+
+def clean(obj: Any) -> Any:
+    """``obj`` with NumPy scalars/arrays-as-lists turned into JSON types and floats passed through num()."""
+    if isinstance(obj, dict):
+        return {str(k): clean(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [clean(v) for v in obj]
+    if isinstance(obj, (bool, np.bool_)):
+        return bool(obj)
+    if isinstance(obj, (int, np.integer)):
+        return int(obj)
+    if isinstance(obj, (float, np.floating)):
+        return num(obj)
+    return obj
+
+
+# ----------------------------------------------------------------------------- notation
+_NOTATION = {
+    **{sp.cos(q): sp.Symbol(f"C{i}") for i, q in enumerate(Q, 1)},
+    **{sp.sin(q): sp.Symbol(f"S{i}") for i, q in enumerate(Q, 1)},
+    **dict(zip(FRAME_ORIGIN["tool"], sp.symbols("dx dy dz"))),
+}
+
+
+def notation(expr: sp.Expr) -> str:
+    """``expr`` as a string in the document's notation (C_i, S_i, dx, dy, dz)."""
+    e = sp.sympify(expr)
+    if e.has(sp.cos, sp.sin):
+        e = to_trig(canonical(e)) if _is_trig_poly(e) else e
+    return str(e.xreplace(_NOTATION))
+
+
+def _is_trig_poly(e: sp.Expr) -> bool:
+    return not e.has(sp.atan, sp.acos, sp.atan2, sp.sqrt) and all(
+        a.args[0] in Q for a in e.atoms(sp.cos, sp.sin))
+
+
+def matrix_rows(m: sp.Matrix) -> list[list[str]]:
+    """The entries of ``m`` as rows of strings in the document's notation."""
+    return [[notation(m[r, c]) for c in range(m.cols)] for r in range(m.rows)]
+
+
+# ----------------------------------------------------------------------------- items
+def make_item(item_id: str, doc_item: Mapping[str, Any], status: str, document: Any, derived: dict,
+              detail: str) -> dict:
+    """The report record of one item (ValueError for an unknown status or a missing 'correct')."""
+    if status not in STATUSES:
+        raise ValueError(f"{item_id}: status {status!r} not in {STATUSES}")
+    if "correct" not in derived:
+        raise ValueError(f"{item_id}: derived needs a 'correct' field")
+    return {"id": item_id, "section": str(doc_item.get("section", "")), "status": status,
+            "document": clean(document), "derived": clean(derived), "detail": detail}
+
+
+# ----------------------------------------------------------------------------- transforms and bodies
+def inverse_transform(t: sp.Matrix) -> sp.Matrix:
+    """Inverse of a 4x4 homogeneous transform (R^T, -R^T p)."""
+    return kin.homogeneous(t[:3, :3].T, -t[:3, :3].T * t[:3, 3])
+
+
+def body_in_frame4(body_name: str) -> tuple[float, np.ndarray]:
+    """(mass kg, COM in frame 4 m) of a body fixed to link 4 (finger frames at theta_G = 0), placed
+    with the frame origin and rotation rows R_4X of model.toml."""
+    m = load_model(ARM)
+    body = m.bodies[body_name]
+    com = np.array(body.com)
+    if body.frame == "4":
+        return body.mass, com
+    frame = m.frames[body.frame]
+    return body.mass, np.array(frame.rotation) @ com + np.array(frame.origin)
+
+
+def combine_bodies(names: tuple[str, ...]) -> tuple[float, np.ndarray]:
+    """(total mass kg, combined COM in frame 4 m) of bodies fixed to link 4."""
+    parts = [body_in_frame4(n) for n in names]
+    mass = sum(p[0] for p in parts)
+    return mass, sum(p[0] * p[1] for p in parts) / mass

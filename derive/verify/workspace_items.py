@@ -1,0 +1,88 @@
+"""Items workspace.xmin / workspace.xmax: the printed extreme distances of the tool origin from the
+base origin (m) vs the exact optimum within the joint limits (derive.workspace). Left arm.
+
+Status: match within the printed rounding ROUNDING_M, approximate within WORKSPACE_TOLERANCE_M,
+otherwise mismatch.
+"""
+
+from __future__ import annotations
+
+import math
+from functools import lru_cache
+from typing import Any, Mapping
+
+import numpy as np
+import sympy as sp
+
+from derive import document as docmod
+from derive import workspace as ws
+from derive.model import load_model
+from derive.symbols import parameter_values
+from derive.verify.common import ARM, Doc, make_item, num
+
+WORKSPACE_TOLERANCE_M = 0.005
+ROUNDING_M = 0.0005
+
+
+@lru_cache(maxsize=None)
+def _workspace() -> dict[str, Any]:
+    return ws.workspace_bounds(ARM)
+
+
+def document_closed_form(it: Mapping[str, Any]) -> float:
+    """The printed x(theta) evaluated with the printed numbers: d2 -> the item's d2_effective, d5 =
+    |tool origin| in frame 4 (m), theta from theta_expr (alpha1 from the printed alpha1)."""
+    m = load_model(ARM)
+    values = parameter_values(m)
+    d2_eff = docmod.parse(it["d2_effective"]).xreplace(values)
+    d5 = float(np.linalg.norm(m.frames["tool"].origin))
+    alpha1_sym, d5_sym, theta_sym = (sp.Symbol(n, real=True) for n in ("alpha1", "d5", "theta"))
+    d2 = docmod.parse("d2")
+    alpha1 = docmod.parse(it["alpha1"]).xreplace({d2: d2_eff}).xreplace(values)
+    theta = docmod.parse(it["theta_expr"]).xreplace({alpha1_sym: alpha1})
+    x = docmod.parse(it["x"]).xreplace({d2: d2_eff, alpha1_sym: alpha1, d5_sym: d5, theta_sym: theta})
+    return float(x.xreplace(values).evalf())
+
+
+def _tiny(x: float) -> str:
+    return "< 1e-12" if abs(x) < 1e-12 else f"{x:.1e}"
+
+
+def _status(diff: float) -> str:
+    return "match" if abs(diff) <= ROUNDING_M else "approximate" if abs(diff) <= WORKSPACE_TOLERANCE_M else "mismatch"
+
+
+def _workspace_detail(which: str, opt: Any, printed: float, closed: float, w: dict[str, Any]) -> str:
+    diff = opt.distance - printed
+    qdeg = [round(math.degrees(v), 3) for v in opt.q]
+    detail = (f"exact {which} {opt.distance:.4f} m vs printed {printed} m ({diff * 1e3:+.2f} mm); "
+              f"exact {which} distance of the tool origin from the base origin within the limits: {opt.distance:.6f} m "
+              f"at theta3 = {qdeg[2]} deg, theta4 = {qdeg[3]} deg (theta1, theta2 do not change it: max change "
+              f"{_tiny(max(w['invariance'].values()))} m over random redraws); printed {printed} m, difference "
+              f"{diff * 1e3:+.2f} mm (match if within the printed rounding {ROUNDING_M * 1e3} mm, approximate within "
+              f"{WORKSPACE_TOLERANCE_M * 1e3} mm); the printed closed form with its numbers gives {closed:.6f} m; "
+              f"grid check {w['grid'][which].distance:.6f} m")
+    if which == "max":
+        other = w["optimum"]["min"].distance
+        detail += (f"; thickness xmax - xmin = {(opt.distance - other) * 100:.1f} cm "
+                   "(document: 'une vingtaine de centimètres')")
+    return detail
+
+
+def check_workspace(item_id: str, doc: Doc) -> dict:
+    """The printed value vs the exact optimum (and the printed closed form evaluated, for the record)."""
+    it = docmod.item(doc, item_id)
+    which = "min" if item_id.endswith("xmin") else "max"
+    w = _workspace()
+    opt, grid = w["optimum"][which], w["grid"][which]
+    printed = float(it["value"])
+    closed = document_closed_form(it)
+    qdeg = [round(math.degrees(v), 3) for v in opt.q]
+    derived = {"correct": f"{opt.distance:.6f} m at theta3 = {qdeg[2]} deg, theta4 = {qdeg[3]} deg (any theta1, theta2)",
+               "distance_m": opt.distance, "q_rad": [num(v, 6) for v in opt.q],
+               "q_deg": qdeg, "grid_distance_m": grid.distance, "grid_q_rad": list(grid.q),
+               "grid_tolerance_m": w["grid_tolerance"], "invariance_m": w["invariance"],
+               "document_closed_form_m": closed, "difference_m": opt.distance - printed}
+    detail = _workspace_detail(which, opt, printed, closed, w)
+    document = {"value": printed, "unit": it.get("unit", "m"), "x": it["x"]}
+    return make_item(item_id, it, _status(opt.distance - printed), document, derived, detail)

@@ -1,0 +1,26 @@
+# GENERATED FILE -- do not edit. Regenerate with `derive all` (templates/c/CMakeLists.txt.j2).
+# Generator: derive 0.1.0 / codegen c-1
+# Model data sha256: ffb94c59b046a0016622553d69adf421c99191975847c8ef89e58809682821e4
+#
+# ADE arm C99 library. In a firmware project:
+#   add_subdirectory(path/to/generated/c ade_arm)
+#   target_link_libraries(my_firmware PRIVATE ade_arm)
+# Options: -DADE_SINGLE_PRECISION=ON builds (and exports) the float variant.
+cmake_minimum_required(VERSION 3.10)
+project(ade_arm LANGUAGES C)
+
+option(ADE_SINGLE_PRECISION "ade_real is float instead of double" OFF)
+
+add_library(ade_arm STATIC ade_arm.c ade_arm.h)
+target_include_directories(ade_arm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+set_target_properties(ade_arm PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+if(ADE_SINGLE_PRECISION)
+  target_compile_definitions(ade_arm PUBLIC ADE_SINGLE_PRECISION)
+endif()
+if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(ade_arm PRIVATE -Wall -Wextra -Wpedantic -Wconversion -Wdouble-promotion -Wshadow)
+endif()
+find_library(ADE_LIBM m)
+if(ADE_LIBM)
+  target_link_libraries(ade_arm PUBLIC ${ADE_LIBM})
+endif()

@@ -1,0 +1,113 @@
+/*
+ * ade_arm.h -- kinematics, gravity, pointing and IK of the two 4-DOF ADE arms (IntRoLab Johnny-0).
+ *
+ * GENERATED FILE -- do not edit. Regenerate with `derive all` (templates/c/ade_arm.h.j2).
+ * Generator: derive 0.1.0 / codegen c-1
+ * Model data (derive/data/model.toml) sha256: ffb94c59b046a0016622553d69adf421c99191975847c8ef89e58809682821e4
+ *
+ * C99; needs only <math.h> (libm). No heap, no I/O, no global mutable state, re-entrant,
+ * bounded loops, no recursion.
+ *
+ * Conventions (SPEC §3):
+ *   - SI units: metres, radians, kilograms, newton-metres.
+ *   - q = (theta1 pan, theta2 tilt, theta3 roll, theta4 elbow) in the document's modified (Craig) DH
+ *     convention; the 180 deg offsets of joints 3 and 4 are part of the model, not of q.
+ *   - Frames: 0 = base (= station), 1..4 = DH frames, T = tool frame ("Placement du repere outil").
+ *   - Homogeneous transforms are 4x4 row-major: T[4*row + col].
+ *   - Jacobians are 6x4 row-major: J[4*row + col] (row = velocity component, col = joint).
+ *   - Precision: ade_real is double, or float when ADE_SINGLE_PRECISION is defined (the library
+ *     and every caller must agree on it).
+ *
+ * Status codes (every function): ADE_E_ARG for a NULL pointer, an unknown arm or an invalid
+ * option; ADE_E_NONFINITE for any NaN/Inf input. On any error the output buffers are left
+ * untouched. A successful call never writes NaN or Inf.
+ */
+#ifndef ADE_ARM_H
+#define ADE_ARM_H
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#ifdef ADE_SINGLE_PRECISION
+typedef float ade_real;
+#else
+typedef double ade_real;
+#endif
+
+typedef enum { ADE_LEFT = 0, ADE_RIGHT = 1 } ade_arm;
+
+typedef enum {
+    ADE_OK = 0,        /* success */
+    ADE_E_ARG,         /* NULL pointer, unknown arm, invalid option (solution, payload < 0) */
+    ADE_E_NONFINITE,   /* NaN or Inf input (or a result that would overflow) */
+    ADE_E_LIMITS,      /* ade_check_limits: a joint is outside its limits */
+    ADE_E_UNREACHABLE, /* ade_point / ade_ik: no solution for this target */
+    ADE_E_SINGULAR,    /* reserved (not returned by this version) */
+    ADE_E_NOCONVERGE   /* reserved (not returned by this version) */
+} ade_status;
+
+/* Forward kinematics 0_4T(q): frame 4 in the base frame, T04[4*row + col], translation in m.
+ * Any finite q (limits are the caller's policy). Returns ADE_OK, ADE_E_ARG, ADE_E_NONFINITE. */
+ade_status ade_fk(ade_arm arm, const ade_real q[4], ade_real T04[16]);
+
+/* Craig's WHERE with the station at the base: 0_TT(q) = 0_4T(q) 4_TT, the tool frame in the base
+ * frame, T[4*row + col], translation (tool origin) in m. Any finite q.
+ * Returns ADE_OK, ADE_E_ARG, ADE_E_NONFINITE. */
+ade_status ade_where(ade_arm arm, const ade_real q[4], ade_real T[16]);
+
+/* Geometric Jacobian, base form: J[4*row + col], 6 rows (vx, vy, vz, wx, wy, wz) x 4 joints:
+ * linear velocity of the tool origin (m/s per rad/s) and angular velocity of the tool (rad/s per
+ * rad/s), both expressed in the base frame: column i = [z_i x (p_T - o_i); z_i].
+ * Returns ADE_OK, ADE_E_ARG, ADE_E_NONFINITE. */
+ade_status ade_jacobian(ade_arm arm, const ade_real q[4], ade_real J[24]);
+
+/* The document's Jacobian (tool form): J[4*row + col], rows (wx, wy, wz, vx, vy, vz): angular
+ * velocity and linear velocity of the tool origin, both expressed in the tool frame T;
+ * column i = [T_z_i ; S(T_p_i) T_z_i]. Returns ADE_OK, ADE_E_ARG, ADE_E_NONFINITE. */
+ade_status ade_jacobian_tool(ade_arm arm, const ade_real q[4], ade_real J[24]);
+
+/* Static gravity: HOLDING torque tau = dV/dq (N*m) that the motors must apply to hold the arm
+ * still (the document's M_i = sum r x m g is -tau), g = 9.81 m/s^2 along -z0, links pan, tilt, roll
+ * and forearm with gripper, plus a point payload payload_kg (kg, >= 0) at the tool origin.
+ * Returns ADE_OK, ADE_E_ARG (also payload_kg < 0), ADE_E_NONFINITE (also if tau would overflow). */
+ade_status ade_gravity(ade_arm arm, const ade_real q[4], ade_real payload_kg, ade_real tau[4]);
+
+/* The document's pointing: pan_tilt = (theta1, theta2) in rad such that the y axis of frame 2 (a ray
+ * from the frame-2 origin) passes through target (x, y, z in the base frame, m). solution 1 or 2 (the
+ * two pan/tilt pairs); pan is wrapped to (-pi, pi]. The joint limits are not applied.
+ * Returns ADE_OK, ADE_E_ARG (also solution not 1 or 2), ADE_E_NONFINITE, ADE_E_UNREACHABLE when the
+ * target is within |d2| of the pan axis (x^2 + y^2 <= d2^2: no pointing solution). */
+ade_status ade_point(ade_arm arm, const ade_real target[3], int solution, ade_real pan_tilt[2]);
+
+/* Position inverse kinematics of the tool origin. target: tool-origin position in the base frame (m);
+ * q_seed: current joint angles (rad, finite; may be outside the limits). Among the solutions within
+ * the joint limits (4 joints, 3 equations: a one-parameter family, parametrised by the pan angle,
+ * with 4 closed-form branches per pan angle) returns the one closest to q_seed (sum of squared joint
+ * differences; found by a bounded search over the pan range, so close to, not always exactly, the
+ * minimum), polished by a few Newton steps.
+ *   ADE_OK: q_out within the limits, *pos_err_m = |p_T(q_out) - target| <= ADE_IK_TOL_M.
+ *   ADE_E_UNREACHABLE: no in-limit solution was found; q_out = the closest in-limit configuration
+ *     found (a local minimum of the distance, from the best closed-form branch) and *pos_err_m = its
+ *     distance to the target (m). Both outputs are written in this case.
+ *   ADE_E_ARG, ADE_E_NONFINITE: outputs untouched.
+ * Work is bounded (fixed sample count and iteration caps); q_out and *pos_err_m are always finite. */
+ade_status ade_ik(ade_arm arm, const ade_real target[3], const ade_real q_seed[4],
+                  ade_real q_out[4], ade_real *pos_err_m);
+
+/* Position tolerance of ade_ik (m): 1e-9 in double, 1e-5 in float (observed float errors are below 2e-7 m). */
+#ifdef ADE_SINGLE_PRECISION
+#define ADE_IK_TOL_M 1e-5f
+#else
+#define ADE_IK_TOL_M 1e-9
+#endif
+
+/* ADE_OK if every joint is within [q_min, q_max] ('Limitations des axes', p. 5; bounds included),
+ * ADE_E_LIMITS otherwise; ADE_E_ARG, ADE_E_NONFINITE. */
+ade_status ade_check_limits(ade_arm arm, const ade_real q[4]);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* ADE_ARM_H */

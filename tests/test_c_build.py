@@ -1,0 +1,105 @@
+"""The generated C builds cleanly (gcc and clang, SPEC §7 warnings as errors, both precisions),
+runs clean under AddressSanitizer/UBSan, links nothing beyond libm, and its CMakeLists.txt and
+Makefile build it."""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+from pathlib import Path
+
+import pytest
+
+from derive.cbridge import GENERATED_C, WARNINGS
+
+COMPILERS = [c for c in ("gcc", "clang") if shutil.which(c)]
+PRECISION_FLAGS = {"double": [], "float": ["-DADE_SINGLE_PRECISION"]}
+LIBM = {"sin", "cos", "sincos", "atan2", "acos", "sqrt", "fabs", "sinf", "cosf", "sincosf", "atan2f", "acosf",
+        "sqrtf", "fabsf"}
+
+#: Exercises every function, including the error paths, for the sanitizer run.
+PROGRAM = r"""
+#include "ade_arm.h"
+#include <math.h>
+#include <stdio.h>
+int main(void) {
+    ade_real q[4] = {(ade_real)0.3, (ade_real)-0.4, (ade_real)0.5, (ade_real)0.6}, bad[4] = {0, 0, 0, 0};
+    ade_real T[16], J[24], tau[4], pt[2], qo[4], err, tgt[3], far[3] = {3, 0, 0}, aim[3] = {(ade_real)0.4, (ade_real)0.3, (ade_real)-0.2}, seed[4] = {0, 0, 0, 0};
+    int arm, fails = 0;
+    bad[2] = (ade_real)NAN;
+    for (arm = 0; arm < 2; ++arm) {
+        ade_arm a = (ade_arm)arm;
+        fails += ade_fk(a, q, T) != ADE_OK;
+        fails += ade_where(a, q, T) != ADE_OK;
+        tgt[0] = T[3]; tgt[1] = T[7]; tgt[2] = T[11];
+        fails += ade_jacobian(a, q, J) != ADE_OK;
+        fails += ade_jacobian_tool(a, q, J) != ADE_OK;
+        fails += ade_gravity(a, q, (ade_real)0.5, tau) != ADE_OK;
+        fails += ade_point(a, aim, 1, pt) != ADE_OK;
+        fails += ade_point(a, aim, 3, pt) != ADE_E_ARG;
+        fails += ade_ik(a, tgt, seed, qo, &err) != ADE_OK;
+        fails += ade_ik(a, far, seed, qo, &err) != ADE_E_UNREACHABLE;
+        fails += ade_check_limits(a, q) != ADE_OK;
+        fails += ade_fk(a, bad, T) != ADE_E_NONFINITE;
+        fails += ade_fk(a, NULL, T) != ADE_E_ARG;
+    }
+    fails += ade_fk((ade_arm)5, q, T) != ADE_E_ARG;
+    printf("fails=%d\n", fails);
+    return fails != 0;
+}
+"""
+
+
+def _cc(cmd: list[str], cwd: Path | None = None) -> subprocess.CompletedProcess:
+    proc = subprocess.run(cmd, capture_output=True, text=True, cwd=cwd)
+    assert proc.returncode == 0, f"{' '.join(cmd)}\n{proc.stdout}\n{proc.stderr}"
+    return proc
+
+
+@pytest.mark.parametrize("precision", ["double", "float"])
+@pytest.mark.parametrize("cc", COMPILERS)
+def test_compiles_warning_free(cc: str, precision: str, tmp_path: Path) -> None:
+    obj = tmp_path / "ade_arm.o"
+    _cc([cc, "-O2", *WARNINGS, *PRECISION_FLAGS[precision], "-c", str(GENERATED_C / "ade_arm.c"), "-o", str(obj)])
+    undefined = set(_cc(["nm", "-u", str(obj)]).stdout.split()) - {"U"}
+    assert undefined <= LIBM, f"undefined symbols beyond libm: {sorted(undefined - LIBM)}"
+    if precision == "float":
+        assert not undefined & {"sin", "cos", "sincos", "atan2", "acos", "sqrt", "fabs"}, "double math in the float build"
+
+
+@pytest.mark.parametrize("precision", ["double", "float"])
+def test_sanitizers(precision: str, tmp_path: Path) -> None:
+    src = tmp_path / "prog.c"
+    src.write_text(PROGRAM)
+    exe = tmp_path / "prog"
+    cc = COMPILERS[0]
+    _cc([cc, "-O1", "-g", "-std=c99", "-fsanitize=address,undefined", "-fno-sanitize-recover=all",
+         *PRECISION_FLAGS[precision], "-I", str(GENERATED_C), str(src), str(GENERATED_C / "ade_arm.c"), "-o", str(exe), "-lm"])
+    out = _cc([str(exe)])
+    assert "fails=0" in out.stdout and "runtime error" not in out.stderr
+
+
+def test_makefile_builds(tmp_path: Path) -> None:
+    work = shutil.copytree(GENERATED_C, tmp_path / "c")
+    _cc(["make", "-s", "CFLAGS=-O2 -Werror"], cwd=work)
+    assert (work / "libade_arm.a").stat().st_size > 0
+    _cc(["make", "-s", "clean"], cwd=work)
+    _cc(["make", "-s", "SINGLE=1", "CFLAGS=-O2 -Werror"], cwd=work)
+    assert "atan2f" in _cc(["nm", "-u", str(work / "ade_arm.o")]).stdout
+
+
+@pytest.mark.skipif(shutil.which("cmake") is None, reason="cmake not installed")
+def test_cmake_add_subdirectory(tmp_path: Path) -> None:
+    """A consumer project add_subdirectory()s generated/c and links the ade_arm target."""
+    app = tmp_path / "app"
+    app.mkdir()
+    (app / "main.c").write_text(PROGRAM)
+    (app / "CMakeLists.txt").write_text(
+        "cmake_minimum_required(VERSION 3.10)\nproject(app C)\n"
+        f"add_subdirectory({GENERATED_C.as_posix()} ade_arm)\n"
+        "add_executable(app main.c)\ntarget_link_libraries(app PRIVATE ade_arm)\n"
+    )
+    build = tmp_path / "build"
+    _cc(["cmake", "-S", str(app), "-B", str(build), "-DCMAKE_BUILD_TYPE=Release", "-DCMAKE_C_FLAGS=-Werror"])
+    _cc(["cmake", "--build", str(build)])
+    assert "fails=0" in _cc([str(build / "app")]).stdout

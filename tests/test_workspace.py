@@ -1,0 +1,97 @@
+"""Workspace bounds: IPOPT optimum vs dense sampling, and the invariance claims (theta1, theta2)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import derive
+from derive import workspace as ws
+from derive.model import load_model
+
+
+@pytest.fixture(scope="module")
+def bounds():
+    return ws.optimize_bounds("left"), ws.grid_bounds("left")
+
+
+def _distance_via_api(q: np.ndarray) -> np.ndarray:
+    """Independent route: the public WHERE, not workspace.distance_function."""
+    return np.linalg.norm(derive.where(np.atleast_2d(q), "left")[:, :3, 3], axis=1)
+
+
+def test_optimum_agrees_with_dense_sampling(bounds):
+    opt, grid = bounds
+    tol = ws.grid_tolerance("left")
+    assert opt["min"].distance <= grid["min"].distance + 1e-12
+    assert opt["max"].distance >= grid["max"].distance - 1e-12
+    assert grid["min"].distance - opt["min"].distance <= tol
+    assert opt["max"].distance - grid["max"].distance <= tol
+
+
+def test_optimum_is_within_limits_and_reproduced_by_where(bounds):
+    m = load_model("left")
+    for e in bounds[0].values():
+        q = np.array(e.q)
+        assert np.all(q >= np.array(m.q_min) - 1e-12) and np.all(q <= np.array(m.q_max) + 1e-12)
+        assert _distance_via_api(q)[0] == pytest.approx(e.distance, abs=1e-12)
+
+
+def test_optimum_beats_a_fine_local_grid(bounds):
+    """A 0.05-degree grid around each optimum over (theta3, theta4), clipped to the limits, cannot beat it."""
+    m = load_model("left")
+    opt = bounds[0]
+    h = np.radians(np.linspace(-2, 2, 81))
+    for name, e in opt.items():
+        t3 = np.clip(e.q[2] + h, m.q_min[2], m.q_max[2])
+        t4 = np.clip(e.q[3] + h, m.q_min[3], m.q_max[3])
+        a, b = np.meshgrid(t3, t4, indexing="ij")
+        q = np.column_stack([np.zeros(a.size), np.zeros(a.size), a.ravel(), b.ravel()])
+        r = _distance_via_api(q)
+        if name == "min":
+            assert r.min() >= e.distance - 1e-9
+        else:
+            assert r.max() <= e.distance + 1e-9
+
+
+def test_theta1_and_theta2_do_not_change_the_distance():
+    m = load_model("left")
+    rng = np.random.default_rng(7)
+    q = rng.uniform(m.q_min, m.q_max, size=(100, 4))
+    base = _distance_via_api(q)
+    for k in (0, 1):
+        q2 = q.copy()
+        q2[:, k] = rng.uniform(m.q_min[k], m.q_max[k], size=100)
+        assert np.max(np.abs(_distance_via_api(q2) - base)) < 1e-12
+    inv = ws.invariance("left")
+    assert inv["theta1"] < 1e-12 and inv["theta2"] < 1e-12
+
+
+def test_other_joints_do_change_the_distance():
+    """The invariance test is not vacuous: theta3 and theta4 do move the distance."""
+    m = load_model("left")
+    rng = np.random.default_rng(8)
+    q = rng.uniform(m.q_min, m.q_max, size=(50, 4))
+    base = _distance_via_api(q)
+    for k in (2, 3):
+        q2 = q.copy()
+        q2[:, k] = rng.uniform(m.q_min[k], m.q_max[k], size=50)
+        assert np.max(np.abs(_distance_via_api(q2) - base)) > 1e-3
+
+
+def test_distance_function_matches_where():
+    m = load_model("left")
+    q = np.random.default_rng(9).uniform(m.q_min, m.q_max, size=(20, 4))
+    assert np.allclose(ws.distance_function("left")(*q.T), _distance_via_api(q), atol=1e-12)
+
+
+def test_grid_axes_include_the_limits():
+    m = load_model("left")
+    for k, axis in zip((1, 2, 3), ws.grid_axes("left")):
+        assert axis[0] == m.q_min[k] and axis[-1] == m.q_max[k]
+        assert np.max(np.diff(axis)) <= ws.GRID_STEPS[k - 1] + 1e-12
+
+
+def test_bad_arm_raises():
+    with pytest.raises(ValueError, match="arm"):
+        ws.optimize_bounds("middle")

@@ -14,12 +14,9 @@ Generator = Callable[[Path], list[Path]]
 
 def generators() -> list[tuple[str, Generator]]:
     """(name, generator) in the order `derive all` runs them."""
-    from derive import urdf, verify
+    from derive import codegen, urdf, verify
 
-    out: list[tuple[str, Generator]] = [("verification", verify.write_reports)]
-    out.append(("c", __import__("derive.codegen", fromlist=["write_c"]).write_c))
-    out.append(("urdf", urdf.write_urdf))
-    return out
+    return [("verification", verify.write_reports), ("c", codegen.write_c), ("urdf", urdf.write_urdf)]
 
 
 def generate_all(root: Path) -> dict[str, list[Path]]:

@@ -174,29 +174,29 @@ def _body(name: str, table: Mapping[str, Any]) -> Body:
     )
 
 
-def parse_model_data(raw: Mapping[str, Any], data_hash: str = "") -> dict[str, Any]:
-    """Validate the raw TOML mapping; return the typed pieces shared by both arms and the left arm.
-
-    Raises ValueError naming the offending field for any missing, mis-shaped or non-finite entry.
-    """
-    dist_table = _get(raw, "distances", "")
-    distances = {k: _real(v, f"distances.{k}") for k, v in dist_table.items()}
+def _parse_arms(raw: Mapping[str, Any], distances: Mapping[str, float]) -> dict[str, tuple]:
     arms = _get(raw, "arms", "")
     per_arm = {}
     for arm in ARMS:
         table = _get(arms, arm, "arms")
         lo, hi = _limits(table, 4, f"arms.{arm}")
         per_arm[arm] = (_dh(_get(table, "dh", f"arms.{arm}"), distances, f"arms.{arm}.dh"), lo, hi)
-    g_lo, g_hi = _limits(_get(raw, "gripper", ""), 2, "gripper")
-    frames_t = _get(raw, "frames", "")
-    frames = {
-        n: FixedFrame(
-            origin=_vector(_get(_get(frames_t, n, "frames"), "origin", f"frames.{n}"), 3, f"frames.{n}.origin"),  # type: ignore[arg-type]
-            rotation=_rotation(_get(frames_t[n], "rotation", f"frames.{n}"), f"frames.{n}.rotation"),
+    return per_arm
+
+
+def _parse_frames(raw: Mapping[str, Any]) -> dict[str, FixedFrame]:
+    table = _get(raw, "frames", "")
+    frames = {}
+    for n in FIXED_FRAMES:
+        f = _get(table, n, "frames")
+        frames[n] = FixedFrame(
+            origin=_vector(_get(f, "origin", f"frames.{n}"), 3, f"frames.{n}.origin"),  # type: ignore[arg-type]
+            rotation=_rotation(_get(f, "rotation", f"frames.{n}"), f"frames.{n}.rotation"),
         )
-        for n in FIXED_FRAMES
-    }
-    bodies = {n: _body(n, t) for n, t in _get(raw, "bodies", "").items()}
+    return frames
+
+
+def _parse_gravity(raw: Mapping[str, Any], bodies: Mapping[str, Body]) -> tuple[float, tuple[float, ...], tuple[str, ...]]:
     grav = _get(raw, "gravity", "")
     links = tuple(_get(grav, "links", "gravity"))
     if len(links) != 4 or any(l not in bodies for l in links):
@@ -207,15 +207,26 @@ def parse_model_data(raw: Mapping[str, Any], data_hash: str = "") -> dict[str, A
     direction = _vector(_get(grav, "direction", "gravity"), 3, "gravity.direction")
     if abs(math.sqrt(sum(c * c for c in direction)) - 1.0) > 1e-12:
         raise _fail("gravity.direction", "must be a unit vector")
+    return _real(_get(grav, "g", "gravity"), "gravity.g"), direction, links
+
+
+def parse_model_data(raw: Mapping[str, Any], data_hash: str = "") -> dict[str, Any]:
+    """Validate the raw TOML mapping; return the typed pieces shared by both arms and the left arm.
+
+    Raises ValueError naming the offending field for any missing, mis-shaped or non-finite entry.
+    """
+    distances = {k: _real(v, f"distances.{k}") for k, v in _get(raw, "distances", "").items()}
+    bodies = {n: _body(n, t) for n, t in _get(raw, "bodies", "").items()}
+    g, direction, links = _parse_gravity(raw, bodies)
     sensors = _get(raw, "sensors", "")
     signs = _get(sensors, "position_sign", "sensors")
     return {
         "distances": distances,
-        "per_arm": per_arm,
-        "gripper": (g_lo, g_hi),
-        "frames": frames,
+        "per_arm": _parse_arms(raw, distances),
+        "gripper": _limits(_get(raw, "gripper", ""), 2, "gripper"),
+        "frames": _parse_frames(raw),
         "bodies": bodies,
-        "g": _real(_get(grav, "g", "gravity"), "gravity.g"),
+        "g": g,
         "direction": direction,
         "links": links,
         "position_sign": {a: _vector(_get(signs, a, "sensors.position_sign"), 4, f"sensors.position_sign.{a}") for a in ARMS},

@@ -14,3 +14,13 @@ def test_generated_is_fresh(tmp_path):
     assert fresh == committed, f"missing: {sorted(fresh - committed)}, extra: {sorted(committed - fresh)}"
     stale = [str(p) for p in sorted(fresh) if (tmp_path / p).read_bytes() != (REPO / "generated" / p).read_bytes()]
     assert not stale, f"generated/ is stale (run `make all`): {stale}"
+
+
+def test_readme_errata_block_matches_report():
+    import json
+
+    from derive.readme import README, block
+    from derive.verify import errata_markdown
+
+    items = json.loads((REPO / "generated" / "verification.json").read_text(encoding="utf-8"))
+    assert block(README.read_text(encoding="utf-8"), "errata").strip() == errata_markdown(items).strip()

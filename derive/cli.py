@@ -116,7 +116,7 @@ def _read_pose(args: argparse.Namespace):  # type: ignore[no-untyped-def]
 
 
 def _cmd_solve(args: argparse.Namespace) -> int:
-    from derive.ik import solve
+    from derive.solve_pose import solve
 
     r = solve(_read_pose(args), args.arm, weights=(args.w_position, args.w_orientation), q0=args.q0)
     if args.json:
@@ -132,8 +132,8 @@ def _cmd_solve(args: argparse.Namespace) -> int:
 def _cmd_point(args: argparse.Namespace) -> int:
     import numpy as np
 
-    from derive.ik import point_tool
     from derive.numeric import point
+    from derive.tool_pointing import point_tool
 
     if not args.tool:
         pt = {s: point(args.xyz, args.arm, s) for s in (1, 2)}

@@ -2,7 +2,7 @@
 # # Inverse kinematics, SOLVE and tool pointing (issue 4)
 #
 # The document leaves "CINÉMATIQUE INVERSE" and "FONCTION SOLVE" as *to do* and stops the pointing at the
-# upper-arm axis. This notebook exercises `derive.solve_ik`, `derive.solve` and `derive.ik.point_tool`
+# upper-arm axis. This notebook exercises `derive.solve_ik`, `derive.solve` and `derive.point_tool`
 # (CasADi + IPOPT on the model converted from the SymPy expressions) and **asserts** every claim it shows.
 # Judging is always done with the NumPy model `derive.where` (an evaluation route independent of the
 # CasADi functions the solvers use). Units: m, rad (degrees only in labels).
@@ -15,7 +15,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 import derive
-from derive import ik, kinematics as kin, numeric
+from derive import ik, kinematics as kin, numeric, tool_pointing
 from derive.symbols import Q
 
 ARMS = ("left", "right")
@@ -229,8 +229,8 @@ for arm in ARMS:
     dist = rng.uniform(0.3, 2.0, 25)
     targets = t[:, :3, 3] + dist[:, None] * t[:, :3, 0]
     for d, tg in zip(dist, targets):
-        r = ik.point_tool(tg, arm)
-        assert r.success and r.angular_error_rad <= 1e-6 and ik.pointing_error(r.q, tg, arm) <= 1e-6
+        r = tool_pointing.point_tool(tg, arm)
+        assert r.success and r.angular_error_rad <= 1e-6 and tool_pointing.pointing_error(r.q, tg, arm) <= 1e-6
         rows.append((d, r.document_error_rad, r.angular_error_rad))
 rows = np.array(rows)
 has_doc = np.isfinite(rows[:, 1])  # NaN: target within |d2| of the pan axis, no document solution
@@ -244,6 +244,29 @@ plt.show()
 print(f"{len(rows)} targets: the document's pan/tilt misses by {np.degrees(np.median(rows[has_doc, 1])):.2f} deg (median; "
       f"max {np.degrees(rows[has_doc, 1].max()):.2f} deg, {int((~has_doc).sum())} target(s) without a document solution); "
       f"point_tool: max {rows[:, 2].max():.1e} rad")
+
+# %% [markdown]
+# ## 5. Workspace bounds
+#
+# The exact min / max distance of the tool origin from the base origin within the joint limits
+# (`derive.workspace.optimize_bounds`: IPOPT from several starts), against the document's 0.406 / 0.603 m
+# and against dense random sampling: no sample may beat the optimum, and the densest samples come close.
+
+# %%
+from derive import workspace
+
+for arm in ARMS:
+    b = workspace.optimize_bounds(arm)
+    lb, ub = LIMITS[arm]
+    samples = np.linalg.norm(position(np.random.default_rng(9).uniform(lb, ub, (50000, 4)), arm), axis=1)
+    assert samples.min() >= b["min"].distance - 1e-12 and samples.max() <= b["max"].distance + 1e-12
+    assert samples.min() - b["min"].distance < 5e-3 and b["max"].distance - samples.max() < 5e-3
+    thickness = b["max"].distance - b["min"].distance
+    print(f"{arm}: exact [{b['min'].distance:.6f}, {b['max'].distance:.6f}] m (document 0.406 / 0.603), "
+          f"sampled [{samples.min():.6f}, {samples.max():.6f}] m, thickness {thickness:.4f} m "
+          f"('une vingtaine de centimètres')")
+    for name, e in b.items():
+        print(f"   {name} at q = {np.round(np.degrees(e.q), 3)} deg")
 
 # %%
 print(f"notebook computed in {time.perf_counter() - T0:.1f} s")

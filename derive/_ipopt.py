@@ -1,0 +1,68 @@
+"""Shared plumbing of the IPOPT-based solvers (derive.ik, derive.solve_pose, derive.tool_pointing).
+
+Solver options, one bounded IPOPT run, the joint-limit arrays, q0 validation and the JSON
+conversion of result dataclasses. Angles in rad (document DH joint convention), lengths in m.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import casadi as ca
+import numpy as np
+
+from derive.model import load_model
+from derive.numeric import as_joint_array
+
+#: IPOPT options shared by every problem: silent, tight tolerances (the problems are small and smooth).
+OPTIONS = {
+    "ipopt.print_level": 0,
+    "ipopt.sb": "yes",
+    "print_time": False,
+    "ipopt.tol": 1e-12,
+    "ipopt.constr_viol_tol": 1e-12,
+    "ipopt.acceptable_tol": 1e-9,
+    "ipopt.max_iter": 100,
+}
+
+
+def limits(arm: str) -> tuple[np.ndarray, np.ndarray]:
+    """(q_min, q_max) of ``arm`` as float arrays (4,), rad, document DH joint convention."""
+    m = load_model(arm)
+    return np.array(m.q_min, dtype=float), np.array(m.q_max, dtype=float)
+
+
+def run(solver: ca.Function, x0: np.ndarray, p: np.ndarray, lb: np.ndarray, ub: np.ndarray, **g) -> tuple[np.ndarray, int, str]:  # type: ignore[no-untyped-def]
+    """One IPOPT solve from ``x0`` with parameters ``p`` and bounds lb <= x <= ub (same units as x,
+    here rad); ``g`` passes lbg/ubg. Returns (x clipped to the bounds, iterations, return status)."""
+    sol = solver(x0=x0, p=p, lbx=lb, ubx=ub, **g)
+    stats = solver.stats()
+    x = np.clip(np.array(sol["x"], dtype=float).ravel(), lb, ub)
+    return x, int(stats.get("iter_count", 0)), str(stats.get("return_status", ""))
+
+
+def check_q0(q0: object) -> np.ndarray | None:
+    """``q0`` (4,) joint angles in rad as a float array, or None when q0 is None.
+    Raises ValueError (naming q0) for a non-finite value or a shape other than (4,)."""
+    if q0 is None:
+        return None
+    a, single = as_joint_array(q0, "q0")
+    if not single:
+        raise ValueError(f"q0 must have shape (4,), got {np.shape(q0)}")
+    return a[0]
+
+
+def jsonable(d: dict[str, Any]) -> dict[str, Any]:
+    """``d`` (from dataclasses.asdict) with NumPy arrays as lists, NumPy scalars as Python scalars and
+    tuples as lists; values keep their units (rad, m, s)."""
+    out: dict[str, Any] = {}
+    for k, v in d.items():
+        if isinstance(v, np.ndarray):
+            out[k] = v.tolist()
+        elif isinstance(v, (np.floating, np.integer, np.bool_)):
+            out[k] = v.item()
+        elif isinstance(v, tuple):
+            out[k] = list(v)
+        else:
+            out[k] = v
+    return out

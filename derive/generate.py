@@ -26,11 +26,12 @@ def generate_all(root: Path) -> dict[str, list[Path]]:
 
 
 def sync_readme(root: Path) -> bool:
-    """Rewrite the README's errata block from ``root``/verification.json; True when it changed."""
+    """Rewrite the README's errata and findings blocks from ``root``/verification.json; True when changed."""
     import json
 
-    from derive.readme import sync_block
+    from derive.readme import findings_markdown, sync_block
     from derive.verify import errata_markdown
 
     items = json.loads((root / "verification.json").read_text(encoding="utf-8"))
-    return sync_block("errata", errata_markdown(items))
+    changed = sync_block("errata", errata_markdown(items))
+    return sync_block("findings", findings_markdown(items)) or changed

@@ -16,11 +16,13 @@ def test_generated_is_fresh(tmp_path):
     assert not stale, f"generated/ is stale (run `make all`): {stale}"
 
 
-def test_readme_errata_block_matches_report():
+def test_readme_generated_blocks_match_report():
     import json
 
-    from derive.readme import README, block
+    from derive.readme import README, block, findings_markdown
     from derive.verify import errata_markdown
 
     items = json.loads((REPO / "generated" / "verification.json").read_text(encoding="utf-8"))
-    assert block(README.read_text(encoding="utf-8"), "errata").strip() == errata_markdown(items).strip()
+    text = README.read_text(encoding="utf-8")
+    assert block(text, "errata").strip() == errata_markdown(items).strip(), "README errata stale: run make all"
+    assert block(text, "findings").strip() == findings_markdown(items).strip(), "README findings stale: run make all"

@@ -199,7 +199,7 @@ IK_VARIANTS = [("8 samples, golden 10", ("-DADE_IK_SAMPLES=8", "-DADE_IK_GOLDEN=
                ("12 samples, golden 12, no siblings", ("-DADE_IK_SIBLINGS=0",)),
                ("16 samples, golden 14, no siblings", ("-DADE_IK_SAMPLES=16", "-DADE_IK_GOLDEN=14", "-DADE_IK_SIBLINGS=0")),
                ("16 samples, golden 14, siblings", ("-DADE_IK_SAMPLES=16", "-DADE_IK_GOLDEN=14")),
-               ("default (see ade_arm.c)", ()),
+               ("default: 12 samples, golden 12, siblings", ()),
                ("24 samples, golden 28, 4 branches refined", ("-DADE_IK_SAMPLES=24", "-DADE_IK_GOLDEN=28", "-DADE_IK_REFINE=4")),
                ("48 samples, golden 28", ("-DADE_IK_SAMPLES=48", "-DADE_IK_GOLDEN=28"))]
 
@@ -253,15 +253,17 @@ def rtb_ik(n: int) -> dict[str, float] | None:
     mask = np.array([1.0, 1, 1, 0, 0, 0])
     out: dict[str, float] = {}
     for label, slimit in (("1start", 1), ("100searches", 100)):
-        ok, iters, t0 = 0, 0, time.perf_counter()
+        ok, iters, elapsed = 0, 0, 0.0
         for i in range(n):
             tep = np.eye(4)
             tep[:3, 3] = tgt[i]
+            t0 = time.perf_counter()
             sol = robot.ik_LM(tep, q0=seeds[i], ilimit=30, slimit=slimit, tol=1e-20, mask=mask, joint_limits=True)
+            elapsed += time.perf_counter() - t0
             err = np.linalg.norm(derive.where(sol.q, ARM)[:3, 3] - tgt[i]) if sol.q is not None else np.inf
             ok += bool(err <= 1e-9 and np.all((sol.q >= lo) & (sol.q <= hi)))
             iters += sol.iterations
-        out[f"rtb_ik_LM_{label}_us"] = (time.perf_counter() - t0) / n * 1e6  # includes the derive.where check
+        out[f"rtb_ik_LM_{label}_us"] = elapsed / n * 1e6
         out[f"rtb_ik_LM_{label}_ok"] = ok / n
         out[f"rtb_ik_LM_{label}_iters"] = iters / n
     t0 = time.perf_counter()
@@ -306,7 +308,7 @@ def report(times, pin_times, irs, stats, stats_f, sizes, check, n, rtb=None) -> 
             f"Robotics Toolbox ik_LM (C++ core called from Python; {int(rtb['n'])} targets, 30 iterations per search): one search "
             f"{rtb['rtb_ik_LM_1start_ok']:.2%} success, {rtb['rtb_ik_LM_1start_us']:.0f} us/call; up to 100 searches "
             f"{rtb['rtb_ik_LM_100searches_ok']:.2%}, {rtb['rtb_ik_LM_100searches_us']:.0f} us/call (mean "
-            f"{rtb['rtb_ik_LM_100searches_iters']:.0f} iterations); Python call overhead ~{rtb['rtb_call_overhead_us']:.0f} us "
+            f"{rtb['rtb_ik_LM_100searches_iters']:.0f} iterations as reported by RTB); Python call overhead ~{rtb['rtb_call_overhead_us']:.0f} us "
             f"(a call whose seed already solves the target). ade_ik: {times['double']['ik'] / 1000:.1f} us/call.")
     return "\n".join(lines) + "\n"
 

@@ -91,8 +91,10 @@ class CLib:
 
     def __init__(self, precision: str = "double", source_dir: Path = GENERATED_C, cc: str | None = None,
                  fill: float = float("nan"), extra: tuple[str, ...] = ()) -> None:
+        if precision not in PRECISIONS:
+            raise ValueError(f"precision must be 'double' or 'float', got {precision!r}")
         self.precision = precision
-        self.dtype, real, _ = PRECISIONS[precision]
+        self.dtype = PRECISIONS[precision][0]
         self.fill = fill
         self._lib = ctypes.CDLL(str(build_shared(precision, source_dir, cc, extra=tuple(extra))))
         ptr = ctypes.c_void_p
@@ -104,8 +106,12 @@ class CLib:
         self._lib.ade_batch_ik.argtypes = [ctypes.c_int, ctypes.c_long, ptr, ptr, ptr, ptr, ptr]
 
     def _arr(self, a: object, cols: int, name: str) -> np.ndarray:
-        x = np.ascontiguousarray(np.asarray(a, dtype=self.dtype).reshape(-1, cols))
-        return x
+        """(cols,) or (N, cols) -> contiguous (N, cols) in the library's precision. Non-finite values are
+        passed on: the C answers them with ADE_E_NONFINITE."""
+        x = np.asarray(a, dtype=self.dtype)
+        if not ((x.ndim == 1 and x.shape[0] == cols) or (x.ndim == 2 and x.shape[1] == cols)):
+            raise ValueError(f"{name} must have shape ({cols},) or (N, {cols}), got {x.shape}")
+        return np.ascontiguousarray(x.reshape(-1, cols))
 
     def _out(self, n: int, *shape: int) -> np.ndarray:
         return np.full((n, *shape), self.fill, dtype=self.dtype)

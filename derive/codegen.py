@@ -24,18 +24,21 @@ from functools import lru_cache
 from pathlib import Path
 
 import jinja2
+import numpy as np
 import sympy as sp
 from sympy.printing.c import C99CodePrinter
 
 import derive
 from derive import gravity as grav
 from derive import kinematics as kin
+from derive import numeric
 from derive import pointing as pnt
+from derive.mirror import mirror_map
 from derive.model import ARMS, load_model
 from derive.symbols import COM, DISTANCES, FRAME_ORIGIN, G, LINK_NAMES, MASS, PAYLOAD, Q, model_symbols, parameter_values
 
 #: Bump when the generated C changes for a reason other than the model data.
-GENERATOR_VERSION = f"derive {derive.__version__} / codegen c-1"
+GENERATOR_VERSION = f"derive {derive.__version__} / codegen c-2"
 TEMPLATE_DIR = Path(__file__).resolve().parent.parent / "templates" / "c"
 OUTPUT_FILES = ("ade_arm.h", "ade_arm.c", "CMakeLists.txt", "Makefile")
 
@@ -218,19 +221,125 @@ def _ik_bodies(arm: str) -> dict[str, Body]:
     }
 
 
+def _mirror_funcs(arm: str) -> dict[str, object]:
+    """NumPy functions of ``arm``'s own SymPy expressions (derive.numeric's, shared with verify)."""
+    funcs: dict[str, object] = {
+        "fk": numeric._compiled("fk", arm),
+        "where": numeric._compiled("where", arm),
+        "jb": numeric._compiled("jacobian_base", arm),
+        "tau": numeric._compiled("gravity", arm),
+    }
+    for sol in (1, 2):
+        funcs[f"point{sol}"] = numeric._compiled_pointing(arm, sol)
+    return funcs
+
+
+def _wrapped(a: np.ndarray) -> np.ndarray:
+    return np.angle(np.exp(1j * a))
+
+
+def _check_mirror(m3: np.ndarray, s: np.ndarray, d4: np.ndarray, dt: np.ndarray, n: int = 64) -> dict[int, int]:
+    """Check every relation the C code uses to compute the right arm from the left one, numerically
+    against the right arm's own SymPy expressions (independent DH table); return the pointing
+    solution map {right solution: left solution}. Raises ValueError on any violation."""
+    rng = np.random.default_rng(20120)
+    left, right = _mirror_funcs("left"), _mirror_funcs("right")
+    q = rng.uniform(-np.pi, np.pi, (n, 4))
+    ql = (q * s).T
+    mh = np.diag(list(np.diag(m3)) + [1.0])
+    checks = {
+        "fk": (right["fk"](*q.T), mh @ left["fk"](*ql) @ np.diag(list(np.diag(d4)) + [1.0])),
+        "where": (right["where"](*q.T), mh @ left["where"](*ql) @ np.diag(list(np.diag(dt)) + [1.0])),
+    }
+    jl = left["jb"](*ql)
+    checks["jacobian"] = (right["jb"](*q.T), np.concatenate([m3 @ jl[:, :3] * s, -(m3 @ jl[:, 3:]) * s], axis=1))
+    payload = rng.uniform(0.0, 0.5, n)
+    checks["gravity"] = (right["tau"](*q.T, payload)[:, :, 0], left["tau"](*ql, payload)[:, :, 0] * s)
+    for name, (got, want) in checks.items():
+        err = float(np.abs(got - want).max())
+        if not err < 1e-12:
+            raise ValueError(f"codegen: mirror relation for {name} violated by {err:.3g}")
+    ang = rng.uniform(-np.pi, np.pi, n)
+    rho = rng.uniform(0.2, 0.9, n)
+    x = np.stack([rho * np.cos(ang), rho * np.sin(ang), rng.uniform(-0.5, 0.5, n)])
+    xl = m3 @ x
+    sol_map = {}
+    for sol in (1, 2):
+        want = right[f"point{sol}"](*x)[:, :, 0]
+        for other in (1, 2):
+            got = left[f"point{other}"](*xl)[:, :, 0] * s[:2]
+            if float(np.abs(_wrapped(got - want)).max()) < 1e-12:
+                sol_map[sol] = other
+        if sol not in sol_map:
+            raise ValueError(f"codegen: right pointing solution {sol} is no mirrored left solution")
+    return sol_map
+
+
+@lru_cache(maxsize=None)
+def mirror_spec() -> dict[str, object]:
+    """The sagittal mirror as the C code applies it (derive.mirror.mirror_map, checked by _check_mirror):
+    axis: the base axis M negates; qneg: joints with s_i = -1; d4neg / dtneg: the frame-4 / tool-frame
+    axes D_4 / D_T = R_4T^T D_4 R_4T negate; point: {right solution: left solution}."""
+    mm = mirror_map()
+    axis = "xyz".index(mm.plane_normal)
+    m3 = np.eye(3)
+    m3[axis, axis] = -1.0
+    s = np.array(mm.joint_signs, dtype=float)
+    d4 = np.diag(np.array(mm.frame_flips[4], dtype=float))
+    r4t = np.array(load_model("left").frames["tool"].rotation, dtype=float)
+    if not np.array_equal(r4t, np.array(load_model("right").frames["tool"].rotation, dtype=float)):
+        raise ValueError("codegen: the two arms' tool frames differ in rotation")
+    dt = r4t.T @ d4 @ r4t
+    if not np.array_equal(dt, np.diag(np.diag(dt))):
+        raise ValueError("codegen: D_T is not diagonal")
+    left, right = load_model("left"), load_model("right")
+    for i in range(4):
+        lo, hi = (left.q_min[i], left.q_max[i]) if s[i] > 0 else (-left.q_max[i], -left.q_min[i])
+        if (lo, hi) != (right.q_min[i], right.q_max[i]):
+            raise ValueError(f"codegen: joint {i + 1} limits of the right arm are not the mirror of the left")
+    sol_map = _check_mirror(m3, s, d4, dt)
+    return {
+        "axis": axis,
+        "axis_name": mm.plane_normal,
+        "signs": [int(v) for v in mm.joint_signs],
+        "qneg": [i for i in range(4) if s[i] < 0],
+        "d4neg": [i for i in range(3) if d4[i, i] < 0],
+        "dtneg": [i for i in range(3) if dt[i, i] < 0],
+        "point": sol_map,
+    }
+
+
+def _tool_body(arm: str, origin_only: bool = False) -> Body:
+    """0_TT from 0_4T: the product A 4_TT for a homogeneous A (symbols f0..f11 = A's top rows), so that
+    WHERE reuses the FK body (4_TT is a constant signed permutation plus an offset); with
+    ``origin_only`` just its translation column (the tool origin in the base frame)."""
+    a = sp.symbols("f0:12", real=True)  # not a0..: a3 is a model symbol
+    if set(a) & set(model_symbols()):
+        raise ValueError("codegen: matrix symbols collide with model symbols")
+    m = sp.Matrix(3, 4, list(a)).col_join(sp.Matrix([[0, 0, 0, 1]]))
+    prod = (m * kin.fixed_frame(arm, "tool"))[:3, :]
+    if origin_only:
+        exprs, names = list(prod[:, 3]), [f"p[{i}]" for i in range(3)]
+    else:
+        exprs, names = list(prod), [f"T[{i}]" for i in range(12)]
+    return make_body(arm, exprs, names, [(s, f"A[{i}]") for i, s in enumerate(a)])
+
+
 @lru_cache(maxsize=None)
 def arm_spec(arm: str) -> dict[str, object]:
-    """Everything the templates need for one arm."""
+    """Everything the templates need for the arm whose expressions are emitted (the left one; the
+    right arm is computed through the sagittal mirror, see :func:`mirror_spec`)."""
     target = [(s, f"target[{i}]") for i, s in enumerate(pnt.TARGET)]
     points = {sol: make_body(arm, list(pnt.pointing(arm)[sol]), ["out[0]", "out[1]"], target) for sol in (1, 2)}
+    jb = kin.jacobian_base(arm)
     return {
         "name": arm,
         "upper": arm.upper(),
-        "constants": constants(arm),
-        "fk": _matrix_body(arm, kin.fk(arm), "T"),
-        "where": _matrix_body(arm, kin.where(arm), "T"),
-        "jacobian": _matrix_body(arm, kin.jacobian_base(arm), "J"),
-        "jacobian_tool": _matrix_body(arm, kin.jacobian_tool(arm), "J"),
+        "fk": _matrix_body(arm, kin.fk(arm)[:3, :], "T"),
+        "tool": _tool_body(arm),
+        "tool_pos": _tool_body(arm, origin_only=True),
+        "jac_v": _matrix_body(arm, jb[:3, :], "J"),
+        "jac_w": _matrix_body(arm, jb[3:, :], "J"),
         "gravity": _matrix_body(arm, grav.gravity_torque(arm), "tau", ((PAYLOAD, "payload_kg"),)),
         "point1": points[1],
         "point2": points[2],
@@ -239,9 +348,16 @@ def arm_spec(arm: str) -> dict[str, object]:
 
 
 def spec() -> dict[str, object]:
-    """The full codegen spec (both arms), deterministic."""
+    """The full codegen spec, deterministic: constants of both arms, expression bodies of the left arm
+    and the mirror map to the right one (checked against the right arm's own expressions)."""
     hashes = sorted({load_model(a).data_hash for a in ARMS})
-    return {"version": GENERATOR_VERSION, "data_hash": ", ".join(hashes), "arms": [arm_spec(a) for a in ARMS]}
+    return {
+        "version": GENERATOR_VERSION,
+        "data_hash": ", ".join(hashes),
+        "constants": [{"name": a, "upper": a.upper(), "constants": constants(a)} for a in ARMS],
+        "arm": arm_spec("left"),
+        "mirror": mirror_spec(),
+    }
 
 
 def render(name: str, context: dict[str, object]) -> str:

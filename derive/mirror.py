@@ -47,14 +47,26 @@ def _chains(left: ArmModel, right: ArmModel, signs: tuple[int, ...]) -> tuple[li
     return accumulate(dh_chain(left.dh)), accumulate(dh_chain(right.dh, tuple(s * q for s, q in zip(signs, Q))))
 
 
-def _numeric_residual(left_t: list[sp.Matrix], right_t: list[sp.Matrix], m: np.ndarray, values: dict, rng: np.random.Generator) -> float:
-    """Worst violation, at random q, of: right origin = M left origin, and R'^T M R the same at every q."""
-    f = sp.lambdify(Q, [t.xreplace(values) for t in left_t + right_t], "numpy")
+def _numeric_chain(model: ArmModel, q: np.ndarray) -> list[np.ndarray]:
+    """Frames 0..4 of ``model``'s DH table at joint angles ``q`` (floats), base frame."""
+    values = {DISTANCES[k]: v for k, v in model.distances.items()}
+    out, acc = [np.eye(4)], np.eye(4)
+    for r, qi in zip(model.dh, q):
+        ca, sa = np.cos(r.alpha), np.sin(r.alpha)
+        ct, st = np.cos(r.theta_offset + qi), np.sin(r.theta_offset + qi)
+        a, d = float(sp.sympify(r.a).xreplace(values)), float(sp.sympify(r.d).xreplace(values))
+        acc = acc @ np.array([[ct, -st, 0, a], [st * ca, ct * ca, -sa, -sa * d], [st * sa, ct * sa, ca, ca * d], [0, 0, 0, 1]])
+        out.append(acc)
+    return out
+
+
+def _numeric_residual(left: ArmModel, right: ArmModel, signs: tuple[int, ...], m: np.ndarray, qs: np.ndarray) -> float:
+    """Worst violation, at the joint samples ``qs``, of: right origin at s*q = M left origin at q, and
+    R'^T M R the same at every q (a constant axis map)."""
     worst, flips = 0.0, None
-    for _ in range(3):
-        mats = [np.array(t, dtype=float) for t in f(*rng.uniform(-np.pi, np.pi, 4))]
+    for q in qs:
         now = []
-        for nl, nr in zip(mats[: len(left_t)], mats[len(left_t) :]):
+        for nl, nr in zip(_numeric_chain(left, q), _numeric_chain(right, np.array(signs) * q)):
             worst = max(worst, float(np.abs(nr[:3, 3] - m @ nl[:3, 3]).max()))
             now.append(nr[:3, :3].T @ m @ nl[:3, :3])
         if flips is not None:
@@ -64,18 +76,18 @@ def _numeric_residual(left_t: list[sp.Matrix], right_t: list[sp.Matrix], m: np.n
 
 
 def _derive(left: ArmModel, right: ArmModel) -> MirrorMap:
-    values = {DISTANCES[k]: v for k, v in left.distances.items()}
-    rng = np.random.default_rng(0)
+    """Search every (reflection axis, joint signs) numerically; prove the unique survivor symbolically."""
+    qs = np.random.default_rng(0).uniform(-np.pi, np.pi, (3, 4))
     found = []
     for axis, signs in itertools.product(range(3), itertools.product((1, -1), repeat=4)):
         m = np.eye(3)
         m[axis, axis] = -1
-        lt, rt = _chains(left, right, signs)
-        if _numeric_residual(lt, rt, m, values, rng) < 1e-12:
-            found.append((axis, signs, lt, rt))
+        if _numeric_residual(left, right, signs, m, qs) < 1e-12:
+            found.append((axis, signs))
     if len(found) != 1:
         raise ValueError(f"mirror: expected exactly one reflection/joint-sign map, found {len(found)}")
-    axis, signs, lt, rt = found[0]
+    axis, signs = found[0]
+    lt, rt = _chains(left, right, signs)
     m_sym = sp.eye(3)
     m_sym[axis, axis] = -1
     flips = []

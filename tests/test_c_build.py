@@ -15,7 +15,8 @@ from derive.cbridge import GENERATED_C, WARNINGS
 COMPILERS = [c for c in ("gcc", "clang") if shutil.which(c)]
 PRECISION_FLAGS = {"double": [], "float": ["-DADE_SINGLE_PRECISION"]}
 LIBM = {"sin", "cos", "sincos", "atan2", "acos", "sqrt", "fabs", "sinf", "cosf", "sincosf", "atan2f", "acosf",
-        "sqrtf", "fabsf"}
+        "sqrtf", "fabsf",
+        "floor", "floorf", "fmod", "fmodf"}  # the angle reduction before sin/cos (wrap_angle)
 
 #: Exercises every function, including the error paths, for the sanitizer run.
 PROGRAM = r"""
@@ -68,11 +69,11 @@ def test_compiles_warning_free(cc: str, precision: str, tmp_path: Path) -> None:
 
 
 @pytest.mark.parametrize("precision", ["double", "float"])
-def test_sanitizers(precision: str, tmp_path: Path) -> None:
+@pytest.mark.parametrize("cc", COMPILERS)
+def test_sanitizers(cc: str, precision: str, tmp_path: Path) -> None:
     src = tmp_path / "prog.c"
     src.write_text(PROGRAM)
     exe = tmp_path / "prog"
-    cc = COMPILERS[0]
     _cc([cc, "-O1", "-g", "-std=c99", "-fsanitize=address,undefined", "-fno-sanitize-recover=all",
          *PRECISION_FLAGS[precision], "-I", str(GENERATED_C), str(src), str(GENERATED_C / "ade_arm.c"), "-o", str(exe), "-lm"])
     out = _cc([str(exe)])

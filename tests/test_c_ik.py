@@ -125,3 +125,22 @@ def test_ik_seed_outside_limits(arm: str) -> None:
     q, err, status = cbridge.load("double").ik(targets, seeds, arm)
     ok = (status == OK) & (err <= 1e-9) & _in_limits(arm, q)
     assert ok.mean() >= 0.999
+
+
+@pytest.mark.parametrize("precision", ["double", "float"])
+def test_ik_absurd_targets_stay_finite(arm: str, precision: str) -> None:
+    """Finite but absurd targets (up to the largest finite value): ADE_E_UNREACHABLE, finite in-limit
+    q_out, and a distance that is finite and at least |target| - reach (capped at the largest finite value)."""
+    lib = cbridge.load(precision)
+    big = float(np.finfo(lib.dtype).max)
+    targets = np.array([[1e5, 2e5, -3e5], [big / 2, 0, 0], [-big, big, big], [1e3, -1e3, 1e3]], dtype=lib.dtype)
+    q, err, status = lib.ik(targets, np.zeros((4, 4)), arm)
+    assert np.all(status == E_UNREACHABLE)
+    assert np.all(np.isfinite(q)) and np.all(np.isfinite(err)) and np.all(_in_limits(arm, q))
+    t = targets.astype(float)
+    scale = np.abs(t).max(axis=1)
+    with np.errstate(over="ignore"):
+        norms = scale * np.linalg.norm(t / scale[:, None], axis=1)  # overflow-free, inf beyond the range
+    finite = norms < big  # beyond, the distance is capped at the largest finite value
+    assert np.all(err[finite] >= norms[finite] * (1 - 1e-6) - 0.7)
+    assert np.all(err[~finite] == lib.dtype(big))

@@ -87,3 +87,14 @@ def test_null_pointers(lib: cbridge.CLib, arm: str, fn: str) -> None:
     c.argtypes = [ctypes.c_int, ctypes.c_void_p]
     assert c(cbridge.ARM_ID[arm], None) == E_ARG
     assert np.all(out == SENTINEL)
+
+
+def test_bridge_rejects_bad_shapes(lib: cbridge.CLib) -> None:
+    with pytest.raises(ValueError, match="q must have shape"):
+        lib.fk(np.zeros(5))
+    with pytest.raises(ValueError, match="target must have shape"):
+        lib.point(np.zeros((2, 4)))
+    with pytest.raises(ValueError, match="same number of rows"):
+        lib.ik(np.zeros((2, 3)), np.zeros((3, 4)))
+    with pytest.raises(ValueError, match="precision"):
+        cbridge.CLib("half")

@@ -72,6 +72,10 @@ def test_stack_analysis_sees_the_call_graph(libs) -> None:
     assert set(fwbuild.PUBLIC) <= set(b.frames)
     callees = {c for cs in b.edges.values() for c in cs}
     assert {"sinf", "cosf"} <= callees, sorted(callees)
+    # every call to a function of the object must be followed (GCC names clones differently in .su and .ci)
+    defined = {fwbuild._canon(n) for n in b.symbol_sizes}
+    unmatched = sorted(c for c in callees if fwbuild._canon(c) in defined and c not in b.frames)
+    assert not unmatched, f"calls to {unmatched} have no frame: the stack sum would skip them"
 
 
 @pytest.mark.parametrize("build", BUILDS, ids=lambda b: f"{b[0]}{b[1]}")

@@ -1,6 +1,6 @@
 # GENERATED FILE -- do not edit. Regenerate with `derive all` (templates/c/CMakeLists.txt.j2).
-# Generator: derive 0.1.0 / codegen c-1
-# Model data sha256: ffb94c59b046a0016622553d69adf421c99191975847c8ef89e58809682821e4
+# Generator: derive 0.1.0 / codegen c-2
+# Model data sha256: 5698df9be5deee80f86650bbbdbeda2c1abaa6e1f38cd0ba87c7489ac3ecf778
 #
 # ADE arm C99 library. In a firmware project:
 #   add_subdirectory(path/to/generated/c ade_arm)
@@ -20,7 +20,7 @@ endif()
 if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(ade_arm PRIVATE -Wall -Wextra -Wpedantic -Wconversion -Wdouble-promotion -Wshadow)
 endif()
-find_library(ADE_LIBM m)
-if(ADE_LIBM)
-  target_link_libraries(ade_arm PUBLIC ${ADE_LIBM})
+# libm by name, not find_library: a found path can be a libm of another float ABI when cross-compiling
+if(NOT MSVC)
+  target_link_libraries(ade_arm PUBLIC m)
 endif()

@@ -2,8 +2,8 @@
  * ade_arm.h -- kinematics, gravity, pointing and IK of the two 4-DOF ADE arms (IntRoLab Johnny-0).
  *
  * GENERATED FILE -- do not edit. Regenerate with `derive all` (templates/c/ade_arm.h.j2).
- * Generator: derive 0.1.0 / codegen c-1
- * Model data (derive/data/model.toml) sha256: ffb94c59b046a0016622553d69adf421c99191975847c8ef89e58809682821e4
+ * Generator: derive 0.1.0 / codegen c-2
+ * Model data (derive/data/model.toml) sha256: 5698df9be5deee80f86650bbbdbeda2c1abaa6e1f38cd0ba87c7489ac3ecf778
  *
  * C99; needs only <math.h> (libm). No heap, no I/O, no global mutable state, re-entrant,
  * bounded loops, no recursion.
@@ -89,7 +89,8 @@ ade_status ade_point(ade_arm arm, const ade_real target[3], int solution, ade_re
  *   ADE_OK: q_out within the limits, *pos_err_m = |p_T(q_out) - target| <= ADE_IK_TOL_M.
  *   ADE_E_UNREACHABLE: no in-limit solution was found; q_out = the closest in-limit configuration
  *     found (a local minimum of the distance, from the best closed-form branch) and *pos_err_m = its
- *     distance to the target (m). Both outputs are written in this case.
+ *     distance to the target (m). Both outputs are written in this case. A target farther than
+ *     100 m is solved for its direction at 100 m; its distance is capped at the largest finite value.
  *   ADE_E_ARG, ADE_E_NONFINITE: outputs untouched.
  * Work is bounded (fixed sample count and iteration caps); q_out and *pos_err_m are always finite. */
 ade_status ade_ik(ade_arm arm, const ade_real target[3], const ade_real q_seed[4],

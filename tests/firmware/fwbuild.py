@@ -154,9 +154,14 @@ def _parse_su(path: Path, b: LibBuild) -> None:
     """GCC .su lines: 'file:line:col:function<TAB>bytes<TAB>static|dynamic|dynamic,bounded'."""
     for ln in path.read_text().splitlines():
         where, size, kind = ln.rsplit("\t", 2)
-        name = where.rsplit(":", 1)[-1].split("(")[0].strip()
+        name = _canon(where.rsplit(":", 1)[-1].split("(")[0].strip())
         b.frames[name] = max(b.frames.get(name, 0), int(size))
         b.stack_kinds[name] = kind
+
+
+def _canon(name: str) -> str:
+    """GCC clones: the .su file says 'ik_finish.constprop', the .ci file 'ik_finish.constprop.0'."""
+    return re.sub(r"(\.\d+)+$", "", name)
 
 
 _NODE = re.compile(r'node:\s*\{\s*title:\s*"([^"]+)"')
@@ -166,7 +171,7 @@ _EDGE = re.compile(r'edge:\s*\{\s*sourcename:\s*"([^"]+)"\s*targetname:\s*"([^"]
 def _parse_ci(path: Path, b: LibBuild) -> None:
     """GCC -fcallgraph-info VCG: node titles are (file:)function names, edges are calls."""
     def short(title: str) -> str:
-        return title.rsplit(":", 1)[-1]
+        return _canon(title.rsplit(":", 1)[-1])
 
     text = path.read_text()
     for title in _NODE.findall(text):

@@ -23,7 +23,8 @@ $(STAMP): pyproject.toml
 
 bench: $(STAMP)
 	$(PY) -m pip install -q -e '.[bench]'
-	$(PY) bench/run.py
+	$(PY) bench/bench_ik.py
+	$(PY) bench/bench_c.py
 
 clean:
 	rm -rf $(VENV) build *.egg-info

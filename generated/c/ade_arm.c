@@ -67,8 +67,8 @@
 #ifndef ADE_IK_LM
 #define ADE_IK_LM 40        /* projected Levenberg-Marquardt iterations (unreachable / fallback) */
 #endif
-#define ADE_IK_BIG ADE_R(1e30)      /* objective offset of infeasible points */
-#define ADE_IK_COST_MAX ADE_R(1e29) /* rad^2: seed costs are capped here (below ADE_IK_BIG) */
+#define ADE_IK_BIG ADE_R(1e20)      /* objective scale of infeasible points: BIG (1 + violation) */
+#define ADE_IK_COST_MAX ADE_R(1e19) /* rad^2: seed costs are capped here (below ADE_IK_BIG) */
 #define ADE_IK_R3_MIN ADE_R(1e-12)  /* m: below, the theta3 equation is degenerate */
 #define ADE_IK_LAMBDA0 ADE_R(1e-3)  /* m^2: initial LM damping of the fallback */
 #define ADE_IK_FAR ADE_R(100.0)     /* m: farther targets are solved for their direction (see ade_ik) */
@@ -617,40 +617,40 @@ if (arm == ADE_LEFT) {
 
 /* ==== Public API (contract: ade_arm.h) ==== */
 
-ade_status ade_fk(ade_arm arm, const ade_real q[4], ade_real T04[16])
+/* The argument check shared by the functions of q: ADE_E_ARG, ADE_E_NONFINITE or ADE_OK. */
+static ade_status check_q(ade_arm arm, const ade_real *q, const void *out)
 {
-    if (!arm_ok(arm) || q == NULL || T04 == NULL) {
+    if (!arm_ok(arm) || q == NULL || out == NULL) {
         return ADE_E_ARG;
     }
-    if (!all_finite(q, 4)) {
-        return ADE_E_NONFINITE;
+    return all_finite(q, 4) ? ADE_OK : ADE_E_NONFINITE;
+}
+
+ade_status ade_fk(ade_arm arm, const ade_real q[4], ade_real T04[16])
+{
+    const ade_status st = check_q(arm, q, T04);
+    if (st == ADE_OK) {
+        fk_arm(arm, q, T04);
     }
-    fk_arm(arm, q, T04);
-    return ADE_OK;
+    return st;
 }
 
 ade_status ade_where(ade_arm arm, const ade_real q[4], ade_real T[16])
 {
-    if (!arm_ok(arm) || q == NULL || T == NULL) {
-        return ADE_E_ARG;
+    const ade_status st = check_q(arm, q, T);
+    if (st == ADE_OK) {
+        where_arm(arm, q, T);
     }
-    if (!all_finite(q, 4)) {
-        return ADE_E_NONFINITE;
-    }
-    where_arm(arm, q, T);
-    return ADE_OK;
+    return st;
 }
 
 ade_status ade_jacobian(ade_arm arm, const ade_real q[4], ade_real J[24])
 {
-    if (!arm_ok(arm) || q == NULL || J == NULL) {
-        return ADE_E_ARG;
+    const ade_status st = check_q(arm, q, J);
+    if (st == ADE_OK) {
+        jacobian_arm(arm, q, J);
     }
-    if (!all_finite(q, 4)) {
-        return ADE_E_NONFINITE;
-    }
-    jacobian_arm(arm, q, J);
-    return ADE_OK;
+    return st;
 }
 
 /* The document's tool-form Jacobian is the base Jacobian rotated into the tool frame:
@@ -660,11 +660,9 @@ ade_status ade_jacobian_tool(ade_arm arm, const ade_real q[4], ade_real J[24])
 {
     ade_real T[16], Jb[24];
     int r, j, k;
-    if (!arm_ok(arm) || q == NULL || J == NULL) {
-        return ADE_E_ARG;
-    }
-    if (!all_finite(q, 4)) {
-        return ADE_E_NONFINITE;
+    const ade_status st = check_q(arm, q, J);
+    if (st != ADE_OK) {
+        return st;
     }
     where_arm(arm, q, T);
     jacobian_arm(arm, q, Jb);
@@ -742,11 +740,9 @@ ade_status ade_check_limits(ade_arm arm, const ade_real q[4])
 {
     ade_real lo[4], hi[4];
     int i;
-    if (!arm_ok(arm) || q == NULL) {
-        return ADE_E_ARG;
-    }
-    if (!all_finite(q, 4)) {
-        return ADE_E_NONFINITE;
+    const ade_status st = check_q(arm, q, q); /* no output buffer */
+    if (st != ADE_OK) {
+        return st;
     }
     joint_limits(arm, lo, hi);
     for (i = 0; i < 4; ++i) {
@@ -884,7 +880,8 @@ static ade_real seed_cost(const ik_ctx *c, const ade_real q[4])
 }
 
 /* Evaluate branch at t1; update the branch's best feasible solution (fb) and least violating one (vb).
- * Returns the objective: the seed cost if feasible, else ADE_IK_BIG + violation. */
+ * Returns the objective: the seed cost if feasible, else ADE_IK_BIG (1 + violation), which ranks every
+ * infeasible point after every solution and keeps the violation resolvable (BIG + v would round to BIG). */
 static ade_real ik_eval(const ik_ctx *c, ade_real t1, ade_real c1, ade_real s1, int branch, ik_best *fb, ik_best *vb)
 {
     ade_real q[4];
@@ -902,7 +899,7 @@ static ade_real ik_eval(const ik_ctx *c, ade_real t1, ade_real c1, ade_real s1, 
         vb->score = v;
         vb->t1 = t1;
     }
-    return ADE_IK_BIG + v;
+    return ADE_IK_BIG * (ADE_R(1.0) + v);
 }
 
 /* Objective of ``branch`` at t1 (every branch for branch < 0, which returns 0); with ADE_IK_SIBLINGS,

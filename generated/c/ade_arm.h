@@ -92,7 +92,9 @@ ade_status ade_point(ade_arm arm, const ade_real target[3], int solution, ade_re
  *     distance to the target (m). Both outputs are written in this case. A target farther than
  *     100 m is solved for its direction at 100 m; its distance is capped at the largest finite value.
  *   ADE_E_ARG, ADE_E_NONFINITE: outputs untouched.
- * Work is bounded (fixed sample count and iteration caps); q_out and *pos_err_m are always finite. */
+ * Work is bounded (fixed sample count and iteration caps); q_out and *pos_err_m are always finite.
+ * The library's deepest call: measured <= 512 B of stack on a Cortex-M4F in float (gcc 12, -Os/-O2,
+ * libm included; README, "Using the C library in firmware"). */
 ade_status ade_ik(ade_arm arm, const ade_real target[3], const ade_real q_seed[4],
                   ade_real q_out[4], ade_real *pos_err_m);
 

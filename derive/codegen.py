@@ -246,10 +246,12 @@ def _check_mirror(m3: np.ndarray, s: np.ndarray, d4: np.ndarray, dt: np.ndarray,
     left, right = _mirror_funcs("left"), _mirror_funcs("right")
     q = rng.uniform(-np.pi, np.pi, (n, 4))
     ql = (q * s).T
-    mh = np.diag(list(np.diag(m3)) + [1.0])
+    def homog(d3: np.ndarray) -> np.ndarray:  # a 3x3 diagonal as a 4x4 homogeneous transform
+        return np.diag([*np.diag(d3), 1.0])
+
     checks = {
-        "fk": (right["fk"](*q.T), mh @ left["fk"](*ql) @ np.diag(list(np.diag(d4)) + [1.0])),
-        "where": (right["where"](*q.T), mh @ left["where"](*ql) @ np.diag(list(np.diag(dt)) + [1.0])),
+        "fk": (right["fk"](*q.T), homog(m3) @ left["fk"](*ql) @ homog(d4)),
+        "where": (right["where"](*q.T), homog(m3) @ left["where"](*ql) @ homog(dt)),
     }
     jl = left["jb"](*ql)
     checks["jacobian"] = (right["jb"](*q.T), np.concatenate([m3 @ jl[:, :3] * s, -(m3 @ jl[:, 3:]) * s], axis=1))
@@ -286,13 +288,13 @@ def mirror_spec() -> dict[str, object]:
     m3[axis, axis] = -1.0
     s = np.array(mm.joint_signs, dtype=float)
     d4 = np.diag(np.array(mm.frame_flips[4], dtype=float))
-    r4t = np.array(load_model("left").frames["tool"].rotation, dtype=float)
-    if not np.array_equal(r4t, np.array(load_model("right").frames["tool"].rotation, dtype=float)):
+    left, right = load_model("left"), load_model("right")
+    r4t = np.array(left.frames["tool"].rotation, dtype=float)
+    if not np.array_equal(r4t, np.array(right.frames["tool"].rotation, dtype=float)):
         raise ValueError("codegen: the two arms' tool frames differ in rotation")
     dt = r4t.T @ d4 @ r4t
     if not np.array_equal(dt, np.diag(np.diag(dt))):
         raise ValueError("codegen: D_T is not diagonal")
-    left, right = load_model("left"), load_model("right")
     for i in range(4):
         lo, hi = (left.q_min[i], left.q_max[i]) if s[i] > 0 else (-left.q_max[i], -left.q_min[i])
         if (lo, hi) != (right.q_min[i], right.q_max[i]):

@@ -47,22 +47,29 @@ def _chains(left: ArmModel, right: ArmModel, signs: tuple[int, ...]) -> tuple[li
     return accumulate(dh_chain(left.dh)), accumulate(dh_chain(right.dh, tuple(s * q for s, q in zip(signs, Q))))
 
 
-def _numeric_chain(model: ArmModel, q: np.ndarray) -> list[np.ndarray]:
-    """Frames 0..4 of ``model``'s DH table at joint angles ``q`` (floats), base frame."""
+def _dh_floats(model: ArmModel) -> list[tuple[float, float, float, float]]:
+    """``model``'s DH rows as floats (alpha, a, d, theta_offset), distances substituted."""
     values = {DISTANCES[k]: v for k, v in model.distances.items()}
+    return [(r.alpha, float(sp.sympify(r.a).xreplace(values)), float(sp.sympify(r.d).xreplace(values)), r.theta_offset)
+            for r in model.dh]
+
+
+def _numeric_chain(dh: list[tuple[float, float, float, float]], q: np.ndarray) -> list[np.ndarray]:
+    """Frames 0..4 of a float DH table at joint angles ``q``, base frame: the numeric twin of
+    derive.kinematics.link_transform, for the fast candidate search only (the survivor is proved
+    symbolically on the kinematics chains)."""
     out, acc = [np.eye(4)], np.eye(4)
-    for r, qi in zip(model.dh, q):
-        ca, sa = np.cos(r.alpha), np.sin(r.alpha)
-        ct, st = np.cos(r.theta_offset + qi), np.sin(r.theta_offset + qi)
-        a, d = float(sp.sympify(r.a).xreplace(values)), float(sp.sympify(r.d).xreplace(values))
+    for (alpha, a, d, offset), qi in zip(dh, q):
+        ca, sa = np.cos(alpha), np.sin(alpha)
+        ct, st = np.cos(offset + qi), np.sin(offset + qi)
         acc = acc @ np.array([[ct, -st, 0, a], [st * ca, ct * ca, -sa, -sa * d], [st * sa, ct * sa, ca, ca * d], [0, 0, 0, 1]])
         out.append(acc)
     return out
 
 
-def _numeric_residual(left: ArmModel, right: ArmModel, signs: tuple[int, ...], m: np.ndarray, qs: np.ndarray) -> float:
+def _numeric_residual(left: list, right: list, signs: tuple[int, ...], m: np.ndarray, qs: np.ndarray) -> float:
     """Worst violation, at the joint samples ``qs``, of: right origin at s*q = M left origin at q, and
-    R'^T M R the same at every q (a constant axis map)."""
+    R'^T M R the same at every q (a constant axis map). ``left``/``right``: float DH tables."""
     worst, flips = 0.0, None
     for q in qs:
         now = []
@@ -78,11 +85,12 @@ def _numeric_residual(left: ArmModel, right: ArmModel, signs: tuple[int, ...], m
 def _derive(left: ArmModel, right: ArmModel) -> MirrorMap:
     """Search every (reflection axis, joint signs) numerically; prove the unique survivor symbolically."""
     qs = np.random.default_rng(0).uniform(-np.pi, np.pi, (3, 4))
+    dh_left, dh_right = _dh_floats(left), _dh_floats(right)
     found = []
     for axis, signs in itertools.product(range(3), itertools.product((1, -1), repeat=4)):
         m = np.eye(3)
         m[axis, axis] = -1
-        if _numeric_residual(left, right, signs, m, qs) < 1e-12:
+        if _numeric_residual(dh_left, dh_right, signs, m, qs) < 1e-12:
             found.append((axis, signs))
     if len(found) != 1:
         raise ValueError(f"mirror: expected exactly one reflection/joint-sign map, found {len(found)}")

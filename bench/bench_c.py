@@ -27,8 +27,8 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 import derive  # noqa: E402
-from derive import kinematics as kin  # noqa: E402
-from derive.symbols import Q, parameter_values  # noqa: E402
+from derive.symbolic import kinematics as kin  # noqa: E402
+from derive.symbolic.symbols import Q, parameter_values  # noqa: E402
 
 GEN = ROOT / "generated" / "c"
 BENCH_C = ROOT / "bench" / "c"

@@ -7,7 +7,7 @@ and q within the joint limits. Solvers, all in one run:
 
 - derive.solve_ik(target, q0=seed)  (IPOPT via CasADi; secondary objective |q - seed|^2)
 - derive.solve_ik(target)           (no seed: secondary objective |q - rest|^2)
-- C ade_ik from generated/c (through derive.cbridge), if generated/c exists
+- C ade_ik from generated/c (through derive.native.cbridge), if generated/c exists
 - Robotics Toolbox for Python ikine_LM (position mask, tol = 5e-17 = |e|^2/2 at |e| = 1e-8 m,
   joint_limits=True), robot built from our DH table and tool frame
 - ikpy inverse_kinematics (position only), chain built from our DH table and tool frame
@@ -28,14 +28,14 @@ from typing import Callable
 import numpy as np
 
 import derive
-from derive import ik
+from derive.ik import position as ik
 
 TOL = 1e-8
 
 
 def _dh_numbers(arm: str) -> list[tuple[float, float, float, float]]:
     """(alpha, a, theta_offset, d) per joint, floats, from the model's DH table."""
-    from derive.symbols import DISTANCES
+    from derive.symbolic.symbols import DISTANCES
 
     m = derive.load_model(arm)
     values = {DISTANCES[k]: v for k, v in m.distances.items()}
@@ -135,7 +135,7 @@ def run_derive(targets: np.ndarray, seeds: np.ndarray | None, arm: str) -> tuple
 
 def run_c(targets: np.ndarray, seeds: np.ndarray, arm: str) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
     try:
-        from derive import cbridge
+        from derive.native import cbridge
 
         lib = cbridge.load("double")
     except Exception as exc:  # noqa: BLE001 - the C library is optional here

@@ -11,7 +11,7 @@ REPO_GENERATED = Path(__file__).resolve().parent.parent / "generated"
 
 
 def _cmd_all(args: argparse.Namespace) -> int:
-    from derive.generate import generate_all
+    from derive.emit.generate import generate_all
 
     start = time.perf_counter()
     written = generate_all(Path(args.out))
@@ -21,7 +21,7 @@ def _cmd_all(args: argparse.Namespace) -> int:
 
     print(summary_line(Path(args.out)))
     if Path(args.out).resolve() == REPO_GENERATED:
-        from derive.generate import sync_readme
+        from derive.emit.generate import sync_readme
 
         if sync_readme(REPO_GENERATED):
             print("        README: errata table updated")
@@ -30,7 +30,7 @@ def _cmd_all(args: argparse.Namespace) -> int:
 
 
 def _cmd_workspace(args: argparse.Namespace) -> int:
-    from derive.workspace import grid_bounds, grid_tolerance, invariance, optimize_bounds, save_plot
+    from derive.ik.workspace import grid_bounds, grid_tolerance, invariance, optimize_bounds, save_plot
 
     bounds, grid = optimize_bounds(args.arm), grid_bounds(args.arm)
     lo, hi = bounds["min"], bounds["max"]
@@ -78,7 +78,7 @@ def _ik_line(r) -> str:  # type: ignore[no-untyped-def]
 def _cmd_ik(args: argparse.Namespace) -> int:
     import numpy as np
 
-    from derive.ik import solve_ik, solve_ik_batch
+    from derive.ik.position import solve_ik, solve_ik_batch
 
     if args.file:
         targets = np.loadtxt(args.file, delimiter=args.delimiter, ndmin=2)
@@ -116,7 +116,7 @@ def _read_pose(args: argparse.Namespace):  # type: ignore[no-untyped-def]
 
 
 def _cmd_solve(args: argparse.Namespace) -> int:
-    from derive.solve_pose import solve
+    from derive.ik.solve_pose import solve
 
     r = solve(_read_pose(args), args.arm, weights=(args.w_position, args.w_orientation), q0=args.q0)
     if args.json:
@@ -132,8 +132,8 @@ def _cmd_solve(args: argparse.Namespace) -> int:
 def _cmd_point(args: argparse.Namespace) -> int:
     import numpy as np
 
-    from derive.numeric import point
-    from derive.tool_pointing import point_tool
+    from derive.numeric.api import point
+    from derive.ik.tool_pointing import point_tool
 
     if not args.tool:
         pt = {s: point(args.xyz, args.arm, s) for s in (1, 2)}

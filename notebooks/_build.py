@@ -47,15 +47,15 @@ import sympy as sp
 from IPython.display import Markdown, display
 
 import derive
-from derive import kinematics as kin
-from derive import numeric
-from derive.model import load_model
-from derive.symbols import DISTANCES, FRAME_ORIGIN, Q, parameter_values
+from derive.symbolic import kinematics as kin
+from derive.numeric import api as numeric
+from derive.symbolic.arms import load_model
+from derive.symbolic.symbols import DISTANCES, FRAME_ORIGIN, Q, parameter_values
 
 PACKAGE = Path(derive.__file__).resolve().parent
 ROOT = PACKAGE.parent
 #: the document's printed equations and tables, as transcribed (errors included)
-DOCUMENT = tomllib.loads((PACKAGE / "data" / "document.toml").read_text(encoding="utf-8"))["items"]
+DOCUMENT = tomllib.loads((PACKAGE / "model" / "data" / "document.toml").read_text(encoding="utf-8"))["items"]
 VERIFICATION_FILE = ROOT / "generated" / "verification.json"
 STATUSES = {"match", "mismatch", "approximate"}
 ARMS = ("left", "right")
@@ -142,11 +142,11 @@ def fk_where() -> list[nbformat.NotebookNode]:
 
         Each printed item (transcribed in `derive/data/document.toml`, errors included) is parsed to SymPy
         and compared with ours entry by entry, two ways: exactly (canonical trigonometric-polynomial form,
-        `derive.algebra.is_zero`) and numerically at random $q$ with the model's numbers. The document's
+        `derive.symbolic.algebra.is_zero`) and numerically at random $q$ with the model's numbers. The document's
         matrices are for the left arm; the document's $d_x$ is 0 for this arm (so its WHERE omits it).
         """),
         C(r'''
-        from derive.algebra import is_zero
+        from derive.symbolic.algebra import is_zero
 
         NAMES = {**{f"theta{i + 1}": q for i, q in enumerate(Q)},
                  **{f"C{i + 1}": sp.cos(q) for i, q in enumerate(Q)},
@@ -273,14 +273,14 @@ def fk_where() -> list[nbformat.NotebookNode]:
         M(r"""
         ## Right arm = mirrored left arm
 
-        `derive.mirror.mirror_map()` finds, from the two DH tables, the reflection $M$ of the base frame
+        `derive.symbolic.arms.mirror_map()` finds, from the two DH tables, the reflection $M$ of the base frame
         and the joint sign map $s$. Claim checked here with the plain NumPy chain above: at random $q$,
         every frame origin of the right arm at $s\,q$ (frames 1–4, tool, both fingers; the right arm's
         fixed frames come from the model's mirror derivation) equals $M$ times the left arm's, and every
         frame's axes map by the constant flips $D_i$: $R'_i = M R_i D_i$.
         """),
         C(r'''
-        from derive.mirror import mirror_map
+        from derive.symbolic.arms import mirror_map
 
         mm = mirror_map()
         M_ = np.diag([-1.0 if ax == mm.plane_normal else 1.0 for ax in "xyz"])
@@ -351,7 +351,7 @@ def jacobian() -> list[nbformat.NotebookNode]:
         M(r"""
         # The Jacobian — symbolic against finite differences of WHERE, and where it is singular
 
-        Two forms (SPEC §3): **base form**, rows $(v_x, v_y, v_z, \omega_x, \omega_y, \omega_z)$, tool-origin
+        Two forms (docs/conventions.md): **base form**, rows $(v_x, v_y, v_z, \omega_x, \omega_y, \omega_z)$, tool-origin
         linear velocity and angular velocity in the base frame; **tool form**, the document's column formula
         $J_i = [{}^TZ_i ;\ S({}^Tp_i)\,{}^TZ_i]$, rows $(\omega; v)$ in the tool frame. Units: m/s and rad/s per rad/s.
         Both are checked against central finite differences of `derive.where` (position part directly,
@@ -559,7 +559,7 @@ def gravity() -> list[nbformat.NotebookNode]:
         M(r"""
         # Gravity torques — the document's tables beside ours
 
-        Toolkit convention (SPEC §3): $\tau = \partial V/\partial q$ is the **holding** torque the motors apply;
+        Toolkit convention (docs/conventions.md): $\tau = \partial V/\partial q$ is the **holding** torque the motors apply;
         the document's $M_i = \sum r \times m g$ (z component in frame $i$) is the torque gravity applies,
         $M = -\tau$. The tables below are in the document's convention ($M$, N·m), left arm (where the masses
         were measured), links pan, tilt, roll and forearm-with-gripper, no payload. The document's numbers
@@ -641,15 +641,15 @@ def gravity() -> list[nbformat.NotebookNode]:
         M(r"""
         ## Two independent routes: potential-energy gradient vs the document's recursive formula
 
-        `derive.gravity.torque_from_potential` ($\tau = \partial V/\partial q$, symbolic gradient of
-        $V = -\sum m_j\,{}^0g\cdot{}^0p_j$) against `derive.gravity.document_moments` (the document's
+        `derive.symbolic.gravity.torque_from_potential` ($\tau = \partial V/\partial q$, symbolic gradient of
+        $V = -\sum m_j\,{}^0g\cdot{}^0p_j$) against `derive.symbolic.gravity.document_moments` (the document's
         $M_i = [\sum_{j\ge i} {}^iG_j \times m_j\,{}^ig]_z$), which must satisfy $\tau = -M$; both compiled with
         `numeric.compile_matrix`, at random $q$ and payload, both arms. A third opinion: central finite
         differences of the compiled $V$.
         """),
         C(r'''
-        from derive import gravity as grav
-        from derive.symbols import PAYLOAD
+        from derive.symbolic import gravity as grav
+        from derive.symbolic.symbols import PAYLOAD
 
         ARGS = tuple(Q) + (PAYLOAD,)
         q_rand = rng.uniform(-np.pi, np.pi, (200, 4))
@@ -690,14 +690,14 @@ def pointing_ik() -> list[nbformat.NotebookNode]:
         **Pointing** (document p. 12): pan/tilt $(\theta_1, \theta_2)$ such that the $y_2$ axis of frame 2, a
         ray from the frame-2 origin, passes through a target $A$ given in the base frame (m). Checked with
         `derive.point` (both solutions) in all four quadrants of the $x_0y_0$ plane, both arms, using the
-        frame-2 transform $^0_2T$ compiled from `derive.kinematics.base_transforms`; then the document's
+        frame-2 transform $^0_2T$ compiled from `derive.symbolic.kinematics.base_transforms`; then the document's
         printed formula (with `atan(xa/ya)`) evaluated from its transcription.
-        **Simplified IK**: `derive.pointing.simplified_ik` (document's law-of-cosines solution, $a_3 = d_4 = d_z = 0$,
+        **Simplified IK**: `derive.symbolic.pointing.simplified_ik` (document's law-of-cosines solution, $a_3 = d_4 = d_z = 0$,
         $\theta_3 = 0$, two elbow branches) against the full model over random reachable targets.
         """),
         C(SETUP),
         C(r'''
-        from derive import pointing as pnt
+        from derive.symbolic import pointing as pnt
 
         T02 = {arm: numeric.compile_matrix(kin.base_transforms(arm)[1], Q, arm) for arm in ARMS}
 
@@ -875,7 +875,7 @@ def workspace() -> list[nbformat.NotebookNode]:
         Point cloud of tool origins $p_T(q)$ (base frame, m) for $q$ drawn uniformly within the joint limits,
         left arm (as figure 4; no collisions with the body are taken into account, as in the document), the
         distribution of the distance $|p_T|$ from the base origin with the document's approximate
-        $x_{min} \cong 0.406$ m and $x_{max} \cong 0.603$ m, and the exact bounds from `derive.workspace`
+        $x_{min} \cong 0.406$ m and $x_{max} \cong 0.603$ m, and the exact bounds from `derive.ik.workspace`
         (IPOPT within the limits), cross-checked here by an independent dense grid.
         """),
         C(SETUP),
@@ -911,10 +911,10 @@ def workspace() -> list[nbformat.NotebookNode]:
         The pan axis $z_1$ and the tilt axis $z_2$ both pass through the base origin, so turning joint 1 or 2
         cannot change $|p_T|$ (asserted numerically below). The right arm, the mirror image through a plane
         containing the base origin, has the same distances at $s\,q$ (asserted). So a dense 2-D grid over
-        $(\theta_3, \theta_4)$, refined around its best nodes, bounds $|p_T|$ independently of `derive.workspace`.
+        $(\theta_3, \theta_4)$, refined around its best nodes, bounds $|p_T|$ independently of `derive.ik.workspace`.
         """),
         C(r'''
-        from derive.mirror import mirror_map
+        from derive.symbolic.arms import mirror_map
 
         for k in (0, 1):
             q2 = q[:2000].copy()
@@ -954,16 +954,16 @@ def workspace() -> list[nbformat.NotebookNode]:
               f"max {grid_max:.6f} m at {np.degrees(q_gmax).round(3)} deg")
         '''),
         M(r"""
-        ## Exact bounds (`derive.workspace`) against the grid and the samples
+        ## Exact bounds (`derive.ik.workspace`) against the grid and the samples
         """),
         C(r'''
-        from derive import workspace as ws
+        from derive.ik import workspace as ws
 
         exact = ws.optimize_bounds(arm)
         lo_x, hi_x = exact["min"], exact["max"]
         rows = [["min", f"{DOC_MIN}", f"{lo_x.distance:.6f}", f"{grid_min:.6f}", f"{r.min():.6f}", np.degrees(lo_x.q).round(3)],
                 ["max", f"{DOC_MAX}", f"{hi_x.distance:.6f}", f"{grid_max:.6f}", f"{r.max():.6f}", np.degrees(hi_x.q).round(3)]]
-        display(Markdown(md_table(["bound", "document (m)", "derive.workspace, IPOPT (m)", "dense grid here (m)", "random samples (m)", "at q (deg)"], rows)))
+        display(Markdown(md_table(["bound", "document (m)", "derive.ik.workspace, IPOPT (m)", "dense grid here (m)", "random samples (m)", "at q (deg)"], rows)))
         assert abs(lo_x.distance - grid_min) < 1e-7 and abs(hi_x.distance - grid_max) < 1e-7
         for ext in (lo_x, hi_x):
             assert np.all(np.array(ext.q) >= np.array(m.q_min) - 1e-9) and np.all(np.array(ext.q) <= np.array(m.q_max) + 1e-9)
@@ -976,7 +976,7 @@ def workspace() -> list[nbformat.NotebookNode]:
         fig, ax = plt.subplots(figsize=(8, 3.8))
         ax.hist(r, bins=120, color="0.6")
         for x, style, label in ((DOC_MIN, "r--", "document 0.406 / 0.603 m"), (DOC_MAX, "r--", None),
-                                (lo_x.distance, "b-", "exact (derive.workspace)"), (hi_x.distance, "b-", None)):
+                                (lo_x.distance, "b-", "exact (derive.ik.workspace)"), (hi_x.distance, "b-", None)):
             ax.axvline(x, color=style[0], ls=style[1:], label=label)
         ax.set_xlabel("|p_T| distance of the tool origin from the base origin (m)")
         ax.set_ylabel("samples")

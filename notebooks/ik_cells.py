@@ -15,8 +15,11 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 import derive
-from derive import ik, kinematics as kin, numeric, tool_pointing
-from derive.symbols import Q
+from derive.ik import position as ik
+from derive.symbolic import kinematics as kin
+from derive.numeric import api as numeric
+from derive.ik import tool_pointing
+from derive.symbolic.symbols import Q
 
 ARMS = ("left", "right")
 LIMITS = {a: (np.array(derive.load_model(a).q_min), np.array(derive.load_model(a).q_max)) for a in ARMS}
@@ -249,11 +252,11 @@ print(f"{len(rows)} targets: the document's pan/tilt misses by {np.degrees(np.me
 # ## 5. Workspace bounds
 #
 # The exact min / max distance of the tool origin from the base origin within the joint limits
-# (`derive.workspace.optimize_bounds`: IPOPT from several starts), against the document's 0.406 / 0.603 m
+# (`derive.ik.workspace.optimize_bounds`: IPOPT from several starts), against the document's 0.406 / 0.603 m
 # and against dense random sampling: no sample may beat the optimum, and the densest samples come close.
 
 # %%
-from derive import workspace
+from derive.ik import workspace
 
 for arm in ARMS:
     b = workspace.optimize_bounds(arm)

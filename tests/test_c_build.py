@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from derive.cbridge import GENERATED_C, WARNINGS
+from derive.native.cbridge import GENERATED_C, WARNINGS
 
 COMPILERS = [c for c in ("gcc", "clang") if shutil.which(c)]
 PRECISION_FLAGS = {"double": [], "float": ["-DADE_SINGLE_PRECISION"]}

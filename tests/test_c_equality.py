@@ -1,4 +1,4 @@
-"""The generated C (via derive.cbridge) equals the NumPy/SymPy model at 10,000 random configurations
+"""The generated C (via derive.native.cbridge) equals the NumPy/SymPy model at 10,000 random configurations
 per function and arm: double to 1e-12 (m, rad, N*m to 1e-10), float within stated bounds.
 
 Float bounds (single precision, unit roundoff u = 2^-24 = 6e-8): the inputs are rounded to float
@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 import derive
-from derive import cbridge
+from derive.native import cbridge
 
 N = 10_000
 FLOAT_BOUND = {"fk": 1e-5, "where": 1e-5, "jacobian": 1e-5, "jacobian_tool": 1e-5, "gravity": 1e-4, "point": 1e-5}
@@ -105,9 +105,9 @@ def test_point_equals_model(arm: str, solution: int, precision: str) -> None:
 def test_point_aims_frame2_y_axis(arm: str) -> None:
     """Independent route: with (pan, tilt) from C, the y_2 axis of 0_2T (from the SymPy chain) passes
     through the target."""
-    from derive import kinematics as kin
-    from derive.numeric import compile_matrix
-    from derive.symbols import Q
+    from derive.symbolic import kinematics as kin
+    from derive.numeric.api import compile_matrix
+    from derive.symbolic.symbols import Q
 
     t02 = compile_matrix(kin.base_transforms(arm)[1], tuple(Q), arm)
     targets = pointing_targets(500, seed=14)

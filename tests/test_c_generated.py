@@ -9,15 +9,15 @@ import subprocess
 import sys
 from pathlib import Path
 
-from derive import codegen
-from derive.cbridge import GENERATED_C
-from derive.model import load_model
+from derive.emit import codegen
+from derive.native.cbridge import GENERATED_C
+from derive.symbolic.arms import load_model
 
 ROOT = Path(__file__).resolve().parent.parent
 
 
 def test_committed_generated_c_is_fresh(tmp_path: Path) -> None:
-    code = "import sys; from pathlib import Path; from derive import codegen; codegen.write_c(Path(sys.argv[1]))"
+    code = "import sys; from pathlib import Path; from derive.emit import codegen; codegen.write_c(Path(sys.argv[1]))"
     env = dict(os.environ, PYTHONHASHSEED="12345")
     subprocess.run([sys.executable, "-c", code, str(tmp_path)], check=True, cwd=ROOT, env=env)
     for name in codegen.OUTPUT_FILES:

@@ -1,4 +1,4 @@
-"""ade_ik (generated C, via derive.cbridge): success rate on reachable targets, limits, closeness to
+"""ade_ik (generated C, via derive.native.cbridge): success rate on reachable targets, limits, closeness to
 the seed, unreachable and bad-input statuses with untouched outputs."""
 
 from __future__ import annotations
@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import derive
-from derive import cbridge
+from derive.native import cbridge
 
 N = 10_000
 OK, E_ARG, E_NONFINITE, E_UNREACHABLE = 0, 1, 2, 4

@@ -1,4 +1,4 @@
-"""The structure the embedded IK relies on (derive.codegen.ik_structure), checked numerically with the
+"""The structure the embedded IK relies on (derive.emit.codegen.ik_structure), checked numerically with the
 NumPy model: the distance from the frame-2 origin to the tool point depends on theta4 only, and the
 closed form parametrised by the pan angle reproduces q."""
 
@@ -7,10 +7,10 @@ from __future__ import annotations
 import numpy as np
 
 import derive
-from derive import codegen
-from derive import kinematics as kin
-from derive.numeric import compile_matrix
-from derive.symbols import Q, parameter_values
+from derive.emit import codegen
+from derive.symbolic import kinematics as kin
+from derive.numeric.api import compile_matrix
+from derive.symbolic.symbols import Q, parameter_values
 
 
 def test_distance_o2_to_tool_depends_on_theta4_only(arm: str) -> None:

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import derive
-from derive import cbridge
+from derive.native import cbridge
 
 OK, E_ARG, E_NONFINITE, E_UNREACHABLE = 0, 1, 2, 4
 SENTINEL = 12345.0

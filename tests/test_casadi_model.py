@@ -8,7 +8,7 @@ import pytest
 import sympy as sp
 
 import derive
-from derive import casadi_model as cm
+from derive.ik import casadi_model as cm
 from tests.conftest import random_q
 
 N = 25

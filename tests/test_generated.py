@@ -2,7 +2,7 @@
 
 from pathlib import Path
 
-from derive.generate import generate_all
+from derive.emit.generate import generate_all
 
 REPO = Path(__file__).resolve().parent.parent
 
@@ -19,7 +19,7 @@ def test_generated_is_fresh(tmp_path):
 def test_readme_generated_blocks_match_report():
     import json
 
-    from derive.readme import README, block, findings_markdown
+    from derive.emit.readme import README, block, findings_markdown
     from derive.verify import errata_markdown
 
     items = json.loads((REPO / "generated" / "verification.json").read_text(encoding="utf-8"))

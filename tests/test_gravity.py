@@ -4,8 +4,9 @@ import numpy as np
 import sympy as sp
 
 import derive
-from derive import gravity, numeric
-from derive.symbols import PAYLOAD, Q
+from derive.symbolic import gravity
+from derive.numeric import api as numeric
+from derive.symbolic.symbols import PAYLOAD, Q
 from tests.conftest import random_q
 
 

@@ -1,11 +1,11 @@
-"""Position IK (derive.ik: solve_ik, solve_ik_batch), checked with the NumPy model (derive.where,
+"""Position IK (derive.ik.position: solve_ik, solve_ik_batch), checked with the NumPy model (derive.where,
 derive.jacobian: an evaluation route independent of the CasADi functions the solver uses)."""
 
 import numpy as np
 import pytest
 
 import derive
-from derive import ik
+from derive.ik import position as ik
 from tests.conftest import random_q
 from tests.ik_support import limits, position, run_cli
 

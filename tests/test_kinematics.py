@@ -5,13 +5,14 @@ import pytest
 import sympy as sp
 
 import derive
-from derive import algebra, kinematics
-from derive.model import load_model
+from derive.symbolic import algebra
+from derive.symbolic import kinematics
+from derive.symbolic.arms import load_model
 from tests.conftest import random_q
 
 
 def dh_numpy(alpha, a, theta, d):
-    """Craig's modified DH, written independently of derive.kinematics."""
+    """Craig's modified DH, written independently of derive.symbolic.kinematics."""
     ca, sa, ct, st = np.cos(alpha), np.sin(alpha), np.cos(theta), np.sin(theta)
     return np.array([[ct, -st, 0, a], [st * ca, ct * ca, -sa, -sa * d], [st * sa, ct * sa, ca, ca * d], [0, 0, 0, 1]])
 

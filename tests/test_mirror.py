@@ -3,10 +3,11 @@
 import numpy as np
 import sympy as sp
 
-from derive import kinematics, numeric
-from derive.mirror import mirror_map
-from derive.model import load_model
-from derive.symbols import Q, QG
+from derive.symbolic import kinematics
+from derive.numeric import api as numeric
+from derive.symbolic.arms import mirror_map
+from derive.symbolic.arms import load_model
+from derive.symbolic.symbols import Q, QG
 from tests.conftest import random_q
 
 

@@ -5,7 +5,9 @@ import tomllib
 
 import pytest
 
-from derive.model import DATA_FILE, load_model, parse_model_data
+from derive.model.parse import DATA_FILE, parse_model_data
+
+from derive.symbolic.arms import load_model
 
 
 @pytest.fixture()

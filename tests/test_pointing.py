@@ -4,8 +4,9 @@ import numpy as np
 import pytest
 
 import derive
-from derive import kinematics, numeric
-from derive.symbols import Q
+from derive.symbolic import kinematics
+from derive.numeric import api as numeric
+from derive.symbolic.symbols import Q
 
 
 def _frame2(arm):

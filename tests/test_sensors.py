@@ -5,8 +5,8 @@ import tomllib
 import numpy as np
 import pytest
 
-from derive import sensors
-from derive.model import DATA_FILE
+from derive.numeric import sensors
+from derive.model.parse import DATA_FILE
 from tests.conftest import random_q
 
 

@@ -1,11 +1,11 @@
-"""Tool pointing (derive.tool_pointing), checked with the NumPy model (derive.where: an evaluation
+"""Tool pointing (derive.ik.tool_pointing), checked with the NumPy model (derive.where: an evaluation
 route independent of the CasADi functions the solver uses)."""
 
 import numpy as np
 import pytest
 
 import derive
-from derive import tool_pointing
+from derive.ik import tool_pointing
 from tests.ik_support import pointable_targets, run_cli
 
 

@@ -6,9 +6,10 @@ import numpy as np
 import sympy as sp
 
 import derive
-from derive import kinematics, numeric
-from derive.symbols import Q, QG
-from derive.urdf import render_urdf
+from derive.symbolic import kinematics
+from derive.numeric import api as numeric
+from derive.symbolic.symbols import Q, QG
+from derive.emit.urdf import render_urdf
 from tests.conftest import random_q
 
 

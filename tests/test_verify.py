@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from derive import document as docmod
+from derive.verify import document as docmod
 from derive import verify
 
 REPO = Path(__file__).resolve().parent.parent
@@ -137,7 +137,7 @@ def test_ik_wrong_formula_gives_mismatch(items):
 
 
 def test_ik_derived_route_does_not_depend_on_the_transcription(items):
-    """The derived route (derive.pointing.simplified_ik) is the toolkit's: a wrong printed formula changes
+    """The derived route (derive.symbolic.pointing.simplified_ik) is the toolkit's: a wrong printed formula changes
     the printed route's figures, not the derived route's."""
     doc = fresh()
     doc["ik.simplified"]["theta2pp"] = "acos((l**2 + d3**2 - dy**2)/(2*l*d3)) + 0.5"
@@ -163,10 +163,10 @@ def test_ik_derived_route_is_nan_out_of_reach_and_exact_on_reach():
     """Out of reach of the simplified two-link arm (l > d3 + dy) simplified_ik gives NaN; at the tool
     position of a q with theta3 = 0 in the simplified model (a3 = d4 = dz = 0) it finds a q whose
     simplified-model tool position is the target."""
-    from derive import kinematics as kin
-    from derive import pointing as pnt
-    from derive.numeric import compile_matrix
-    from derive.symbols import DISTANCES, FRAME_ORIGIN, Q
+    from derive.symbolic import kinematics as kin
+    from derive.symbolic import pointing as pnt
+    from derive.numeric.api import compile_matrix
+    from derive.symbolic.symbols import DISTANCES, FRAME_ORIGIN, Q
     from derive.verify import ik_items
 
     far = np.array([[0.05, 0.9, 0.0]])
@@ -181,7 +181,7 @@ def test_ik_derived_route_is_nan_out_of_reach_and_exact_on_reach():
 
 
 def test_ik_tolerance_is_the_neglected_offsets():
-    from derive.model import load_model
+    from derive.symbolic.arms import load_model
 
     m = load_model("left")
     assert verify.ik_tolerance() == pytest.approx(m.distances["a3"] + m.distances["d4"] + m.frames["tool"].origin[2])
@@ -254,7 +254,7 @@ def test_gripper_block_wrong_mass_gives_mismatch():
 def _finger_com_in_tool_frame() -> list[float]:
     """The two fingers' combined COM (model.toml frames at theta_G = 0), expressed in the tool frame (m),
     computed here from the model data directly."""
-    from derive.model import load_model
+    from derive.symbolic.arms import load_model
 
     m = load_model("left")
     total, acc = 0.0, np.zeros(3)
@@ -268,7 +268,7 @@ def _finger_com_in_tool_frame() -> list[float]:
 
 def _forearm_compatible_com_in_tool_frame() -> list[float]:
     """The block COM (tool frame, m) for which forearm + block has exactly forearm_with_gripper's COM."""
-    from derive.model import load_model
+    from derive.symbolic.arms import load_model
 
     m = load_model("left")
     b, tool = m.bodies, m.frames["tool"]
@@ -305,7 +305,7 @@ def test_finger_frames_states_its_assumption_and_searches_orientations(items):
 
 
 def test_finger_frames_distance_is_the_independent_recombination(items):
-    from derive.model import load_model
+    from derive.symbolic.arms import load_model
 
     tool = load_model("left").frames["tool"]
     block_t = np.array(fresh()["mass.gripper_block"]["com"], dtype=float)
@@ -376,9 +376,9 @@ def test_bad_item_id_raises():
 
 def test_tool_in_frames_equals_the_inverse_transform_product():
     """The Jacobian check builds i_T T from the link chain; it must equal (0_iT)^-1 0_TT (numerically)."""
-    from derive import kinematics as kin
-    from derive.numeric import compile_matrix
-    from derive.symbols import Q
+    from derive.symbolic import kinematics as kin
+    from derive.numeric.api import compile_matrix
+    from derive.symbolic.symbols import Q
     from derive.verify.common import inverse_transform
 
     q = np.random.default_rng(5).uniform(-np.pi, np.pi, size=(10, 4))

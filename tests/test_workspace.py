@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 import derive
-from derive import workspace as ws
-from derive.model import load_model
+from derive.ik import workspace as ws
+from derive.symbolic.arms import load_model
 
 
 @pytest.fixture(scope="module")

@@ -1,8 +1,8 @@
-"""Verification of the document's printed equations and tables against our derivation (SPEC §5).
+"""Verification of the document's printed equations and tables against our derivation.
 
 Every item is decided by computation, never by a stored verdict:
-- matrices and scalars: exact symbolic comparison (derive.algebra.is_zero on the difference, in the
-  toolkit's symbols, see derive.document) PLUS a numeric second opinion at random points (random q
+- matrices and scalars: exact symbolic comparison (derive.symbolic.algebra.is_zero on the difference, in the
+  toolkit's symbols, see derive.verify.document) PLUS a numeric second opinion at random points (random q
   and random positive values for every model symbol). If the two disagree the item is a mismatch and
   the detail says so (compare.py);
 - numeric claims (pointing, simplified IK, workspace, gravity tables, mass data): computed from the

@@ -15,10 +15,10 @@ from typing import Any, Mapping
 import numpy as np
 import sympy as sp
 
-from derive import kinematics as kin
-from derive.algebra import canonical, to_trig
-from derive.model import load_model
-from derive.symbols import FRAME_ORIGIN, Q
+from derive.symbolic import kinematics as kin
+from derive.symbolic.algebra import canonical, to_trig
+from derive.symbolic.arms import load_model
+from derive.symbolic.symbols import FRAME_ORIGIN, Q
 
 ARM = "left"
 SEED = 20120122

@@ -1,6 +1,6 @@
 """Comparison of the document's matrices with ours: exact symbolic test plus a numeric second opinion.
 
-An entry differs when derive.algebra.is_zero rejects the difference (exact, in the toolkit's symbols)
+An entry differs when derive.symbolic.algebra.is_zero rejects the difference (exact, in the toolkit's symbols)
 and, independently, when the two differ at random points (random q in (-pi, pi) rad, random positive
 0.05..0.5 for every other symbol, relative tolerance 1e-9). Entries are reported 1-based (row, col).
 If the two opinions disagree the item is a mismatch and the detail says so.
@@ -13,8 +13,8 @@ from typing import Any
 import numpy as np
 import sympy as sp
 
-from derive.algebra import is_zero
-from derive.symbols import Q
+from derive.symbolic.algebra import is_zero
+from derive.symbolic.symbols import Q
 from derive.verify.common import matrix_rows, notation
 
 Part = tuple[str, sp.Matrix, sp.Matrix]  # (field label, document matrix, derived matrix)

@@ -1,4 +1,4 @@
-"""Item ids (SPEC §5 order, then the extras) and the dispatch from an id to its check.
+"""Item ids (the verification ids of docs/verification.md, in order, then the extras) and the dispatch from an id to its check.
 
 Each item gets its own random generator, seeded with (SEED, index of the id in ITEM_IDS), so adding
 an id at the end changes no other item's numbers.
@@ -10,12 +10,12 @@ from typing import Callable
 
 import numpy as np
 
-from derive import document as docmod
+from derive.verify import document as docmod
 from derive.verify import gravity_items, gravity_tables, ik_items, jacobian_items, kinematics_items, mass_items
 from derive.verify import pointing_items, workspace_items
 from derive.verify.common import SEED, Doc
 
-#: Exactly the ids of SPEC §5, in its order, then the extra items.
+#: The ids of the document items, in the document's order, then the extra items.
 SPEC_IDS = (
     "fk.T01", "fk.T12", "fk.T23", "fk.T34", "fk.T24", "fk.T14", "fk.T04.expanded", "fk.T04.compact",
     "fk.T04.zero", "where.T04", "where.rotation", "where.px", "where.py", "where.pz", "jacobian.formula",
@@ -66,6 +66,6 @@ def check(item_id: str, doc: Doc | None = None) -> dict:
 
 
 def verify_all(doc: Doc | None = None) -> list[dict]:
-    """All items, in SPEC §5 order then the extras."""
+    """All items, in the verification ids of docs/verification.md, in order then the extras."""
     doc = docmod.load_document() if doc is None else doc
     return [check(i, doc) for i in ITEM_IDS]

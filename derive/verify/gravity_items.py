@@ -11,11 +11,11 @@ from typing import Any, Mapping
 import numpy as np
 import sympy as sp
 
-from derive import document as docmod
-from derive import gravity as grav
-from derive import kinematics as kin
-from derive.algebra import is_zero
-from derive.symbols import COM, FRAME_ORIGIN, MASS, PAYLOAD
+from derive.verify import document as docmod
+from derive.symbolic import gravity as grav
+from derive.symbolic import kinematics as kin
+from derive.symbolic.algebra import is_zero
+from derive.symbolic.symbols import COM, FRAME_ORIGIN, MASS, PAYLOAD
 from derive.verify.common import ARM, Doc, inverse_transform, make_item
 from derive.verify.compare import verdict
 
@@ -68,7 +68,7 @@ def check_gravity_formula(doc: Doc, rng: np.random.Generator) -> dict:
     same_impl = all(is_zero(a - b) for a, b in zip(mine, grav.document_moments(ARM)))
     detail = ("the printed recursive formula (bounds as transcribed, payload at the tool origin as element 5) vs "
               "minus the gradient of the potential energy (document M = -tau, tau = dV/dq the holding torque): "
-              + detail + f"; derive.gravity.document_moments {'agrees' if same_impl else 'DISAGREES'}")
+              + detail + f"; derive.symbolic.gravity.document_moments {'agrees' if same_impl else 'DISAGREES'}")
     derived = {"correct": derived["correct"] if status == "mismatch" else "as printed (M_i = -dV/dq_i)",
                "minus_dV_dq": derived["M"], "differing_entries": derived["differing_entries"]["M"],
                "sign_convention": "M_i (document) = torque applied by gravity = -tau_i (holding torque)"}

@@ -16,10 +16,10 @@ from typing import Any, Callable, Mapping
 import numpy as np
 import sympy as sp
 
-from derive import document as docmod
-from derive import gravity as grav
-from derive.model import load_model
-from derive.symbols import COM, MASS, PAYLOAD, G, Q, model_symbols, parameter_values
+from derive.verify import document as docmod
+from derive.symbolic import gravity as grav
+from derive.symbolic.arms import load_model
+from derive.symbolic.symbols import COM, MASS, PAYLOAD, G, Q, model_symbols, parameter_values
 from derive.verify.common import ARM, Doc, combine_bodies, make_item, num
 
 TABLE_TOLERANCE_REL = 1e-5

@@ -6,7 +6,7 @@ and the error is the distance (m) between the full-model WHERE at the returned q
 Tolerance: |a3| + |d4| + |dz| (each neglected offset moves the tool by at most its length). Left arm.
 
 Two routes are reported: the printed formulas (acos arguments clipped to [-1, 1], so every target gets
-a q) and the toolkit's implementation derive.pointing.simplified_ik (the "derived" route: no clipping,
+a q) and the toolkit's implementation derive.symbolic.pointing.simplified_ik (the "derived" route: no clipping,
 NaN where the simplified two-link arm d3 / dy cannot reach, i.e. l outside [|d3 - dy|, d3 + dy]).
 """
 
@@ -17,11 +17,11 @@ from typing import Any, Callable, Mapping
 import numpy as np
 import sympy as sp
 
-from derive import document as docmod
-from derive import pointing as pnt
-from derive.model import load_model
-from derive.numeric import compile_matrix
-from derive.symbols import parameter_values
+from derive.verify import document as docmod
+from derive.symbolic import pointing as pnt
+from derive.symbolic.arms import load_model
+from derive.numeric.api import compile_matrix
+from derive.symbolic.symbols import parameter_values
 from derive.verify.common import ARM, Doc, make_item
 from derive.verify.pointing_items import t02
 
@@ -65,11 +65,11 @@ def ik_tolerance() -> float:
 
 def ik_targets(rng: np.random.Generator, n: int) -> tuple[np.ndarray, int]:
     """(targets (M, 3) m = tool positions of n random in-limit q, number excluded near the z0 axis)."""
-    import derive
+    from derive.numeric.api import point, where
 
     m = load_model(ARM)
     q = rng.uniform(m.q_min, m.q_max, size=(n, 4))
-    targets = derive.where(q, ARM)[:, :3, 3]
+    targets = where(q, ARM)[:, :3, 3]
     keep = np.hypot(targets[:, 0], targets[:, 1]) > 1.001 * abs(m.distances["d2"])
     return targets[keep], int((~keep).sum())
 
@@ -77,11 +77,11 @@ def ik_targets(rng: np.random.Generator, n: int) -> tuple[np.ndarray, int]:
 def ik_errors(it: Mapping[str, Any], rng: np.random.Generator, n: int = 1000) -> dict[str, Any]:
     """Position error (m) of the full-model WHERE at the simplified IK's q, for targets = tool positions
     of random in-limit q; per (theta2 solution, theta4 solution) pairing."""
-    import derive
+    from derive.numeric.api import point, where
 
     m = load_model(ARM)
     targets, excluded = ik_targets(rng, n)
-    pan_tilt = derive.point(targets, ARM, 1)
+    pan_tilt = point(targets, ARM, 1)
     zero = 0 * pan_tilt[:, 0]
     o2 = t02()(pan_tilt[:, 0], zero, zero, zero)[:, :3, 3]  # the document: 0_2T at theta2 = 0
     o2_tilt = t02()(pan_tilt[:, 0], pan_tilt[:, 1], zero, zero)[:, :3, 3]
@@ -91,7 +91,7 @@ def ik_errors(it: Mapping[str, Any], rng: np.random.Generator, n: int = 1000) ->
     for key, f in _ik_functions(it).items():
         th2, th4 = (np.broadcast_to(np.asarray(v, float), l.shape) for v in f(pan_tilt[:, 1], l))
         qk = np.column_stack([pan_tilt[:, 0], th2, np.full_like(l, theta3), th4])
-        errs[key] = np.linalg.norm(derive.where(qk, ARM)[:, :3, 3] - targets, axis=1)
+        errs[key] = np.linalg.norm(where(qk, ARM)[:, :3, 3] - targets, axis=1)
         inlim[key] = np.all((qk >= np.array(m.q_min) - 1e-12) & (qk <= np.array(m.q_max) + 1e-12), axis=1)
     clipped = _acos_clipped(it, l)
     return {"errors": errs, "in_limits": inlim, "targets": len(targets), "excluded_near_axis": excluded,
@@ -118,9 +118,9 @@ def _pairings(res: dict[str, Any]) -> dict[str, Any]:
 
 
 def derived_route_errors(targets: np.ndarray) -> dict[int, np.ndarray]:
-    """{solution: full-model position error (m)} of derive.pointing.simplified_ik at ``targets`` (m, base
+    """{solution: full-model position error (m)} of derive.symbolic.pointing.simplified_ik at ``targets`` (m, base
     frame); NaN where it returns a non-finite q (acos of an argument outside [-1, 1])."""
-    import derive
+    from derive.numeric.api import point, where
 
     out = {}
     for solution, q_expr in pnt.simplified_ik(ARM).items():
@@ -128,7 +128,7 @@ def derived_route_errors(targets: np.ndarray) -> dict[int, np.ndarray]:
             q = compile_matrix(sp.Matrix(q_expr), pnt.TARGET, ARM)(*targets.T)[..., 0]
         ok = np.all(np.isfinite(q), axis=1)
         err = np.full(len(targets), np.nan)
-        err[ok] = np.linalg.norm(derive.where(q[ok], ARM)[:, :3, 3] - targets[ok], axis=1)
+        err[ok] = np.linalg.norm(where(q[ok], ARM)[:, :3, 3] - targets[ok], axis=1)
         out[solution] = err
     return out
 
@@ -158,7 +158,7 @@ def _ik_detail(p: dict[str, Any], res: dict[str, Any], d: dict[str, Any], tol: f
     st, sw = p["printed"], p["swapped"]
     return (f"max full-model position error {st['max_m'] * 1e3:.1f} mm "
             f"{'<=' if st['max_m'] <= tol else '>'} tolerance {tol * 1e3:.1f} mm (median {st['median_m'] * 1e3:.1f} mm"
-            f"; derived route derive.pointing.simplified_ik: median {d['median_m'] * 1e3:.3f} mm, max "
+            f"; derived route derive.symbolic.pointing.simplified_ik: median {d['median_m'] * 1e3:.3f} mm, max "
             f"{d['max_m'] * 1e3:.3f} mm on the {d['solved_targets']} targets it solves, NaN on {d['non_finite_targets']}); "
             f"full-model position error at the returned q (better of the two elbow branches, pointing corrected to "
             f"atan2) over {res['targets']} tool positions of random in-limit q: median {st['median_m'] * 1e3:.1f} mm, "
@@ -171,11 +171,11 @@ def _ik_detail(p: dict[str, Any], res: dict[str, Any], d: dict[str, Any], tol: f
 
 
 def _routes_clause(d: dict[str, Any], res: dict[str, Any]) -> str:
-    """Why the printed-formula route and derive.pointing.simplified_ik give different statistics."""
+    """Why the printed-formula route and derive.symbolic.pointing.simplified_ik give different statistics."""
     agree = d["max_difference_to_printed_m"] <= 1e-9
     rigid = d["max_deviation_from_rigid_offset_m"] <= 1e-9
     clipped = d["printed_on_clipped"]
-    return ("printed formulas vs derive.pointing.simplified_ik: same formulas and pairing, both with pan and tilt' "
+    return ("printed formulas vs derive.symbolic.pointing.simplified_ik: same formulas and pairing, both with pan and tilt' "
             "from pointing solution 1 and l = |target - O_2| (the document's 0_2T at theta2 = 0 gives the same O_2: "
             f"|O_2(tilt') - O_2(0)| <= {res['o2_theta2_dependence_m']:.1e} m); on the {d['solved_targets']} targets the "
             f"simplified arm (d3, dy) reaches they {'agree' if agree else 'DISAGREE'} (max difference "
@@ -194,7 +194,7 @@ def _routes_clause(d: dict[str, Any], res: dict[str, Any]) -> str:
 def _ik_correct(better: str) -> str:
     correct = ("theta2 = tilt' -/+ theta2'', theta4 = +/-(pi - theta4') as printed" if better == "printed" else
                "theta2 = tilt' -/+ theta2'' paired with theta4 = -/+(pi - theta4') (signs of theta4 swapped)")
-    return correct + "; pan/tilt' from the atan2 pointing (derive.pointing); exact IK: derive.solve_ik"
+    return correct + "; pan/tilt' from the atan2 pointing (derive.symbolic.pointing); exact IK: derive.solve_ik"
 
 
 def check_ik(doc: Doc, rng: np.random.Generator) -> dict:

@@ -12,8 +12,8 @@ from typing import Any, Mapping
 import numpy as np
 import sympy as sp
 
-from derive import document as docmod
-from derive import kinematics as kin
+from derive.verify import document as docmod
+from derive.symbolic import kinematics as kin
 from derive.verify.common import ARM, Doc, inverse_transform, make_item
 from derive.verify.compare import verdict
 

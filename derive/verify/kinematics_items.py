@@ -9,11 +9,11 @@ from __future__ import annotations
 import numpy as np
 import sympy as sp
 
-from derive import document as docmod
-from derive import kinematics as kin
-from derive.algebra import is_zero
-from derive.model import load_model
-from derive.symbols import FRAME_ORIGIN, Q
+from derive.verify import document as docmod
+from derive.symbolic import kinematics as kin
+from derive.symbolic.algebra import is_zero
+from derive.symbolic.arms import load_model
+from derive.symbolic.symbols import FRAME_ORIGIN, Q
 from derive.verify.common import ARM, Doc, make_item, num
 from derive.verify.compare import verdict
 

@@ -3,7 +3,7 @@
 Masses in kg, COMs in m; every COM is compared in frame 4 (the block's tool-frame COM is moved with
 4_T T of model.toml, the fingers' with their frames at theta_G = 0). Left arm.
 
-- mass.gripper_block: SPEC §4's claim "the block is both fingers together", from printed data only:
+- mass.gripper_block: the claim "the block is both fingers together", from printed data only:
   its mass = finger_upper + finger_lower = forearm_with_gripper - forearm (MASS_TOLERANCE_KG), and
   forearm + block combine to forearm_with_gripper's COM (match within COM_EXACT_M, approximate within
   COM_TOLERANCE_M).
@@ -21,8 +21,8 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from derive import document as docmod
-from derive.model import load_model
+from derive.verify import document as docmod
+from derive.symbolic.arms import load_model
 from derive.verify.common import ARM, Doc, combine_bodies, make_item
 
 MASS_TOLERANCE_KG = 1e-8
@@ -97,7 +97,7 @@ def _gripper_detail(mass: float, f: dict[str, Any], model_copy: bool) -> str:
 
 
 def check_gripper_block(doc: Doc) -> dict:
-    """SPEC §4: the block is both fingers together (mass sums, forearm COM recombination)."""
+    """The block is both fingers together (mass sums, forearm COM recombination)."""
     it = docmod.item(doc, "mass.gripper_block")
     mass, com_t, com4 = _block(it)
     f = _gripper_figures(mass, com4)

@@ -13,12 +13,12 @@ from typing import Any, Callable, Mapping
 import numpy as np
 import sympy as sp
 
-from derive import document as docmod
-from derive import kinematics as kin
-from derive import pointing as pnt
-from derive.model import load_model
-from derive.numeric import compile_matrix
-from derive.symbols import Q
+from derive.verify import document as docmod
+from derive.symbolic import kinematics as kin
+from derive.symbolic import pointing as pnt
+from derive.symbolic.arms import load_model
+from derive.numeric.api import compile_matrix
+from derive.symbolic.symbols import Q
 from derive.verify.common import ARM, Doc, make_item
 
 QUADRANTS = {"x>0,y>0": (1, 1), "x<0,y>0": (-1, 1), "x<0,y<0": (-1, -1), "x>0,y<0": (1, -1)}
@@ -109,7 +109,7 @@ def _hypotheses(it: Mapping[str, Any], targets: dict[str, np.ndarray], tol: floa
 
 
 def _pointing_correct(ref: tuple[sp.Expr, sp.Expr], hyp: dict[str, dict]) -> str:
-    correct = f"pan = {_pstr(ref[0])}, tilt = {_pstr(ref[1])} (derive.pointing)"
+    correct = f"pan = {_pstr(ref[0])}, tilt = {_pstr(ref[1])} (derive.symbolic.pointing)"
     fixed_ok = [v for v in hyp.values() if v["fraction_ok"] == 1.0]
     if fixed_ok:
         correct = f"pan = {fixed_ok[0]['pan']}, tilt = {fixed_ok[0]['tilt']}; equivalently {correct}"
@@ -125,12 +125,12 @@ def _pointing_detail(theirs: dict, ours: dict, hyp: dict[str, dict], solution: i
             + ", ".join(f"{k}: {v:.0%}" for k, v in theirs["per_quadrant"].items())
             + (f"; fails in {', '.join(fails)}" if fails else "")
             + f"; {theirs['opposite_direction']} targets pointed at in the opposite direction"
-            + f"; derive.pointing solution {solution}: {ours['fraction_ok']:.1%}; hypotheses: "
+            + f"; derive.symbolic.pointing solution {solution}: {ours['fraction_ok']:.1%}; hypotheses: "
             + ", ".join(f"{k}: {v['fraction_ok']:.1%}" for k, v in hyp.items()))
 
 
 def check_pointing(item_id: str, doc: Doc, rng: np.random.Generator) -> dict:
-    """The printed formulas vs derive.pointing on random targets; match iff every target is pointed at."""
+    """The printed formulas vs derive.symbolic.pointing on random targets; match iff every target is pointed at."""
     it = docmod.item(doc, item_id)
     solution = 1 if item_id.endswith("1") else 2
     tol = POINTING_TOLERANCE_RAD

@@ -1,5 +1,5 @@
 """Items workspace.xmin / workspace.xmax: the printed extreme distances of the tool origin from the
-base origin (m) vs the exact optimum within the joint limits (derive.workspace). Left arm.
+base origin (m) vs the exact optimum within the joint limits (derive.ik.workspace). Left arm.
 
 Status: match within the printed rounding ROUNDING_M, approximate within WORKSPACE_TOLERANCE_M,
 otherwise mismatch.
@@ -14,10 +14,10 @@ from typing import Any, Mapping
 import numpy as np
 import sympy as sp
 
-from derive import document as docmod
-from derive import workspace as ws
-from derive.model import load_model
-from derive.symbols import parameter_values
+from derive.verify import document as docmod
+from derive.ik import workspace as ws
+from derive.symbolic.arms import load_model
+from derive.symbolic.symbols import parameter_values
 from derive.verify.common import ARM, Doc, make_item, num
 
 WORKSPACE_TOLERANCE_M = 0.005

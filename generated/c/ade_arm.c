@@ -5,7 +5,7 @@
  * Generator: derive 0.1.0 / codegen c-2
  * Model data (derive/data/model.toml) sha256: 5698df9be5deee80f86650bbbdbeda2c1abaa6e1f38cd0ba87c7489ac3ecf778
  *
- * Expression bodies: the SymPy expressions of derive.kinematics, derive.gravity and derive.pointing
+ * Expression bodies: the SymPy expressions of derive.symbolic.kinematics, derive.symbolic.gravity and derive.symbolic.pointing
  * after common-subexpression elimination (sympy.cse); t<n> are the shared subexpressions.
  * See ade_arm.h for the contract of every public function.
  */
@@ -128,31 +128,31 @@
 #define ADE_RIGHT_D3 (ADE_R(0.31623)) /* m, 'Distance entre le repere 2 et le repere 3' (p. 32-34) */
 #define ADE_RIGHT_A3 (ADE_R(0.0127)) /* m, 'Distance entre le repere 3 et le repere 4' (p. 32-34) */
 #define ADE_RIGHT_D4 (ADE_R(0.031115)) /* m, 'Distance entre le repere 3 et le repere 4' (p. 32-34) */
-#define ADE_RIGHT_TOOL_X (ADE_R(0.0)) /* m, frame-4 origin of frame 'tool', 'Distance entre le repere 4 et le repere Outil' (p. 34) -- right arm: sagittal mirror of the left value (derive/mirror.py) */
-#define ADE_RIGHT_TOOL_Y (ADE_R(0.2686564)) /* m, frame-4 origin of frame 'tool', 'Distance entre le repere 4 et le repere Outil' (p. 34) -- right arm: sagittal mirror of the left value (derive/mirror.py) */
-#define ADE_RIGHT_TOOL_Z (ADE_R(-0.007977)) /* m, frame-4 origin of frame 'tool', 'Distance entre le repere 4 et le repere Outil' (p. 34) -- right arm: sagittal mirror of the left value (derive/mirror.py) */
-#define ADE_RIGHT_FINGER_UPPER_X (ADE_R(0.0254)) /* m, frame-4 origin of frame 'finger_upper', 'Distance entre le repere 4 et le repere de la pince du haut' (p. 33) -- right arm: sagittal mirror of the left value (derive/mirror.py) */
-#define ADE_RIGHT_FINGER_UPPER_Y (ADE_R(0.21844)) /* m, frame-4 origin of frame 'finger_upper', 'Distance entre le repere 4 et le repere de la pince du haut' (p. 33) -- right arm: sagittal mirror of the left value (derive/mirror.py) */
-#define ADE_RIGHT_FINGER_UPPER_Z (ADE_R(-0.01039)) /* m, frame-4 origin of frame 'finger_upper', 'Distance entre le repere 4 et le repere de la pince du haut' (p. 33) -- right arm: sagittal mirror of the left value (derive/mirror.py) */
-#define ADE_RIGHT_FINGER_LOWER_X (ADE_R(-0.0254)) /* m, frame-4 origin of frame 'finger_lower', 'Distance entre le repere 4 et le repere de la pince du bas' (p. 34) -- right arm: sagittal mirror of the left value (derive/mirror.py) */
-#define ADE_RIGHT_FINGER_LOWER_Y (ADE_R(0.21844)) /* m, frame-4 origin of frame 'finger_lower', 'Distance entre le repere 4 et le repere de la pince du bas' (p. 34) -- right arm: sagittal mirror of the left value (derive/mirror.py) */
-#define ADE_RIGHT_FINGER_LOWER_Z (ADE_R(-0.01039)) /* m, frame-4 origin of frame 'finger_lower', 'Distance entre le repere 4 et le repere de la pince du bas' (p. 34) -- right arm: sagittal mirror of the left value (derive/mirror.py) */
-#define ADE_RIGHT_M_PAN (ADE_R(1.50209103)) /* kg, 'Proprietes de masse', pan link, p. 23 -- right arm: sagittal mirror of the left value (derive/mirror.py) */
-#define ADE_RIGHT_C_PAN_X (ADE_R(-4.58e-06)) /* m, COM of the pan link in its frame, 'Proprietes de masse' p. 23 -- right arm: sagittal mirror of the left value (derive/mirror.py) */
-#define ADE_RIGHT_C_PAN_Y (ADE_R(-0.03120604)) /* m, COM of the pan link in its frame, 'Proprietes de masse' p. 23 -- right arm: sagittal mirror of the left value (derive/mirror.py) */
-#define ADE_RIGHT_C_PAN_Z (ADE_R(-0.02992782)) /* m, COM of the pan link in its frame, 'Proprietes de masse' p. 23 -- right arm: sagittal mirror of the left value (derive/mirror.py) */
-#define ADE_RIGHT_M_TILT (ADE_R(1.77083411)) /* kg, 'Proprietes de masse', tilt link, p. 24 -- right arm: sagittal mirror of the left value (derive/mirror.py) */
-#define ADE_RIGHT_C_TILT_X (ADE_R(-0.00690346)) /* m, COM of the tilt link in its frame, 'Proprietes de masse' p. 24 -- right arm: sagittal mirror of the left value (derive/mirror.py) */
-#define ADE_RIGHT_C_TILT_Y (ADE_R(0.03925534)) /* m, COM of the tilt link in its frame, 'Proprietes de masse' p. 24 -- right arm: sagittal mirror of the left value (derive/mirror.py) */
-#define ADE_RIGHT_C_TILT_Z (ADE_R(0.00828557)) /* m, COM of the tilt link in its frame, 'Proprietes de masse' p. 24 -- right arm: sagittal mirror of the left value (derive/mirror.py) */
-#define ADE_RIGHT_M_ROLL (ADE_R(3.18827858)) /* kg, 'Proprietes de masse', roll link, p. 25 -- right arm: sagittal mirror of the left value (derive/mirror.py) */
-#define ADE_RIGHT_C_ROLL_X (ADE_R(0.01378839)) /* m, COM of the roll link in its frame, 'Proprietes de masse' p. 25 -- right arm: sagittal mirror of the left value (derive/mirror.py) */
-#define ADE_RIGHT_C_ROLL_Y (ADE_R(0.00550664)) /* m, COM of the roll link in its frame, 'Proprietes de masse' p. 25 -- right arm: sagittal mirror of the left value (derive/mirror.py) */
-#define ADE_RIGHT_C_ROLL_Z (ADE_R(0.1017805)) /* m, COM of the roll link in its frame, 'Proprietes de masse' p. 25 -- right arm: sagittal mirror of the left value (derive/mirror.py) */
-#define ADE_RIGHT_M_FOREARM (ADE_R(1.75776037)) /* kg, 'Proprietes de masse', forearm link, 'Avant bras (avec la pince)' p. 27 -- right arm: sagittal mirror of the left value (derive/mirror.py) */
-#define ADE_RIGHT_C_FOREARM_X (ADE_R(0.00100141)) /* m, COM of the forearm link in its frame, 'Proprietes de masse' 'Avant bras (avec la pince)' p. 27 -- right arm: sagittal mirror of the left value (derive/mirror.py) */
-#define ADE_RIGHT_C_FOREARM_Y (ADE_R(0.16211087)) /* m, COM of the forearm link in its frame, 'Proprietes de masse' 'Avant bras (avec la pince)' p. 27 -- right arm: sagittal mirror of the left value (derive/mirror.py) */
-#define ADE_RIGHT_C_FOREARM_Z (ADE_R(-0.00670877)) /* m, COM of the forearm link in its frame, 'Proprietes de masse' 'Avant bras (avec la pince)' p. 27 -- right arm: sagittal mirror of the left value (derive/mirror.py) */
+#define ADE_RIGHT_TOOL_X (ADE_R(0.0)) /* m, frame-4 origin of frame 'tool', 'Distance entre le repere 4 et le repere Outil' (p. 34) -- right arm: sagittal mirror of the left value (derive/symbolic/mirror.py) */
+#define ADE_RIGHT_TOOL_Y (ADE_R(0.2686564)) /* m, frame-4 origin of frame 'tool', 'Distance entre le repere 4 et le repere Outil' (p. 34) -- right arm: sagittal mirror of the left value (derive/symbolic/mirror.py) */
+#define ADE_RIGHT_TOOL_Z (ADE_R(-0.007977)) /* m, frame-4 origin of frame 'tool', 'Distance entre le repere 4 et le repere Outil' (p. 34) -- right arm: sagittal mirror of the left value (derive/symbolic/mirror.py) */
+#define ADE_RIGHT_FINGER_UPPER_X (ADE_R(0.0254)) /* m, frame-4 origin of frame 'finger_upper', 'Distance entre le repere 4 et le repere de la pince du haut' (p. 33) -- right arm: sagittal mirror of the left value (derive/symbolic/mirror.py) */
+#define ADE_RIGHT_FINGER_UPPER_Y (ADE_R(0.21844)) /* m, frame-4 origin of frame 'finger_upper', 'Distance entre le repere 4 et le repere de la pince du haut' (p. 33) -- right arm: sagittal mirror of the left value (derive/symbolic/mirror.py) */
+#define ADE_RIGHT_FINGER_UPPER_Z (ADE_R(-0.01039)) /* m, frame-4 origin of frame 'finger_upper', 'Distance entre le repere 4 et le repere de la pince du haut' (p. 33) -- right arm: sagittal mirror of the left value (derive/symbolic/mirror.py) */
+#define ADE_RIGHT_FINGER_LOWER_X (ADE_R(-0.0254)) /* m, frame-4 origin of frame 'finger_lower', 'Distance entre le repere 4 et le repere de la pince du bas' (p. 34) -- right arm: sagittal mirror of the left value (derive/symbolic/mirror.py) */
+#define ADE_RIGHT_FINGER_LOWER_Y (ADE_R(0.21844)) /* m, frame-4 origin of frame 'finger_lower', 'Distance entre le repere 4 et le repere de la pince du bas' (p. 34) -- right arm: sagittal mirror of the left value (derive/symbolic/mirror.py) */
+#define ADE_RIGHT_FINGER_LOWER_Z (ADE_R(-0.01039)) /* m, frame-4 origin of frame 'finger_lower', 'Distance entre le repere 4 et le repere de la pince du bas' (p. 34) -- right arm: sagittal mirror of the left value (derive/symbolic/mirror.py) */
+#define ADE_RIGHT_M_PAN (ADE_R(1.50209103)) /* kg, 'Proprietes de masse', pan link, p. 23 -- right arm: sagittal mirror of the left value (derive/symbolic/mirror.py) */
+#define ADE_RIGHT_C_PAN_X (ADE_R(-4.58e-06)) /* m, COM of the pan link in its frame, 'Proprietes de masse' p. 23 -- right arm: sagittal mirror of the left value (derive/symbolic/mirror.py) */
+#define ADE_RIGHT_C_PAN_Y (ADE_R(-0.03120604)) /* m, COM of the pan link in its frame, 'Proprietes de masse' p. 23 -- right arm: sagittal mirror of the left value (derive/symbolic/mirror.py) */
+#define ADE_RIGHT_C_PAN_Z (ADE_R(-0.02992782)) /* m, COM of the pan link in its frame, 'Proprietes de masse' p. 23 -- right arm: sagittal mirror of the left value (derive/symbolic/mirror.py) */
+#define ADE_RIGHT_M_TILT (ADE_R(1.77083411)) /* kg, 'Proprietes de masse', tilt link, p. 24 -- right arm: sagittal mirror of the left value (derive/symbolic/mirror.py) */
+#define ADE_RIGHT_C_TILT_X (ADE_R(-0.00690346)) /* m, COM of the tilt link in its frame, 'Proprietes de masse' p. 24 -- right arm: sagittal mirror of the left value (derive/symbolic/mirror.py) */
+#define ADE_RIGHT_C_TILT_Y (ADE_R(0.03925534)) /* m, COM of the tilt link in its frame, 'Proprietes de masse' p. 24 -- right arm: sagittal mirror of the left value (derive/symbolic/mirror.py) */
+#define ADE_RIGHT_C_TILT_Z (ADE_R(0.00828557)) /* m, COM of the tilt link in its frame, 'Proprietes de masse' p. 24 -- right arm: sagittal mirror of the left value (derive/symbolic/mirror.py) */
+#define ADE_RIGHT_M_ROLL (ADE_R(3.18827858)) /* kg, 'Proprietes de masse', roll link, p. 25 -- right arm: sagittal mirror of the left value (derive/symbolic/mirror.py) */
+#define ADE_RIGHT_C_ROLL_X (ADE_R(0.01378839)) /* m, COM of the roll link in its frame, 'Proprietes de masse' p. 25 -- right arm: sagittal mirror of the left value (derive/symbolic/mirror.py) */
+#define ADE_RIGHT_C_ROLL_Y (ADE_R(0.00550664)) /* m, COM of the roll link in its frame, 'Proprietes de masse' p. 25 -- right arm: sagittal mirror of the left value (derive/symbolic/mirror.py) */
+#define ADE_RIGHT_C_ROLL_Z (ADE_R(0.1017805)) /* m, COM of the roll link in its frame, 'Proprietes de masse' p. 25 -- right arm: sagittal mirror of the left value (derive/symbolic/mirror.py) */
+#define ADE_RIGHT_M_FOREARM (ADE_R(1.75776037)) /* kg, 'Proprietes de masse', forearm link, 'Avant bras (avec la pince)' p. 27 -- right arm: sagittal mirror of the left value (derive/symbolic/mirror.py) */
+#define ADE_RIGHT_C_FOREARM_X (ADE_R(0.00100141)) /* m, COM of the forearm link in its frame, 'Proprietes de masse' 'Avant bras (avec la pince)' p. 27 -- right arm: sagittal mirror of the left value (derive/symbolic/mirror.py) */
+#define ADE_RIGHT_C_FOREARM_Y (ADE_R(0.16211087)) /* m, COM of the forearm link in its frame, 'Proprietes de masse' 'Avant bras (avec la pince)' p. 27 -- right arm: sagittal mirror of the left value (derive/symbolic/mirror.py) */
+#define ADE_RIGHT_C_FOREARM_Z (ADE_R(-0.00670877)) /* m, COM of the forearm link in its frame, 'Proprietes de masse' 'Avant bras (avec la pince)' p. 27 -- right arm: sagittal mirror of the left value (derive/symbolic/mirror.py) */
 #define ADE_RIGHT_G (ADE_R(9.81)) /* m/s^2, 'Compensation de gravite' (p. 17) */
 #define ADE_RIGHT_Q1_MIN (ADE_R(-1.5707963267948966)) /* rad, joint 1 min limit, 'Limitations des axes' (p. 5) */
 #define ADE_RIGHT_Q1_MAX (ADE_R(1.5707963267948966)) /* rad, joint 1 max limit, 'Limitations des axes' (p. 5) */
@@ -179,7 +179,7 @@
 #endif
 
 /* ==== Sagittal mirror (derive/mirror.py; every relation checked at generation time against the
- * right arm's own SymPy expressions by derive.codegen.mirror_spec) ====
+ * right arm's own SymPy expressions by derive.emit.codegen.mirror_spec) ====
  * Only the left arm's expressions are emitted. With M the reflection of the base frame (y -> -y),
  * s = (-1, 1, -1, 1) the joint sign map, D_4 / D_T the constant axis flips of frame 4 / the tool frame:
  *   right 0_4T(q) = M 0_4T_left(s q) D_4,   right 0_TT(q) = M 0_TT_left(s q) D_T,
@@ -191,7 +191,7 @@
 
 /* ==== Generated bodies, left arm ==== */
 
-/* 0_4T(q), top three rows, row-major (derive.kinematics.fk) */
+/* 0_4T(q), top three rows, row-major (derive.symbolic.kinematics.fk) */
 static void fk_left(const ade_real q[4], ade_real T[12])
 {
     const ade_real theta1 = q[0];
@@ -232,7 +232,7 @@ static void fk_left(const ade_real q[4], ade_real T[12])
     T[11] = ADE_LEFT_A3*t6*t9 - ADE_LEFT_D3*t8 - ADE_LEFT_D4*t19;
 }
 
-/* top rows of A 4_TT for a homogeneous A (top rows given): 0_TT = 0_4T 4_TT (derive.kinematics.where) */
+/* top rows of A 4_TT for a homogeneous A (top rows given): 0_TT = 0_4T 4_TT (derive.symbolic.kinematics.where) */
 static void tool_left(const ade_real A[12], ade_real T[12])
 {
     const ade_real f0 = A[0];
@@ -281,7 +281,7 @@ static void tool_pos_left(const ade_real A[12], ade_real p[3])
     p[2] = ADE_LEFT_TOOL_X*f8 + ADE_LEFT_TOOL_Y*f9 + ADE_LEFT_TOOL_Z*f10 + f11;
 }
 
-/* tool origin in the base frame, m (translation of derive.kinematics.where) */
+/* tool origin in the base frame, m (translation of derive.symbolic.kinematics.where) */
 static void pos_left(const ade_real q[4], ade_real p[3])
 {
     ade_real A[12];
@@ -289,7 +289,7 @@ static void pos_left(const ade_real q[4], ade_real p[3])
     tool_pos_left(A, p);
 }
 
-/* base-form Jacobian, linear rows vx vy vz (derive.kinematics.jacobian_base) */
+/* base-form Jacobian, linear rows vx vy vz (derive.symbolic.kinematics.jacobian_base) */
 static void jac_v_left(const ade_real q[4], ade_real J[12])
 {
     const ade_real theta1 = q[0];
@@ -352,7 +352,7 @@ static void jac_v_left(const ade_real q[4], ade_real J[12])
     J[11] = t16*t7 + t19*t7 + t26 - t27;
 }
 
-/* base-form Jacobian, angular rows wx wy wz (derive.kinematics.jacobian_base) */
+/* base-form Jacobian, angular rows wx wy wz (derive.symbolic.kinematics.jacobian_base) */
 static void jac_w_left(const ade_real q[4], ade_real J[12])
 {
     const ade_real theta1 = q[0];
@@ -379,7 +379,7 @@ static void jac_w_left(const ade_real q[4], ade_real J[12])
     J[11] = t1*t4;
 }
 
-/* holding torque tau = dV/dq (derive.gravity.gravity_torque) */
+/* holding torque tau = dV/dq (derive.symbolic.gravity.gravity_torque) */
 static void gravity_left(const ade_real q[4], ade_real payload_kg, ade_real tau[4])
 {
     const ade_real theta2 = q[1];
@@ -421,7 +421,7 @@ static void gravity_left(const ade_real q[4], ade_real payload_kg, ade_real tau[
     tau[3] = t11*t6 + t14*t6 + t19*t6 + t21*t6 + t23 + t24 - t25 - t26;
 }
 
-/* pointing, solution 1 (derive.pointing.pointing) */
+/* pointing, solution 1 (derive.symbolic.pointing.pointing) */
 static void point1_left(const ade_real target[3], ade_real out[2])
 {
     const ade_real x_a = target[0];
@@ -433,7 +433,7 @@ static void point1_left(const ade_real target[3], ade_real out[2])
     out[1] = ADE_ATAN2(-ADE_SQRT(-(ADE_LEFT_D2*ADE_LEFT_D2) + t0), -z_a);
 }
 
-/* pointing, solution 2 (derive.pointing.pointing) */
+/* pointing, solution 2 (derive.symbolic.pointing.pointing) */
 static void point2_left(const ade_real target[3], ade_real out[2])
 {
     const ade_real x_a = target[0];
@@ -446,7 +446,7 @@ static void point2_left(const ade_real target[3], ade_real out[2])
 }
 
 /* IK constants: |p_2|^2 = k0 + k1 cos(theta4) + k2 sin(theta4); k3 = delta, O_2 = (0, delta, 0) in frame 1
- * (derive.codegen.ik_structure) */
+ * (derive.emit.codegen.ik_structure) */
 static void ik_const_left(ade_real k[4])
 {
     const ade_real t0 = ADE_R(2.0)*ADE_LEFT_A3;
@@ -655,7 +655,7 @@ ade_status ade_jacobian(ade_arm arm, const ade_real q[4], ade_real J[24])
 
 /* The document's tool-form Jacobian is the base Jacobian rotated into the tool frame:
  * J_tool = [R^T w; R^T v] with R the rotation of 0_TT. tests/test_c_equality.py compares it with the
- * document's own column formula (derive.kinematics.jacobian_tool, verification id jacobian.formula). */
+ * document's own column formula (derive.symbolic.kinematics.jacobian_tool, verification id jacobian.formula). */
 ade_status ade_jacobian_tool(ade_arm arm, const ade_real q[4], ade_real J[24])
 {
     ade_real T[16], Jb[24];

@@ -8,7 +8,7 @@
  * C99; needs only <math.h> (libm). No heap, no I/O, no global mutable state, re-entrant,
  * bounded loops, no recursion.
  *
- * Conventions (SPEC §3):
+ * Conventions (docs/conventions.md):
  *   - SI units: metres, radians, kilograms, newton-metres.
  *   - q = (theta1 pan, theta2 tilt, theta3 roll, theta4 elbow) in the document's modified (Craig) DH
  *     convention; the 180 deg offsets of joints 3 and 4 are part of the model, not of q.

@@ -19,8 +19,8 @@ from pathlib import Path
 import numpy as np
 
 import derive
-from derive import kinematics as kin
-from derive import numeric
+from derive.symbolic import kinematics as kin
+from derive.numeric import api as numeric
 
 ARMS = ("left", "right")
 SEED = 20120521

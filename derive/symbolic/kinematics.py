@@ -1,45 +1,18 @@
 """Symbolic kinematics of one ADE arm (SymPy): link transforms, 0_4T, WHERE, finger frames, Jacobians.
 
-Conventions (SPEC §3): modified (Craig) DH, T(i-1 -> i) = RotX(alpha) TransX(a) RotZ(theta) TransZ(d);
+Conventions (docs/conventions.md): modified (Craig) DH, T(i-1 -> i) = RotX(alpha) TransX(a) RotZ(theta) TransZ(d);
 4x4 homogeneous transforms; frame 0 = base = station (unless a station transform is given);
-T = tool frame. Expressions keep every model number as a symbol (derive.symbols).
+T = tool frame. Expressions keep every model number as a symbol (derive.symbolic.symbols).
 """
 
 from __future__ import annotations
 
-from functools import lru_cache
-
 import sympy as sp
 
-from derive.algebra import canonical, to_trig
-from derive.model import DHRow, load_model
-from derive.symbols import FRAME_ORIGIN, Q, QG
-
-
-def exact_angle(value: float) -> sp.Expr:
-    """A model angle (rad) as an exact multiple of pi when it is one (to 1e-12), else a Float."""
-    ratio = sp.nsimplify(value / float(sp.pi), tolerance=1e-12, rational=True)
-    if ratio.q <= 12:
-        return ratio * sp.pi
-    return sp.Float(value)
-
-
-def link_transform(alpha: sp.Expr, a: sp.Expr, theta: sp.Expr, d: sp.Expr) -> sp.Matrix:
-    """Craig's modified-DH link transform RotX(alpha) TransX(a) RotZ(theta) TransZ(d)."""
-    ca, sa, ct, st = sp.cos(alpha), sp.sin(alpha), sp.cos(theta), sp.sin(theta)
-    return sp.Matrix(
-        [
-            [ct, -st, 0, a],
-            [st * ca, ct * ca, -sa, -sa * d],
-            [st * sa, ct * sa, ca, ca * d],
-            [0, 0, 0, 1],
-        ]
-    )
-
-
-def dh_chain(dh: tuple[DHRow, ...], q: tuple[sp.Expr, ...] = Q) -> list[sp.Matrix]:
-    """The link transforms [0_1T, 1_2T, 2_3T, 3_4T] of a DH table at joint angles ``q``."""
-    return [link_transform(exact_angle(r.alpha), r.a, exact_angle(r.theta_offset) + qi, r.d) for r, qi in zip(dh, q)]
+from derive.symbolic.algebra import canonical, to_trig
+from derive.symbolic.arms import per_model, resolve
+from derive.symbolic.dh import dh_chain, exact_angle, link_transform  # noqa: F401  (re-exported)
+from derive.symbolic.symbols import FRAME_ORIGIN, Q, QG
 
 
 def rot_z(theta: sp.Expr) -> sp.Matrix:
@@ -52,18 +25,18 @@ def homogeneous(rotation: sp.Matrix, origin: sp.Matrix) -> sp.Matrix:
 
 
 def simplify_matrix(m: sp.Matrix) -> sp.Matrix:
-    """Entry-wise canonical trigonometric-polynomial form (derive.algebra): exact, fast, and it
+    """Entry-wise canonical trigonometric-polynomial form (derive.symbolic.algebra): exact, fast, and it
     cancels the cos^2 + sin^2 terms that matrix products leave behind."""
     return m.applyfunc(lambda e: to_trig(canonical(e)) if e.free_symbols else e)
 
 
-@lru_cache(maxsize=None)
+@per_model
 def link_transforms(arm: str) -> tuple[sp.Matrix, ...]:
     """[0_1T, 1_2T, 2_3T, 3_4T] of ``arm``, functions of q = theta1..theta4."""
-    return tuple(dh_chain(load_model(arm).dh))
+    return tuple(dh_chain(resolve(arm).dh))
 
 
-@lru_cache(maxsize=None)
+@per_model
 def base_transforms(arm: str) -> tuple[sp.Matrix, ...]:
     """[0_1T, 0_2T, 0_3T, 0_4T]: each DH frame in the base frame."""
     out, acc = [], sp.eye(4)
@@ -78,15 +51,15 @@ def fk(arm: str) -> sp.Matrix:
     return base_transforms(arm)[3]
 
 
-@lru_cache(maxsize=None)
+@per_model
 def fixed_frame(arm: str, name: str) -> sp.Matrix:
     """4_XT for a frame fixed to link 4 ("tool", "finger_upper", "finger_lower"), origin symbolic."""
-    frame = load_model(arm).frames[name]
+    frame = resolve(arm).frames[name]
     rotation = sp.Matrix(frame.rotation).applyfunc(lambda v: sp.nsimplify(v, rational=True))
     return homogeneous(rotation, sp.Matrix(FRAME_ORIGIN[name]))
 
 
-@lru_cache(maxsize=None)
+@per_model
 def where(arm: str) -> sp.Matrix:
     """Craig's WHERE with the station at the base: 0_TT(q) = 0_4T(q) 4_TT, the tool in the base frame."""
     return simplify_matrix(fk(arm) * fixed_frame(arm, "tool"))
@@ -100,7 +73,7 @@ def where_in_station(arm: str, station: sp.Matrix, tool: sp.Matrix | None = None
     return inverse * fk(arm) * tool
 
 
-@lru_cache(maxsize=None)
+@per_model
 def finger_frames(arm: str) -> dict[str, sp.Matrix]:
     """0_GUT(q, theta_GU) and 0_GDT(q, theta_GD): the finger frames, each turning about its own z."""
     t04 = fk(arm)
@@ -114,7 +87,7 @@ def _skew(p: sp.Matrix) -> sp.Matrix:
     return sp.Matrix([[0, -p[2], p[1]], [p[2], 0, -p[0]], [-p[1], p[0], 0]])
 
 
-@lru_cache(maxsize=None)
+@per_model
 def jacobian_base(arm: str) -> sp.Matrix:
     """6x4 geometric Jacobian, rows (vx, vy, vz, wx, wy, wz): tool-origin linear velocity (m/s per rad/s)
     and angular velocity (rad/s per rad/s), both in the base frame. Column i = [z_i x (p_T - o_i); z_i]."""
@@ -126,7 +99,7 @@ def jacobian_base(arm: str) -> sp.Matrix:
     return simplify_matrix(sp.Matrix.hstack(*cols))
 
 
-@lru_cache(maxsize=None)
+@per_model
 def jacobian_tool(arm: str) -> sp.Matrix:
     """The document's Jacobian (Springer Handbook table 1.11): column i = [T_Z_i ; S(T_p_i) T_Z_i],
     rows (wx, wy, wz, vx, vy, vz): spatial velocity of the tool origin in the tool frame."""
@@ -144,7 +117,7 @@ def _inverse(t: sp.Matrix) -> sp.Matrix:
     return homogeneous(r.T, -r.T * p)
 
 
-@lru_cache(maxsize=None)
+@per_model
 def jacobian_from_where(arm: str) -> sp.Matrix:
     """6x4 Jacobian in the base form, by differentiating WHERE: v = d p_T/dq, and the angular part
     from the skew matrix dR/dq_i R^T. An independent route to :func:`jacobian_base`."""

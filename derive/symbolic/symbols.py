@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import sympy as sp
 
-from derive.model import FIXED_FRAMES, ArmModel
+from derive.model.parse import FIXED_FRAMES, ArmModel
 
 #: Joint angles q = (theta1 pan, theta2 tilt, theta3 roll, theta4 elbow), document DH convention, rad.
 Q = sp.symbols("theta1:5", real=True)

@@ -1,4 +1,4 @@
-"""Shared plumbing of the IPOPT-based solvers (derive.ik, derive.solve_pose, derive.tool_pointing).
+"""Shared plumbing of the IPOPT-based solvers (derive.ik.position, derive.ik.solve_pose, derive.ik.tool_pointing).
 
 Solver options, one bounded IPOPT run, the joint-limit arrays, q0 validation and the JSON
 conversion of result dataclasses. Angles in rad (document DH joint convention), lengths in m.
@@ -11,8 +11,8 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from derive.model import load_model
-from derive.numeric import as_joint_array
+from derive.symbolic.arms import load_model
+from derive.numeric.api import as_joint_array
 
 #: IPOPT options shared by every problem: silent, tight tolerances (the problems are small and smooth).
 OPTIONS = {

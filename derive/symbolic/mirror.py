@@ -11,15 +11,15 @@ from __future__ import annotations
 
 import itertools
 from dataclasses import dataclass, replace
-from functools import lru_cache
 from types import MappingProxyType
 
 import numpy as np
 import sympy as sp
 
-from derive.algebra import canonical, is_zero
-from derive.model import ArmModel, Body, FixedFrame
-from derive.symbols import DISTANCES, Q
+from derive.symbolic.algebra import canonical, is_zero
+from derive.model.parse import ArmModel, Body, FixedFrame
+from derive.symbolic.dh import dh_chain
+from derive.symbolic.symbols import DISTANCES, Q
 
 _AXES = "xyz"
 
@@ -35,8 +35,6 @@ class MirrorMap:
 
 
 def _chains(left: ArmModel, right: ArmModel, signs: tuple[int, ...]) -> tuple[list[sp.Matrix], list[sp.Matrix]]:
-    from derive.kinematics import dh_chain  # kinematics imports model; keep mirror importable from model
-
     def accumulate(ts: list[sp.Matrix]) -> list[sp.Matrix]:
         out, acc = [sp.eye(4)], sp.eye(4)
         for t in ts:
@@ -56,7 +54,7 @@ def _dh_floats(model: ArmModel) -> list[tuple[float, float, float, float]]:
 
 def _numeric_chain(dh: list[tuple[float, float, float, float]], q: np.ndarray) -> list[np.ndarray]:
     """Frames 0..4 of a float DH table at joint angles ``q``, base frame: the numeric twin of
-    derive.kinematics.link_transform, for the fast candidate search only (the survivor is proved
+    derive.symbolic.dh.link_transform, for the fast candidate search only (the survivor is proved
     symbolically on the kinematics chains)."""
     out, acc = [np.eye(4)], np.eye(4)
     for (alpha, a, d, offset), qi in zip(dh, q):
@@ -82,7 +80,7 @@ def _numeric_residual(left: list, right: list, signs: tuple[int, ...], m: np.nda
     return worst
 
 
-def _derive(left: ArmModel, right: ArmModel) -> MirrorMap:
+def derive_map(left: ArmModel, right: ArmModel) -> MirrorMap:
     """Search every (reflection axis, joint signs) numerically; prove the unique survivor symbolically."""
     qs = np.random.default_rng(0).uniform(-np.pi, np.pi, (3, 4))
     dh_left, dh_right = _dh_floats(left), _dh_floats(right)
@@ -109,14 +107,6 @@ def _derive(left: ArmModel, right: ArmModel) -> MirrorMap:
     return MirrorMap(_AXES[axis], signs, tuple(flips))
 
 
-@lru_cache(maxsize=None)
-def mirror_map() -> MirrorMap:
-    """The left -> right mirror derived from the two DH tables of the model data (module docstring)."""
-    from derive.model import load_model
-
-    return _derive(load_model("left"), load_model("right"))
-
-
 def _fixed_frame_flip(frame: FixedFrame, d4: np.ndarray) -> np.ndarray:
     """D_X for a frame fixed to link 4, keeping its rotation R_4X: R_4X^T D_4 R_4X (a diagonal,
     as R_4X is a signed permutation). The mirrored frame keeps right-handedness by negating the
@@ -130,7 +120,7 @@ def _fixed_frame_flip(frame: FixedFrame, d4: np.ndarray) -> np.ndarray:
 
 def mirror_model(left: ArmModel, right: ArmModel) -> ArmModel:
     """``right`` (DH table, limits) completed with the mirror of the left arm's frames and bodies."""
-    mm = _derive(left, right)
+    mm = derive_map(left, right)
     flips = {str(i): np.diag(f) for i, f in enumerate(mm.frame_flips)}
     frames = {}
     for name, frame in left.frames.items():

@@ -1,8 +1,8 @@
 """Optimization-based position inverse kinematics of the tool origin (CasADi + IPOPT).
 
 All quantities are in the base frame (= station), metres and radians, document DH joint convention.
-The model comes from the SymPy expressions through :mod:`derive.casadi_model`. Craig's SOLVE (a whole
-tool frame) is in :mod:`derive.solve_pose`, tool pointing in :mod:`derive.tool_pointing`; both reuse the
+The model comes from the SymPy expressions through :mod:`derive.ik.casadi_model`. Craig's SOLVE (a whole
+tool frame) is in :mod:`derive.ik.solve_pose`, tool pointing in :mod:`derive.ik.tool_pointing`; both reuse the
 warm starts defined here (:data:`REST_POSTURE`, :func:`analytic_starts`).
 
 Position IK (:func:`solve_ik`). The ADE arm has 4 joints for the 3 coordinates of the tool origin,
@@ -16,7 +16,7 @@ zero position (arm hanging straight down along -z0), inside every joint limit. T
 equality constraint, which IPOPT meets to ~1e-15 m, and the solution is the member of the family
 closest to q_ref (Euclidean norm of the joint angles in rad, unweighted). IPOPT is warm-started from
 q0 (or the rest posture) and from both elbow branches of the document's simplified analytic IK
-(derive.pointing.simplified_ik, clipped to the limits); the best feasible result (smallest secondary
+(derive.symbolic.pointing.simplified_ik, clipped to the limits); the best feasible result (smallest secondary
 objective) wins. When no start meets the equality, a second problem minimises 1/2 ||p_T(q) - p*||^2
 within the limits from every start: its result is the closest reachable configuration; if it
 reaches the target after all, the equality-constrained problem is re-solved from it.
@@ -33,11 +33,11 @@ import casadi as ca
 import numpy as np
 import sympy as sp
 
-from derive._ipopt import OPTIONS, check_q0, jsonable, limits, run
-from derive.casadi_model import matrix_function, where_function
-from derive.model import check_arm
-from derive.numeric import as_joint_array, as_target_array
-from derive.pointing import TARGET, frame2_offset, pointing, simplified_ik
+from derive.ik.ipopt import OPTIONS, check_q0, jsonable, limits, run
+from derive.ik.casadi_model import matrix_function, where_function
+from derive.model.parse import check_arm
+from derive.numeric.api import as_joint_array, as_target_array
+from derive.symbolic.pointing import TARGET, frame2_offset, pointing, simplified_ik
 
 #: Rest posture used as q_ref when no q0 is given (rad): the document's zero position, arm hanging
 #: straight down; inside the joint limits of both arms.

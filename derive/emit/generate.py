@@ -14,7 +14,9 @@ Generator = Callable[[Path], list[Path]]
 
 def generators() -> list[tuple[str, Generator]]:
     """(name, generator) in the order `derive all` runs them."""
-    from derive import codegen, urdf, verify
+    from derive import verify
+    from derive.emit import codegen
+    from derive.emit import urdf
 
     return [("verification", verify.write_reports), ("c", codegen.write_c), ("urdf", urdf.write_urdf)]
 
@@ -29,7 +31,7 @@ def sync_readme(root: Path) -> bool:
     """Rewrite the README's errata and findings blocks from ``root``/verification.json; True when changed."""
     import json
 
-    from derive.readme import findings_markdown, sync_block
+    from derive.emit.readme import findings_markdown, sync_block
     from derive.verify import errata_markdown
 
     items = json.loads((root / "verification.json").read_text(encoding="utf-8"))

@@ -23,7 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
-GENERATED_C = Path(__file__).resolve().parent.parent / "generated" / "c"
+GENERATED_C = Path(__file__).resolve().parents[2] / "generated" / "c"
 ARM_ID = {"left": 0, "right": 1}
 STATUS = ("ADE_OK", "ADE_E_ARG", "ADE_E_NONFINITE", "ADE_E_LIMITS", "ADE_E_UNREACHABLE", "ADE_E_SINGULAR",
           "ADE_E_NOCONVERGE")
@@ -61,12 +61,13 @@ def find_cc(cc: str | None = None) -> str:
 
 def build_shared(precision: str = "double", source_dir: Path = GENERATED_C, cc: str | None = None,
                  opt: str = "-O2", build_root: Path | None = None, extra: tuple[str, ...] = ()) -> Path:
-    """Compile ade_arm.c + the batch shim into a shared library (cached); returns its path.
+    """Compile the library's units (ade_*.c) + the batch shim into a shared library (cached); returns its path.
     ``extra``: more compiler flags, e.g. ("-DADE_IK_SAMPLES=48",) to try IK tunings."""
     if precision not in PRECISIONS:
         raise ValueError(f"precision must be 'double' or 'float', got {precision!r}")
     compiler = find_cc(cc)
-    source = (Path(source_dir) / "ade_arm.c").read_bytes() + (Path(source_dir) / "ade_arm.h").read_bytes()
+    units = sorted(Path(source_dir).glob("ade_*.c"))  # ade_arm.c and any further unit of the library
+    source = b"".join(u.read_bytes() for u in units) + (Path(source_dir) / "ade_arm.h").read_bytes()
     flags = [opt, "-fPIC", "-shared", *WARNINGS, *PRECISIONS[precision][2], *extra]
     key = hashlib.sha256(source + _SHIM.encode() + " ".join([compiler, *flags]).encode()).hexdigest()[:16]
     root = Path(build_root) if build_root else Path(tempfile.gettempdir()) / f"ade_cbridge_{os.getuid()}"
@@ -78,7 +79,7 @@ def build_shared(precision: str = "double", source_dir: Path = GENERATED_C, cc: 
     shim = out_dir / "shim.c"
     shim.write_text(_SHIM)
     tmp = out_dir / f"libade_bridge.{os.getpid()}.so"
-    cmd = [compiler, *flags, "-I", str(source_dir), str(Path(source_dir) / "ade_arm.c"), str(shim), "-o", str(tmp), "-lm"]
+    cmd = [compiler, *flags, "-I", str(source_dir), *map(str, units), str(shim), "-o", str(tmp), "-lm"]
     proc = subprocess.run(cmd, capture_output=True, text=True)
     if proc.returncode != 0:
         raise RuntimeError(f"C build failed: {' '.join(cmd)}\n{proc.stderr}")

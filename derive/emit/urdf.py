@@ -13,9 +13,11 @@ import jinja2
 import numpy as np
 import sympy as sp
 
-from derive.model import ArmModel, Body, load_model
+from derive.model.parse import ArmModel, Body
 
-TEMPLATES = Path(__file__).resolve().parent.parent / "templates"
+from derive.symbolic.arms import load_model
+
+TEMPLATES = Path(__file__).resolve().parents[2] / "templates"
 GENERATOR_VERSION = "derive-urdf 1"
 # Effort/velocity are not in the document; URDF requires them. Placeholder bounds, stated here.
 EFFORT_NM = 30.0

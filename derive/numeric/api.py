@@ -1,4 +1,4 @@
-"""NumPy evaluation of the symbolic model, vectorised over a batch of joint vectors (SPEC §6).
+"""NumPy evaluation of the symbolic model, vectorised over a batch of joint vectors.
 
 Each function is compiled once per arm from the SymPy expressions (common subexpressions
 eliminated) with the model numbers substituted; nothing here re-types the model.
@@ -7,24 +7,24 @@ q: shape (4,) or (N, 4), radians, document DH convention. Bad shapes or non-fini
 
 from __future__ import annotations
 
-from functools import lru_cache
 from typing import Callable
 
 import numpy as np
 import sympy as sp
 
-from derive import gravity as grav
-from derive import kinematics as kin
-from derive import pointing as pnt
-from derive.model import check_arm, load_model
-from derive.symbols import PAYLOAD, Q, parameter_values
+from derive.symbolic import gravity as grav
+from derive.symbolic import kinematics as kin
+from derive.symbolic import pointing as pnt
+from derive.model.parse import ArmModel
+from derive.symbolic.arms import per_model, resolve
+from derive.symbolic.symbols import PAYLOAD, Q, parameter_values
 
 ArrayFn = Callable[..., np.ndarray]
 
 
-def compile_matrix(expr: sp.Matrix, args: tuple[sp.Symbol, ...], arm: str) -> ArrayFn:
+def compile_matrix(expr: sp.Matrix, args: tuple[sp.Symbol, ...], arm: str | ArmModel) -> ArrayFn:
     """Compile ``expr`` (model numbers of ``arm`` substituted) to f(*arrays) -> (N, rows, cols)."""
-    values = parameter_values(load_model(arm))
+    values = parameter_values(resolve(arm))
     flat = [e.xreplace(values) for e in expr]
     f = sp.lambdify(args, flat, modules="numpy", cse=True)
     shape = expr.shape
@@ -46,8 +46,8 @@ _SOURCES = {
 }
 
 
-@lru_cache(maxsize=None)
-def _compiled(name: str, arm: str) -> ArrayFn:
+@per_model
+def _compiled(arm: ArmModel, name: str) -> ArrayFn:
     args = tuple(Q) + ((PAYLOAD,) if name == "gravity" else ())
     return compile_matrix(_SOURCES[name](arm), args, arm)
 
@@ -71,10 +71,10 @@ def as_joint_array(q: object, name: str = "q") -> tuple[np.ndarray, bool]:
     return _as_batch(q, 4, name)
 
 
-def _evaluate(name: str, q: object, arm: str, *extra: float) -> np.ndarray:
-    check_arm(arm)
+def _evaluate(name: str, q: object, arm: str | ArmModel, *extra: float) -> np.ndarray:
+    model = resolve(arm)
     a, single = as_joint_array(q)
-    out = _compiled(name, arm)(*a.T, *extra)
+    out = _compiled(model, name)(*a.T, *extra)
     return out[0] if single else out
 
 
@@ -114,8 +114,8 @@ def gravity_torque(q: object, arm: str = "left", payload_kg: float = 0.0) -> np.
     return _evaluate("gravity", q, arm, p)[..., 0]
 
 
-@lru_cache(maxsize=None)
-def _compiled_pointing(arm: str, solution: int) -> ArrayFn:
+@per_model
+def _compiled_pointing(arm: ArmModel, solution: int) -> ArrayFn:
     return compile_matrix(sp.Matrix(pnt.pointing(arm)[solution]), pnt.TARGET, arm)
 
 
@@ -127,11 +127,11 @@ def as_target_array(target: object, name: str = "target_xyz") -> tuple[np.ndarra
 def point(target_xyz: object, arm: str = "left", solution: int = 1) -> np.ndarray:
     """(pan, tilt) in rad that aim the frame-2 y axis at the target (base frame, m). Shape (2,) or (N, 2).
     Raises ValueError for a target within |d2| of the pan axis (no pointing solution exists)."""
-    check_arm(arm)
+    arm = resolve(arm)
     if solution not in (1, 2):
         raise ValueError(f"solution must be 1 or 2, got {solution!r}")
     a, single = as_target_array(target_xyz)
-    delta = abs(load_model(arm).distances["d2"])
+    delta = abs(arm.distances["d2"])
     rho = np.hypot(a[:, 0], a[:, 1])
     if np.any(rho <= delta):
         raise ValueError(f"target within {delta} m of the pan axis: the y_2 axis cannot point at it")

@@ -10,8 +10,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from derive.model import check_arm, load_model
-from derive.numeric import as_joint_array
+from derive.model.parse import check_arm
+
+from derive.symbolic.arms import load_model
+from derive.numeric.api import as_joint_array
 
 
 def _signs(arm: str) -> np.ndarray:

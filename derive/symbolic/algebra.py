@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import sympy as sp
 
-from derive.symbols import Q, QG
+from derive.symbolic.symbols import Q, QG
 
 _ANGLES = tuple(Q) + tuple(QG)
 _C = sp.symbols(f"c_1:{len(_ANGLES) + 1}", real=True)

@@ -1,6 +1,6 @@
-"""C99 code generation (SPEC §7): SymPy expressions -> a codegen spec -> Jinja2 templates (templates/c).
+"""C99 code generation: SymPy expressions -> a codegen spec -> Jinja2 templates (templates/c).
 
-The C bodies are the SymPy expressions of derive.kinematics, derive.gravity and derive.pointing after
+The C bodies are the SymPy expressions of derive.symbolic.kinematics, derive.symbolic.gravity and derive.symbolic.pointing after
 ``sympy.cse`` (each sine/cosine computed once per call), printed with every model number replaced by
 a named per-arm constant (``ADE_LEFT_D2`` ...) and every literal wrapped in ``ADE_R()`` so that the
 same source compiles in double and, under ``ADE_SINGLE_PRECISION``, in float with f-suffixed
@@ -23,24 +23,32 @@ from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
 
+from typing import Callable
+
 import jinja2
 import numpy as np
 import sympy as sp
 from sympy.printing.c import C99CodePrinter
 
-import derive
-from derive import gravity as grav
-from derive import kinematics as kin
-from derive import numeric
-from derive import pointing as pnt
-from derive.mirror import mirror_map
-from derive.model import ARMS, load_model
-from derive.symbols import COM, DISTANCES, FRAME_ORIGIN, G, LINK_NAMES, MASS, PAYLOAD, Q, model_symbols, parameter_values
+from derive.version import __version__
+from derive.symbolic import gravity as grav
+from derive.symbolic import kinematics as kin
+from derive.numeric import api as numeric
+from derive.symbolic import pointing as pnt
+from derive.symbolic.arms import mirror_map
+from derive.model.parse import ARMS
+from derive.symbolic.arms import load_model
+from derive.symbolic.symbols import COM, DISTANCES, FRAME_ORIGIN, G, LINK_NAMES, MASS, PAYLOAD, Q, model_symbols, parameter_values
 
 #: Bump when the generated C changes for a reason other than the model data.
-GENERATOR_VERSION = f"derive {derive.__version__} / codegen c-2"
-TEMPLATE_DIR = Path(__file__).resolve().parent.parent / "templates" / "c"
+GENERATOR_VERSION = f"derive {__version__} / codegen c-2"
+TEMPLATE_DIR = Path(__file__).resolve().parents[2] / "templates" / "c"
 OUTPUT_FILES = ("ade_arm.h", "ade_arm.c", "CMakeLists.txt", "Makefile")
+#: Further translation units of the same library, each rendered from templates/c/<name>.j2 with the
+#: context its function returns (merged over the main spec), and declared in ade_arm.h through a
+#: header fragment templates/c/<stem>.h.j2. Separate units keep the firmware budget of ade_arm.o
+#: measurable, and let a firmware that never calls them drop them at link time.
+EXTRA_UNITS: tuple[tuple[str, Callable[[], dict[str, object]]], ...] = ()
 
 _FUNCS = {"sin": "ADE_SIN", "cos": "ADE_COS", "atan2": "ADE_ATAN2", "acos": "ADE_ACOS", "sqrt": "ADE_SQRT"}
 #: Local symbols of the IK helpers: cos/sin of theta3 and theta4.
@@ -113,7 +121,7 @@ class Constant:
 
 
 def _symbol_source(arm: str, sym: sp.Symbol) -> str:
-    mirrored = " -- right arm: sagittal mirror of the left value (derive/mirror.py)" if arm == "right" else ""
+    mirrored = " -- right arm: sagittal mirror of the left value (derive/symbolic/mirror.py)" if arm == "right" else ""
     for key, s in DISTANCES.items():
         if s == sym:
             return f"m, {_DISTANCE_SOURCES[key]}"
@@ -222,12 +230,12 @@ def _ik_bodies(arm: str) -> dict[str, Body]:
 
 
 def _mirror_funcs(arm: str) -> dict[str, object]:
-    """NumPy functions of ``arm``'s own SymPy expressions (derive.numeric's, shared with verify)."""
+    """NumPy functions of ``arm``'s own SymPy expressions (derive.numeric.api's, shared with verify)."""
     funcs: dict[str, object] = {
-        "fk": numeric._compiled("fk", arm),
-        "where": numeric._compiled("where", arm),
-        "jb": numeric._compiled("jacobian_base", arm),
-        "tau": numeric._compiled("gravity", arm),
+        "fk": numeric._compiled(arm, "fk"),
+        "where": numeric._compiled(arm, "where"),
+        "jb": numeric._compiled(arm, "jacobian_base"),
+        "tau": numeric._compiled(arm, "gravity"),
     }
     for sol in (1, 2):
         funcs[f"point{sol}"] = numeric._compiled_pointing(arm, sol)
@@ -279,7 +287,7 @@ def _check_mirror(m3: np.ndarray, s: np.ndarray, d4: np.ndarray, dt: np.ndarray,
 
 @lru_cache(maxsize=None)
 def mirror_spec() -> dict[str, object]:
-    """The sagittal mirror as the C code applies it (derive.mirror.mirror_map, checked by _check_mirror):
+    """The sagittal mirror as the C code applies it (derive.symbolic.arms.mirror_map, checked by _check_mirror):
     axis: the base axis M negates; qneg: joints with s_i = -1; d4neg / dtneg: the frame-4 / tool-frame
     axes D_4 / D_T = R_4T^T D_4 R_4T negate; point: {right solution: left solution}."""
     mm = mirror_map()
@@ -378,9 +386,14 @@ def write_c(out_root: Path) -> list[Path]:
     out_dir = Path(out_root) / "c"
     out_dir.mkdir(parents=True, exist_ok=True)
     context = spec()
+    context["c_sources"] = ["ade_arm.c"] + [name for name, _ in EXTRA_UNITS]
     written = []
     for name in OUTPUT_FILES:
         path = out_dir / name
         path.write_text(render(name, context), encoding="utf-8", newline="\n")
+        written.append(path)
+    for name, unit_context in EXTRA_UNITS:
+        path = out_dir / name
+        path.write_text(render(name, {**context, **unit_context()}), encoding="utf-8", newline="\n")
         written.append(path)
     return written

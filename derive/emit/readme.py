@@ -5,7 +5,7 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
-README = Path(__file__).resolve().parent.parent / "README.md"
+README = Path(__file__).resolve().parents[2] / "README.md"
 
 
 def _pattern(name: str) -> re.Pattern[str]:
@@ -32,7 +32,7 @@ def sync_block(name: str, content: str, path: Path = README) -> bool:
 
 def findings_markdown(items: list[dict]) -> str:
     """The README's 'what the computation found' bullets, from the verification items and the mirror map."""
-    from derive.mirror import mirror_map
+    from derive.symbolic.arms import mirror_map
 
     by_id = {i["id"]: i for i in items}
     counts = {s: sum(i["status"] == s for i in items) for s in ("match", "mismatch", "approximate")}

@@ -1,6 +1,6 @@
 """Static gravity torques of one arm (SymPy), by two independent routes.
 
-Sign convention (SPEC §3): the toolkit's torque is the HOLDING torque tau = dV/dq (N*m) that the
+Sign convention (docs/conventions.md): the toolkit's torque is the HOLDING torque tau = dV/dq (N*m) that the
 motors must apply to hold the arm still. The document's M_i = sum r x m g (z component in frame i)
 is the torque gravity applies, tau = -M. Links: pan, tilt, roll, forearm-with-gripper (frames 1-4),
 plus an optional point payload (kg) at the tool origin. Gravity g along the model's direction in frame 0.
@@ -8,18 +8,16 @@ plus an optional point payload (kg) at the tool origin. Gravity g along the mode
 
 from __future__ import annotations
 
-from functools import lru_cache
-
 import sympy as sp
 
-from derive.kinematics import simplify_matrix, base_transforms, where
-from derive.model import load_model
-from derive.symbols import COM, G, LINK_NAMES, MASS, PAYLOAD, Q
+from derive.symbolic.kinematics import simplify_matrix, base_transforms, where
+from derive.symbolic.arms import per_model, resolve
+from derive.symbolic.symbols import COM, G, LINK_NAMES, MASS, PAYLOAD, Q
 
 
 def gravity_vector(arm: str) -> sp.Matrix:
     """0g (m/s^2): g times the model's unit direction in the base frame."""
-    direction = [sp.nsimplify(v, rational=True) for v in load_model(arm).gravity_direction]
+    direction = [sp.nsimplify(v, rational=True) for v in resolve(arm).gravity_direction]
     return G * sp.Matrix(direction)
 
 
@@ -37,21 +35,21 @@ def _in_base(arm: str, frame: int, p: sp.Matrix) -> sp.Matrix:
     return t[:3, :3] * p + t[:3, 3]
 
 
-@lru_cache(maxsize=None)
+@per_model
 def potential_energy(arm: str) -> sp.Expr:
     """V(q) = -sum m_j 0g . 0p_j (J), zero at the base origin."""
     g0 = gravity_vector(arm)
     return sp.expand(-sum((m * g0.dot(_in_base(arm, f, p)) for f, m, p in _point_masses(arm)), sp.Integer(0)))
 
 
-@lru_cache(maxsize=None)
+@per_model
 def torque_from_potential(arm: str) -> sp.Matrix:
     """Holding torque tau = dV/dq (4x1, N*m)."""
     v = potential_energy(arm)
     return simplify_matrix(sp.Matrix([v.diff(qi) for qi in Q]))
 
 
-@lru_cache(maxsize=None)
+@per_model
 def document_moments(arm: str) -> sp.Matrix:
     """The document's recursive formula: M_i = [sum_{j>=i} iG_j x m_j ig]_z (4x1, N*m), with iG_j the
     COM of link j (or the payload) in frame i and ig = 0_iR^T 0g. This is the torque gravity applies."""
@@ -72,7 +70,7 @@ def document_moments(arm: str) -> sp.Matrix:
     return simplify_matrix(sp.Matrix(moments))
 
 
-@lru_cache(maxsize=None)
+@per_model
 def gravity_torque(arm: str) -> sp.Matrix:
     """Holding torque tau(q, m_payload) (4x1, N*m) used downstream: minus the document's M."""
     return -document_moments(arm)

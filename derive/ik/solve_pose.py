@@ -1,7 +1,7 @@
 """Craig's SOLVE: the joint angles whose tool frame best matches a desired one (CasADi + IPOPT).
 
 All quantities are in the base frame (= station), metres and radians, document DH joint convention;
-the tool frame is 0_TT = WHERE(q) (derive.where), its model from :mod:`derive.casadi_model`.
+the tool frame is 0_TT = WHERE(q) (derive.where), its model from :mod:`derive.ik.casadi_model`.
 
 A desired tool frame T* = (R*, p*) generally has no exact solution with 4 joints. The metric
 minimised within the joint limits is
@@ -12,7 +12,7 @@ minimised within the joint limits is
 phi = the angle of the rotation R*^T R. Defaults w_p = 1 m^-2, w_R = 0.01 (an orientation error
 of 1 rad costs about as much as 0.1 m of position error). Both residuals (m, rad) are reported and
 ``attainable`` says whether both are below their tolerances. Warm starts reuse the position IK's
-(derive.ik: rest posture, simplified-IK branches).
+(derive.ik.position: rest posture, simplified-IK branches).
 """
 
 from __future__ import annotations
@@ -25,10 +25,10 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from derive._ipopt import OPTIONS, check_q0, jsonable, limits, run
-from derive.casadi_model import where_function
-from derive.ik import REST_POSTURE, analytic_starts
-from derive.model import check_arm
+from derive.ik.ipopt import OPTIONS, check_q0, jsonable, limits, run
+from derive.ik.casadi_model import where_function
+from derive.ik.position import REST_POSTURE, analytic_starts
+from derive.model.parse import check_arm
 
 #: Default SOLVE weights (w_p in m^-2, w_R dimensionless) and attainability tolerances (m, rad).
 SOLVE_WEIGHTS = (1.0, 0.01)

@@ -1,7 +1,7 @@
 """Tool pointing: pan and tilt that aim the tool's approach axis at a target (CasADi + IPOPT).
 
 All quantities are in the base frame (= station), metres and radians, document DH joint convention;
-the tool frame is 0_TT = WHERE(q) (derive.where), its model from :mod:`derive.casadi_model`.
+the tool frame is 0_TT = WHERE(q) (derive.where), its model from :mod:`derive.ik.casadi_model`.
 
 The tool's approach axis is x_T, which equals y_4: it runs along the forearm toward the fingertips
 (the tool origin sits 0.269 m out along y_4), so it is the direction in which the gripper points.
@@ -22,10 +22,10 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from derive._ipopt import OPTIONS, jsonable, limits, run
-from derive.casadi_model import where_function
-from derive.model import check_arm
-from derive.numeric import as_joint_array, as_target_array, point
+from derive.ik.ipopt import OPTIONS, jsonable, limits, run
+from derive.ik.casadi_model import where_function
+from derive.model.parse import check_arm
+from derive.numeric.api import as_joint_array, as_target_array, point
 
 #: Tool pointing counts as achieved when the angle between x_T and the target ray is below this (rad).
 POINTING_TOL = 1e-6

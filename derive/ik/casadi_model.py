@@ -2,8 +2,8 @@
 
 A small tree walker (:func:`to_casadi`) maps each SymPy node (Add, Mul, Pow, sin, cos, atan2, ...)
 to the same CasADi SX operation, after the model numbers of the arm are substituted
-(:func:`derive.symbols.parameter_values`). The resulting functions therefore compute exactly the
-expressions of :mod:`derive.kinematics` and :mod:`derive.gravity`:
+(:func:`derive.symbolic.symbols.parameter_values`). The resulting functions therefore compute exactly the
+expressions of :mod:`derive.symbolic.kinematics` and :mod:`derive.symbolic.gravity`:
 
 - ``where_function(arm)``: q (4x1, rad) -> 0_TT (4x4): the tool frame in the base frame (m).
 - ``jacobian_function(arm, frame)``: q -> 6x4; "base": rows (vx, vy, vz, wx, wy, wz) in the base
@@ -22,10 +22,11 @@ from typing import Callable, Iterable, Sequence
 import casadi as ca
 import sympy as sp
 
-from derive import gravity as grav
-from derive import kinematics as kin
-from derive.model import check_arm, load_model
-from derive.symbols import PAYLOAD, Q, parameter_values
+from derive.symbolic import gravity as grav
+from derive.symbolic import kinematics as kin
+from derive.model.parse import check_arm
+from derive.symbolic.arms import load_model
+from derive.symbolic.symbols import PAYLOAD, Q, parameter_values
 
 _UNARY: dict[type, Callable[[ca.SX], ca.SX]] = {
     sp.sin: ca.sin,

@@ -16,12 +16,11 @@ forearm ty (the tool offset along y_4),
 
 from __future__ import annotations
 
-from functools import lru_cache
-
 import sympy as sp
 
-from derive.kinematics import base_transforms
-from derive.symbols import FRAME_ORIGIN, Q
+from derive.symbolic.arms import per_model
+from derive.symbolic.kinematics import base_transforms
+from derive.symbolic.symbols import FRAME_ORIGIN, Q
 
 TARGET = sp.symbols("x_a y_a z_a", real=True)
 
@@ -39,7 +38,7 @@ def _wrap(angle: sp.Expr) -> sp.Expr:
     return sp.atan2(sp.sin(angle), sp.cos(angle))
 
 
-@lru_cache(maxsize=None)
+@per_model
 def pointing(arm: str) -> dict[int, tuple[sp.Expr, sp.Expr]]:
     """{solution: (pan, tilt)} as functions of the target (x_a, y_a, z_a) in the base frame (m -> rad)."""
     xa, ya, za = TARGET
@@ -54,7 +53,7 @@ def pointing(arm: str) -> dict[int, tuple[sp.Expr, sp.Expr]]:
     return out
 
 
-@lru_cache(maxsize=None)
+@per_model
 def simplified_ik(arm: str) -> dict[int, tuple[sp.Expr, sp.Expr, sp.Expr, sp.Expr]]:
     """{solution: (theta1..theta4)} of the document's simplified IK, functions of the target (m -> rad)."""
     xa, ya, za = TARGET

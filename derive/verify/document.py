@@ -3,13 +3,13 @@
 The TOML file is a literal transcription, errors included. This module only reads it and turns its
 expression strings into SymPy with the toolkit's symbols, so the verification compares like with like:
 
-    theta1..theta4      -> derive.symbols.Q            (rad, document DH convention)
+    theta1..theta4      -> derive.symbolic.symbols.Q            (rad, document DH convention)
     C1..C4 / S1..S4     -> cos / sin(theta_i)
-    d2, d3, a3, d4      -> derive.symbols.DISTANCES
-    dx, dy, dz          -> derive.symbols.FRAME_ORIGIN["tool"] (x, y, z): the LEFT arm's
+    d2, d3, a3, d4      -> derive.symbolic.symbols.DISTANCES
+    dx, dy, dz          -> derive.symbolic.symbols.FRAME_ORIGIN["tool"] (x, y, z): the LEFT arm's
                            "repère 4 -> outil" offsets (the document's matrices are for the left arm)
-    g                   -> derive.symbols.G
-    xa, ya, za          -> derive.pointing.TARGET (pointing target in the base frame, m)
+    g                   -> derive.symbolic.symbols.G
+    xa, ya, za          -> derive.symbolic.pointing.TARGET (pointing target in the base frame, m)
     cos, sin, atan, atan2, acos, sqrt, pi, Eq -> the SymPy functions and constants
 Any other name (px, py, pz, l, theta2p, ...) becomes a plain real Symbol of that name.
 """
@@ -24,10 +24,10 @@ from typing import Any, Mapping
 
 import sympy as sp
 
-from derive.pointing import TARGET
-from derive.symbols import DISTANCES, FRAME_ORIGIN, G, Q
+from derive.symbolic.pointing import TARGET
+from derive.symbolic.symbols import DISTANCES, FRAME_ORIGIN, G, Q
 
-DOCUMENT_FILE = Path(__file__).resolve().parent / "data" / "document.toml"
+DOCUMENT_FILE = Path(__file__).resolve().parents[1] / "model" / "data" / "document.toml"
 
 _FUNCTIONS = {"cos": sp.cos, "sin": sp.sin, "atan": sp.atan, "atan2": sp.atan2, "acos": sp.acos, "sqrt": sp.sqrt,
               "pi": sp.pi, "Eq": sp.Eq}

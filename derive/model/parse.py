@@ -1,8 +1,8 @@
 """The ADE arm model data: loading, validation and the immutable objects the rest of the toolkit reads.
 
 Everything here is plain numbers from ``data/model.toml``. The right arm's tool/finger frames and mass
-properties are not in the file: :func:`load_model` derives them from the left arm by the sagittal
-mirror (:mod:`derive.mirror`).
+properties are not in the file: ``derive.load_model`` (derive.symbolic.arms) derives them from the
+left arm by the sagittal mirror. This layer imports nothing of the derivation.
 """
 
 from __future__ import annotations
@@ -11,14 +11,14 @@ import hashlib
 import math
 import tomllib
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cached_property, lru_cache
 from pathlib import Path
 from types import MappingProxyType
 from typing import Any, Mapping
 
 import sympy as sp
 
-DATA_FILE = Path(__file__).with_name("data") / "model.toml"
+DATA_FILE = Path(__file__).resolve().parent / "data" / "model.toml"
 ARMS = ("left", "right")
 LINK_FRAMES = ("1", "2", "3", "4")
 FIXED_FRAMES = ("tool", "finger_upper", "finger_lower")
@@ -60,9 +60,13 @@ class Body:
     inertia: Mat3
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class ArmModel:
-    """Everything known about one arm. Angles in rad, lengths in m, masses in kg."""
+    """Everything known about one arm. Angles in rad, lengths in m, masses in kg.
+
+    Immutable; equal and hashable by content (so derivations can be cached per model, including a
+    calibrated one built in memory).
+    """
 
     arm: str
     distances: Mapping[str, float]
@@ -79,6 +83,23 @@ class ArmModel:
     position_sign: tuple[float, float, float, float]
     torque_nm_per_unit: tuple[float, float, float, float]
     data_hash: str
+
+    @cached_property
+    def key(self) -> tuple:
+        """Every field, as nested tuples: the identity of this model's content."""
+        def freeze(v: Any) -> Any:
+            if isinstance(v, Mapping):
+                return tuple(sorted((k, freeze(x)) for k, x in v.items()))
+            if isinstance(v, (list, tuple)):
+                return tuple(freeze(x) for x in v)
+            return v
+        return tuple((f, freeze(getattr(self, f))) for f in self.__dataclass_fields__)
+
+    def __hash__(self) -> int:
+        return hash(self.key)
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, ArmModel) and self.key == other.key
 
 
 def _fail(field: str, problem: str) -> ValueError:
@@ -236,12 +257,13 @@ def parse_model_data(raw: Mapping[str, Any], data_hash: str = "") -> dict[str, A
 
 
 @lru_cache(maxsize=None)
-def _parsed(path: Path = DATA_FILE) -> dict[str, Any]:
+def parsed_file(path: Path = DATA_FILE) -> dict[str, Any]:
+    """The validated pieces of the model file at ``path`` (cached per path)."""
     blob = path.read_bytes()
     return parse_model_data(tomllib.loads(blob.decode("utf-8")), hashlib.sha256(blob).hexdigest())
 
 
-def _arm_model(arm: str, p: Mapping[str, Any], frames: Mapping[str, FixedFrame], bodies: Mapping[str, Body]) -> ArmModel:
+def arm_model(arm: str, p: Mapping[str, Any], frames: Mapping[str, FixedFrame], bodies: Mapping[str, Body]) -> ArmModel:
     dh, lo, hi = p["per_arm"][arm]
     return ArmModel(
         arm=arm,
@@ -267,17 +289,3 @@ def check_arm(arm: str) -> str:
     if arm not in ARMS:
         raise ValueError(f"arm must be one of {ARMS}, got {arm!r}")
     return arm
-
-
-@lru_cache(maxsize=None)
-def load_model(arm: str = "left") -> ArmModel:
-    """Load one arm. The right arm's fixed frames and bodies are the sagittal mirror of the left's."""
-    check_arm(arm)
-    p = _parsed()
-    left = _arm_model("left", p, p["frames"], p["bodies"])
-    if arm == "left":
-        return left
-    from derive.mirror import mirror_model  # mirror needs the kinematics of both DH tables
-
-    right_dh_only = _arm_model("right", p, p["frames"], p["bodies"])
-    return mirror_model(left, right_dh_only)

@@ -1,7 +1,7 @@
 """Exact workspace bounds: min and max distance (m) of the tool origin from the base origin.
 
 The distance r(q) = |0p_T(q)| (tool origin in the base frame, m) is taken from the symbolic WHERE of
-the arm (derive.kinematics.where, model numbers substituted) and optimised within the joint limits
+the arm (derive.symbolic.kinematics.where, model numbers substituted) and optimised within the joint limits
 (rad) two independent ways:
 - CasADi/IPOPT (casadi.nlpsol) on r^2 from several starting points, box-constrained to the limits;
 - dense sampling on a regular grid over theta2..theta4 (theta1 is a rotation about z0, which passes
@@ -20,9 +20,10 @@ import casadi as ca
 import numpy as np
 import sympy as sp
 
-from derive import kinematics as kin
-from derive.model import check_arm, load_model
-from derive.symbols import Q, parameter_values
+from derive.symbolic import kinematics as kin
+from derive.model.parse import check_arm
+from derive.symbolic.arms import load_model
+from derive.symbolic.symbols import Q, parameter_values
 
 #: Default grid steps (rad) for theta2, theta3, theta4 in :func:`grid_bounds`.
 GRID_STEPS = (np.radians(10.0), np.radians(1.0), np.radians(0.5))
@@ -155,7 +156,7 @@ def save_plot(path: Path, arm: str = "left", n: int = 20000, seed: int = 0) -> P
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from derive.numeric import where
+    from derive.numeric.api import where
 
     m = load_model(arm)
     q = np.random.default_rng(seed).uniform(m.q_min, m.q_max, (n, 4))

@@ -41,9 +41,12 @@ from derive.symbolic.arms import load_model
 from derive.symbolic.symbols import COM, DISTANCES, FRAME_ORIGIN, G, LINK_NAMES, MASS, PAYLOAD, Q, model_symbols, parameter_values
 
 #: Bump when the generated C changes for a reason other than the model data.
-GENERATOR_VERSION = f"derive {__version__} / codegen c-2"
+GENERATOR_VERSION = f"derive {__version__} / codegen c-3"
 TEMPLATE_DIR = Path(__file__).resolve().parents[2] / "templates" / "c"
 OUTPUT_FILES = ("ade_arm.h", "ade_arm.c", "CMakeLists.txt", "Makefile")
+#: Hand-written C that ade_arm.c.j2 includes verbatim (context key: the file name with '.' -> '_'):
+#: plain C files, so that editors, formatters and analyzers see C; the template keeps what it generates.
+HAND_WRITTEN_C = ("ik_search.c",)
 #: Further translation units of the same library, each rendered from templates/c/<name>.j2 with the
 #: context its function returns (merged over the main spec), and declared in ade_arm.h through a
 #: header fragment templates/c/<stem>.h.j2. Separate units keep the firmware budget of ade_arm.o
@@ -208,6 +211,9 @@ def ik_structure(arm: str) -> dict[str, sp.Expr]:
     pz = sp.Poly(p2[2], C3, S3)
     if pz.total_degree() > 1:
         raise ValueError("codegen: p_2z is not linear in cos/sin theta3")
+    for mono in ((1, 0), (0, 1), (0, 0)):  # P, S, R: the C closed-form theta3-limit pans need them affine
+        if sp.Poly(pz.coeff_monomial(C3**mono[0] * S3**mono[1]), C4, S4).total_degree() > 1:
+            raise ValueError("codegen: p_2z's coefficients are not affine in cos/sin theta4")
     r12 = links[1][:3, :3]
     expected = sp.Matrix([[sp.cos(Q[1]), -sp.sin(Q[1]), 0], [0, 0, 1], [-sp.sin(Q[1]), -sp.cos(Q[1]), 0]])
     if (r12 - expected).applyfunc(sp.simplify) != sp.zeros(3, 3):
@@ -367,6 +373,7 @@ def spec() -> dict[str, object]:
         "constants": [{"name": a, "upper": a.upper(), "constants": constants(a)} for a in ARMS],
         "arm": arm_spec("left"),
         "mirror": mirror_spec(),
+        **{name.replace(".", "_"): (TEMPLATE_DIR / name).read_text(encoding="utf-8") for name in HAND_WRITTEN_C},
     }
 
 

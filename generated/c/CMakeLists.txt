@@ -1,5 +1,5 @@
 # GENERATED FILE -- do not edit. Regenerate with `derive all` (templates/c/CMakeLists.txt.j2).
-# Generator: derive 0.1.0 / codegen c-2
+# Generator: derive 0.1.0 / codegen c-3
 # Model data sha256: 5698df9be5deee80f86650bbbdbeda2c1abaa6e1f38cd0ba87c7489ac3ecf778
 #
 # ADE arm C99 library. In a firmware project:

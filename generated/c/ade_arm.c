@@ -2,7 +2,7 @@
  * ade_arm.c -- kinematics, gravity, pointing and IK of the two 4-DOF ADE arms (IntRoLab Johnny-0).
  *
  * GENERATED FILE -- do not edit. Regenerate with `derive all` (templates/c/ade_arm.c.j2).
- * Generator: derive 0.1.0 / codegen c-2
+ * Generator: derive 0.1.0 / codegen c-3
  * Model data (derive/data/model.toml) sha256: 5698df9be5deee80f86650bbbdbeda2c1abaa6e1f38cd0ba87c7489ac3ecf778
  *
  * Expression bodies: the SymPy expressions of derive.symbolic.kinematics, derive.symbolic.gravity and derive.symbolic.pointing
@@ -45,43 +45,6 @@
 #endif
 #define ADE_PI ADE_R(3.14159265358979323846)
 
-/* ---- IK tuning (bounded work; each may be overridden with -D) ---- */
-#ifndef ADE_IK_SAMPLES
-#define ADE_IK_SAMPLES 12   /* pan samples over [q1_min, q1_max] (plus the seed's pan) */
-#endif
-#ifndef ADE_IK_GOLDEN
-#define ADE_IK_GOLDEN 12    /* golden-section iterations of the local pan refinement, per branch */
-#endif
-#ifndef ADE_IK_DENSE
-#define ADE_IK_DENSE 97     /* second, denser pan sampling when the first finds no solution */
-#endif
-#ifndef ADE_IK_REFINE
-#define ADE_IK_REFINE 2     /* branches refined by golden section (the most promising first) */
-#endif
-#ifndef ADE_IK_SIBLINGS
-#define ADE_IK_SIBLINGS 1   /* evaluate all four branches at every refinement point */
-#endif
-#ifndef ADE_IK_NEWTON
-#define ADE_IK_NEWTON 4     /* Newton polish steps */
-#endif
-#ifndef ADE_IK_LM
-#define ADE_IK_LM 40        /* projected Levenberg-Marquardt iterations (unreachable / fallback) */
-#endif
-#define ADE_IK_BIG ADE_R(1e20)      /* objective scale of infeasible points: BIG (1 + violation) */
-#define ADE_IK_COST_MAX ADE_R(1e19) /* rad^2: seed costs are capped here (below ADE_IK_BIG) */
-#define ADE_IK_R3_MIN ADE_R(1e-12)  /* m: below, the theta3 equation is degenerate */
-#define ADE_IK_LAMBDA0 ADE_R(1e-3)  /* m^2: initial LM damping of the fallback */
-#define ADE_IK_FAR ADE_R(100.0)     /* m: farther targets are solved for their direction (see ade_ik) */
-#ifdef ADE_SINGLE_PRECISION
-#define ADE_REAL_MAX ADE_R(3.40282347e38)
-#else
-#define ADE_REAL_MAX ADE_R(1.7976931348623157e308)
-#endif
-#ifdef ADE_SINGLE_PRECISION
-#define ADE_IK_LAMBDA_MIN ADE_R(1e-10)
-#else
-#define ADE_IK_LAMBDA_MIN ADE_R(1e-18)
-#endif
 
 /* ==== Model constants, left arm (SI units; source: derive/data/model.toml) ==== */
 #define ADE_LEFT_D2 (ADE_R(0.09471141)) /* m, 'Distance entre le repere 1 et le repere 2' (p. 32-34) */
@@ -753,12 +716,76 @@ ade_status ade_check_limits(ade_arm arm, const ade_real q[4])
     return ADE_OK;
 }
 
-/* ==== Inverse kinematics ====
+/* ==== Inverse kinematics (hand-written C: templates/c/ik_search.c, included verbatim by ade_arm.c.j2;
+ * the search design is documented in docs/c-ik.md) ====
+ *
  * For a pan angle t1 the target seen from O_2 in frame 1 is u = RotZ(-t1) target - (0, delta, 0).
  * theta4: k0 + k1 c4 + k2 s4 = |u|^2 (branch bit 0), theta3: P c3 + S s3 + R = u_y (branch bit 1),
- * theta2: (u_x, -u_z) = RotZ(theta2) (p_2x, p_2y). Each branch is exact wherever its acos arguments
- * are in [-1, 1]; the pan angle is searched (samples + golden section) for the in-limit solution
- * closest to the seed. */
+ * theta2: (u_x, -u_z) = RotZ(theta2) (p_2x, p_2y). The in-limit solutions form four curves q_b(t1);
+ * the one closest to the seed (sum of squared joint differences, the "cost") is searched:
+ *   1. the seed's pan: the best cost c0 found there bounds the search to the pan window
+ *      |t1 - seed_1| < sqrt(c0) (the cost of any q is at least (t1 - seed_1)^2). A seed next to a
+ *      solution (tracking) thus only searches a narrow window: that is the fast path, and the bound
+ *      is its fallback criterion (a wider window is searched whenever c0 is larger);
+ *   2. a pan grid over the window, the four branches of a pan evaluated together (shared theta4 and,
+ *      by pairs, theta3), plus the closed-form pans where theta4 or theta3 sits exactly at a limit or
+ *      theta4 at the edge of its domain (isolated solutions with joints at limits live there), plus
+ *      the crossings of a joint limit between grid samples, located by regula falsi;
+ *   3. Brent's minimisation (parabolic steps, golden fallback) of the best branches' cost around
+ *      their best point;
+ *   4. the answer, snapped into the limits, polished by Newton (damped least squares) steps and
+ *      accepted if its error is within ADE_IK_TOL_M less the rounding bound of the error itself.
+ * With no in-limit solution at all, projected Levenberg-Marquardt from each branch's least violating
+ * point gives the closest configuration (ADE_E_UNREACHABLE). */
+
+#ifndef ADE_IK_SAMPLES
+#define ADE_IK_SAMPLES 13 /* pan grid points over the full pan range (fewer over a narrower window) */
+#endif
+#ifndef ADE_IK_BRENT
+#define ADE_IK_BRENT 10 /* evaluations of the local minimisation, per refined branch */
+#endif
+#ifndef ADE_IK_REFINE
+#define ADE_IK_REFINE 2 /* branches refined (the most promising first) */
+#endif
+#ifndef ADE_IK_SECANT
+#define ADE_IK_SECANT 6 /* regula falsi steps locating a joint-limit crossing */
+#endif
+#ifndef ADE_IK_NEWTON
+#define ADE_IK_NEWTON 4 /* Newton polish steps */
+#endif
+#ifndef ADE_IK_CLOSEST
+#define ADE_IK_CLOSEST 4 /* Newton steps along the solution curve towards the seed (final closeness) */
+#endif
+#ifndef ADE_IK_LM
+#define ADE_IK_LM 40 /* projected Levenberg-Marquardt iterations (unreachable / fallback) */
+#endif
+#define ADE_IK_BIG ADE_R(1e20)      /* objective scale of infeasible points: BIG (1 + violation) */
+#define ADE_IK_COST_MAX ADE_R(1e19) /* rad^2: seed costs are capped here (below ADE_IK_BIG) */
+#define ADE_IK_R3_MIN ADE_R(1e-12)  /* m: below, the theta3 equation is degenerate */
+#define ADE_IK_LAMBDA0 ADE_R(1e-3)  /* m^2: initial LM damping of the fallback */
+#define ADE_IK_FAR ADE_R(100.0)     /* m: farther targets are solved for their direction (see ade_ik) */
+#define ADE_IK_CG ADE_R(0.3819660112501051)
+#define ADE_IK_STEP_MAX ADE_R(0.2) /* rad: longest step along the solution curve's tangent */ /* golden-section fraction (3 - sqrt 5) / 2 */
+#ifdef ADE_SINGLE_PRECISION
+#define ADE_REAL_MAX ADE_R(3.40282347e38)
+#define ADE_IK_LAMBDA_MIN ADE_R(1e-10)
+/* rad: a search point this close to the limits counts as in-limit (it is snapped and polished, and
+ * the final error test decides). Near a fold of the acos branches an angle is only known to about
+ * sqrt(unit roundoff) = 2.4e-4 rad. */
+#define ADE_IK_FEAS_EPS ADE_R(3e-4)
+#define ADE_IK_PAN_TOL ADE_R(1e-4) /* rad: pan resolution of the local minimisation */
+/* m: rounding bound of the float error |target - p_T(q)| (the FK entry bound 8e-7 m, see
+ * tests/firmware/main.c, plus the subtraction and norm): ADE_OK needs err <= ADE_IK_TOL_M - this, so
+ * that the true error, measured in double, is within ADE_IK_TOL_M. */
+#define ADE_IK_ERR_ROUND ADE_R(1.5e-6)
+#else
+#define ADE_REAL_MAX ADE_R(1.7976931348623157e308)
+#define ADE_IK_LAMBDA_MIN ADE_R(1e-18)
+#define ADE_IK_FEAS_EPS ADE_R(1e-7)
+#define ADE_IK_PAN_TOL ADE_R(1e-6)
+#define ADE_IK_ERR_ROUND ADE_R(1e-13)
+#endif
+#define ADE_IK_ACCEPT_M (ADE_IK_TOL_M - ADE_IK_ERR_ROUND)
 
 /* the left arm's limits (the right arm is solved as its mirror) */
 static const ade_real ik_lo[4] = {ADE_LEFT_Q1_MIN, ADE_LEFT_Q2_MIN, ADE_LEFT_Q3_MIN, ADE_LEFT_Q4_MIN};
@@ -767,14 +794,22 @@ static const ade_real ik_hi[4] = {ADE_LEFT_Q1_MAX, ADE_LEFT_Q2_MAX, ADE_LEFT_Q3_
 typedef struct {
     ade_real target[3]; /* left-arm frame (mirrored for the right arm), scaled if far */
     ade_real seed[4];   /* left-arm joints (mirrored for the right arm) */
+    ade_real lo, hi;    /* the pan window searched (within the pan limits) */
 } ik_ctx;
 
-/* a branch's best pan angle; its q is recomputed from t1 (ik_branch) when needed */
+/* the four branches at one pan angle */
 typedef struct {
-    ade_real score; /* cost (squared distance to the seed) or violation; ADE_IK_BIG: none yet */
-    ade_real t1;
+    ade_real q[4][4]; /* q[b]: joints of branch b (wrapped towards the limits, not clamped) */
+    ade_real v[4];    /* violation of branch b: acos-domain and limit excesses (rad), 0 if exact */
+} ik_pan;
+
+/* per branch: the best in-limit point and the least violating point found so far (pan angles) */
+typedef struct {
+    ade_real f[4], tf[4]; /* cost, ADE_IK_BIG if none yet */
+    ade_real v[4], tv[4]; /* violation, ADE_IK_BIG if none yet */
 } ik_best;
-#define IK_FOUND(b) ((b).score < ADE_IK_BIG)
+
+#define IK_FEASIBLE(v) ((v) <= ADE_IK_FEAS_EPS)
 
 static ade_real limit_excess(ade_real x, ade_real lo, ade_real hi)
 {
@@ -811,60 +846,80 @@ static ade_real clamp_unit(ade_real *a)
     return ADE_R(0.0);
 }
 
-/* Closed-form branch (bit 0: theta4 sign, bit 1: theta3 sign) at pan t1 (cos c1, sin s1). Writes q
- * (wrapped towards the seed, not clamped); returns the violation: 0 for an exact solution within the
- * limits, else the sum of acos-domain excesses and limit excesses (rad). cos/sin of theta4 and theta3
- * follow algebraically from the acos arguments (cos(beta -/+ alpha) with cos alpha = a). */
-static ade_real ik_branch(const ik_ctx *c, ade_real t1, ade_real c1, ade_real s1, int branch, ade_real q[4])
+static ade_real clamp_joint(ade_real x, int j)
+{
+    return x < ik_lo[j] ? ik_lo[j] : (x > ik_hi[j] ? ik_hi[j] : x);
+}
+
+/* p_2z = a[0] + a[1] c4 + a[2] s4 at theta3 = (c3, s3): P, S, R are affine in (c4, s4)
+ * (derive.emit.codegen.ik_structure checks it), so three evaluations give the coefficients. */
+static void ik_pz_affine(ade_real c3, ade_real s3, ade_real a[3])
+{
+    ade_real p[3];
+    ik_plane_left(ADE_R(0.0), ADE_R(0.0), p);
+    a[0] = p[0] * c3 + p[1] * s3 + p[2];
+    ik_plane_left(ADE_R(1.0), ADE_R(0.0), p);
+    a[1] = p[0] * c3 + p[1] * s3 + p[2] - a[0];
+    ik_plane_left(ADE_R(0.0), ADE_R(1.0), p);
+    a[2] = p[0] * c3 + p[1] * s3 + p[2] - a[0];
+}
+
+/* All four closed-form branches (bit 0: theta4 sign, bit 1: theta3 sign) at pan t1 (cos c1, sin s1),
+ * sharing theta4 and, by pairs, theta3. cos/sin of theta4 and theta3 follow algebraically from the
+ * acos arguments (cos(beta -/+ alpha) with cos alpha = a). */
+static void ik_eval_pan(const ik_ctx *c, ade_real t1, ade_real c1, ade_real s1, ik_pan *p)
 {
     ade_real k[4];
+    int i4, i3, j;
     ik_const_left(k); /* model constants only: folded by the compiler */
     {
-    const ade_real r4 = ADE_SQRT(k[1] * k[1] + k[2] * k[2]); /* |(k1, k2)| */
-    const ade_real cb4 = k[1] / r4; /* cos and sin of beta4 = atan2(k2, k1) */
-    const ade_real sb4 = k[2] / r4;
-    const ade_real ux = c1 * c->target[0] + s1 * c->target[1];
-    const ade_real uy = c1 * c->target[1] - s1 * c->target[0] - k[3];
-    const ade_real uz = c->target[2];
-    ade_real plane[3], p2[2];
-    ade_real a4, sa, a3, r3, c3, s3, c4, s4, v;
-    int i;
-    a4 = (ux * ux + uy * uy + uz * uz - k[0]) / r4;
-    v = clamp_unit(&a4);
-    sa = ADE_SQRT(ADE_R(1.0) - a4 * a4);
-    if (branch & 1) {
-        sa = -sa;
-    }
-    c4 = cb4 * a4 - sb4 * sa;
-    s4 = sb4 * a4 + cb4 * sa;
-    ik_plane_left(c4, s4, plane);
-    r3 = ADE_SQRT(plane[0] * plane[0] + plane[1] * plane[1]);
-    if (r3 > ADE_IK_R3_MIN) {
-        const ade_real cg = plane[0] / r3;
-        const ade_real sg = plane[1] / r3;
-        a3 = (uy - plane[2]) / r3;
-        v += clamp_unit(&a3);
-        sa = ADE_SQRT(ADE_R(1.0) - a3 * a3);
-        if (branch & 2) {
-            sa = -sa;
+        const ade_real r4 = ADE_SQRT(k[1] * k[1] + k[2] * k[2]); /* |(k1, k2)| */
+        const ade_real cb4 = k[1] / r4; /* cos and sin of beta4 = atan2(k2, k1) */
+        const ade_real sb4 = k[2] / r4;
+        const ade_real ux = c1 * c->target[0] + s1 * c->target[1];
+        const ade_real uy = c1 * c->target[1] - s1 * c->target[0] - k[3];
+        const ade_real uz = c->target[2];
+        ade_real a4 = (ux * ux + uy * uy + uz * uz - k[0]) / r4;
+        const ade_real v4 = clamp_unit(&a4);
+        const ade_real sa4 = ADE_SQRT(ADE_R(1.0) - a4 * a4);
+        for (i4 = 0; i4 < 2; ++i4) {
+            const ade_real sa = i4 ? -sa4 : sa4;
+            const ade_real c4 = cb4 * a4 - sb4 * sa;
+            const ade_real s4 = sb4 * a4 + cb4 * sa;
+            const ade_real th4 = wrap_joint(ADE_ATAN2(s4, c4), ik_lo[3], ik_hi[3]);
+            ade_real plane[3], a3, v3, sa3, cg = ADE_R(1.0), sg = ADE_R(0.0);
+            ik_plane_left(c4, s4, plane);
+            {
+                const ade_real r3 = ADE_SQRT(plane[0] * plane[0] + plane[1] * plane[1]);
+                if (r3 > ADE_IK_R3_MIN) {
+                    cg = plane[0] / r3;
+                    sg = plane[1] / r3;
+                    a3 = (uy - plane[2]) / r3;
+                    v3 = clamp_unit(&a3);
+                } else { /* degenerate: theta3 free; the seed's value */
+                    v3 = ADE_FABS(uy - plane[2]);
+                    a3 = ADE_COS(c->seed[2]);
+                }
+            }
+            sa3 = ADE_SQRT(ADE_R(1.0) - a3 * a3);
+            for (i3 = 0; i3 < 2; ++i3) {
+                const int b = i4 | (i3 << 1);
+                const ade_real sb = i3 ? -sa3 : sa3;
+                const ade_real c3 = cg * a3 - sg * sb;
+                const ade_real s3 = sg * a3 + cg * sb;
+                ade_real p2[2], v = v4 + v3;
+                ik_p2xy_left(c3, s3, c4, s4, p2);
+                /* theta2 = angle from (p_2x, p_2y) to (u_x, -u_z) */
+                p->q[b][0] = t1; /* within the pan window by construction */
+                p->q[b][1] = wrap_joint(ADE_ATAN2(p2[0] * (-uz) - p2[1] * ux, p2[0] * ux - p2[1] * uz), ik_lo[1], ik_hi[1]);
+                p->q[b][2] = wrap_joint(ADE_ATAN2(s3, c3), ik_lo[2], ik_hi[2]);
+                p->q[b][3] = th4;
+                for (j = 1; j < 4; ++j) {
+                    v += limit_excess(p->q[b][j], ik_lo[j], ik_hi[j]);
+                }
+                p->v[b] = v;
+            }
         }
-        c3 = cg * a3 - sg * sa;
-        s3 = sg * a3 + cg * sa;
-    } else {
-        v += ADE_FABS(uy - plane[2]);
-        c3 = ADE_COS(c->seed[2]);
-        s3 = ADE_SIN(c->seed[2]);
-    }
-    ik_p2xy_left(c3, s3, c4, s4, p2);
-    /* theta2 = angle from (p_2x, p_2y) to (u_x, -u_z) */
-    q[0] = t1; /* within [lo, hi] by construction */
-    q[1] = wrap_joint(ADE_ATAN2(p2[0] * (-uz) - p2[1] * ux, p2[0] * ux - p2[1] * uz), ik_lo[1], ik_hi[1]);
-    q[2] = wrap_joint(ADE_ATAN2(s3, c3), ik_lo[2], ik_hi[2]);
-    q[3] = wrap_joint(ADE_ATAN2(s4, c4), ik_lo[3], ik_hi[3]);
-    for (i = 1; i < 4; ++i) {
-        v += limit_excess(q[i], ik_lo[i], ik_hi[i]);
-    }
-    return v;
     }
 }
 
@@ -876,72 +931,306 @@ static ade_real seed_cost(const ik_ctx *c, const ade_real q[4])
         const ade_real d = q[i] - c->seed[i];
         s += d * d;
     }
-    return s;
+    return s < ADE_IK_COST_MAX ? s : ADE_IK_COST_MAX; /* absurd seeds: ties, still a solution */
 }
 
-/* Evaluate branch at t1; update the branch's best feasible solution (fb) and least violating one (vb).
- * Returns the objective: the seed cost if feasible, else ADE_IK_BIG (1 + violation), which ranks every
- * infeasible point after every solution and keeps the violation resolvable (BIG + v would round to BIG). */
-static ade_real ik_eval(const ik_ctx *c, ade_real t1, ade_real c1, ade_real s1, int branch, ik_best *fb, ik_best *vb)
+/* Evaluate the four branches at t1 and record them in *best. Returns the objective of ``branch``:
+ * its cost if in limits, else ADE_IK_BIG (1 + violation), which ranks every infeasible point after
+ * every solution and keeps the violation resolvable (BIG + v would round to BIG). */
+static ade_real ik_visit(const ik_ctx *c, ade_real t1, ik_best *best, ik_pan *p, int branch)
 {
-    ade_real q[4];
-    const ade_real v = ik_branch(c, t1, c1, s1, branch, q);
-    if (v == ADE_R(0.0)) {
-        ade_real cost = seed_cost(c, q);
-        cost = cost < ADE_IK_COST_MAX ? cost : ADE_IK_COST_MAX; /* absurd seeds: ties, still a solution */
-        if (cost < fb->score) {
-            fb->score = cost;
-            fb->t1 = t1;
-        }
-        return cost;
-    }
-    if (v < vb->score) {
-        vb->score = v;
-        vb->t1 = t1;
-    }
-    return ADE_IK_BIG * (ADE_R(1.0) + v);
-}
-
-/* Objective of ``branch`` at t1 (every branch for branch < 0, which returns 0); with ADE_IK_SIBLINGS,
- * the other branches are evaluated at the same pan angle too (their solutions can live in narrow pan
- * intervals next to this branch's optimum). */
-static ade_real ik_eval_at(const ik_ctx *c, ade_real t1, int branch, ik_best fb[4], ik_best vb[4])
-{
-    const ade_real c1 = ADE_COS(t1);
-    const ade_real s1 = ADE_SIN(t1);
-    ade_real f = ADE_R(0.0);
+    ade_real obj = ADE_IK_BIG;
     int b;
+    ik_eval_pan(c, t1, ADE_COS(t1), ADE_SIN(t1), p);
     for (b = 0; b < 4; ++b) {
-        if (b == branch || branch < 0 || ADE_IK_SIBLINGS) {
-            const ade_real v = ik_eval(c, t1, c1, s1, b, &fb[b], &vb[b]);
-            f = (b == branch) ? v : f;
+        const ade_real v = p->v[b];
+        ade_real o;
+        if (IK_FEASIBLE(v)) {
+            o = seed_cost(c, p->q[b]);
+            if (o < best->f[b]) {
+                best->f[b] = o;
+                best->tf[b] = t1;
+            }
+        } else {
+            o = ADE_IK_BIG * (ADE_R(1.0) + v);
         }
+        if (v < best->v[b]) {
+            best->v[b] = v;
+            best->tv[b] = t1;
+        }
+        obj = (b == branch) ? o : obj;
     }
-    return f;
+    return obj;
 }
 
-/* Golden-section search of the branch objective over [a, b] (bounded iterations). */
-static void ik_golden(const ik_ctx *c, ade_real a, ade_real b, int branch, ik_best fb[4], ik_best vb[4])
+/* Pan angle t1 with c1 ty - s1 tx = w (the target's y in frame 1 rotated by -t1), sign +/-1:
+ * t1 = -psi +/- acos(w / rho). Returns 0 if there is none. */
+static int ik_pan_of_w(const ik_ctx *c, ade_real w, ade_real sign, ade_real *t1)
 {
-    const ade_real r = ADE_R(0.6180339887498949);
-    ade_real x1 = b - r * (b - a);
-    ade_real x2 = a + r * (b - a);
-    ade_real f1 = ik_eval_at(c, x1, branch, fb, vb);
-    ade_real f2 = ik_eval_at(c, x2, branch, fb, vb);
-    int it;
-    for (it = 0; it < ADE_IK_GOLDEN; ++it) {
-        if (f1 < f2) {
-            b = x2;
-            x2 = x1;
-            f2 = f1;
-            x1 = b - r * (b - a);
-            f1 = ik_eval_at(c, x1, branch, fb, vb);
+    const ade_real tx = c->target[0], ty = c->target[1];
+    const ade_real rho = ADE_SQRT(tx * tx + ty * ty);
+    ade_real a;
+    if (!(rho > ADE_R(0.0))) {
+        return 0;
+    }
+    a = w / rho;
+    if (a > ADE_R(1.0) || a < ADE_R(-1.0)) {
+        return 0;
+    }
+    *t1 = wrap_angle(sign * ADE_ACOS(a) - ADE_ATAN2(tx, ty));
+    return *t1 >= c->lo && *t1 <= c->hi;
+}
+
+/* Visit the pans where |p_2|^2 = n2 (theta4 fixed): u_y = (|t|^2 - delta^2 - n2) / (2 delta). */
+static void ik_visit_n2(const ik_ctx *c, ade_real n2, ik_best *best, ik_pan *p)
+{
+    ade_real k[4], t1;
+    int s;
+    ik_const_left(k);
+    {
+        const ade_real t2 = c->target[0] * c->target[0] + c->target[1] * c->target[1] + c->target[2] * c->target[2];
+        const ade_real w = (t2 - k[3] * k[3] - n2) / (ADE_R(2.0) * k[3]) + k[3];
+        for (s = -1; s <= 1; s += 2) {
+            if (ik_pan_of_w(c, w, (ade_real)s, &t1)) {
+                (void)ik_visit(c, t1, best, p, -1);
+            }
+        }
+    }
+}
+
+/* The closed-form critical pans within the window: theta4 at each limit and at both edges of its
+ * domain (|u|^2 = k0 +/- r4: the arm's reach at that pan is extremal), theta3 at each limit (then
+ * |p_2|^2 + 2 delta p_2z = |t|^2 - delta^2 is affine in (c4, s4): two theta4, each with two pans).
+ * Solutions that are isolated points with joints at limits are exactly here. */
+static ADE_NOINLINE void ik_critical(const ik_ctx *c, ik_best *best, ik_pan *p)
+{
+    ade_real k[4], r4, a[3];
+    int i, s;
+    ik_const_left(k);
+    r4 = ADE_SQRT(k[1] * k[1] + k[2] * k[2]);
+    for (i = 0; i < 2; ++i) {
+        const ade_real l4 = i ? ik_hi[3] : ik_lo[3];
+        ik_visit_n2(c, k[0] + k[1] * ADE_COS(l4) + k[2] * ADE_SIN(l4), best, p);
+        ik_visit_n2(c, k[0] + (i ? r4 : -r4), best, p);
+    }
+    for (i = 0; i < 2; ++i) {
+        const ade_real l3 = i ? ik_hi[2] : ik_lo[2];
+        const ade_real t2 = c->target[0] * c->target[0] + c->target[1] * c->target[1] + c->target[2] * c->target[2];
+        ade_real ca, cb, cr, n, d;
+        ik_pz_affine(ADE_COS(l3), ADE_SIN(l3), a);
+        /* ca c4 + cb s4 = cr */
+        ca = k[1] + ADE_R(2.0) * k[3] * a[1];
+        cb = k[2] + ADE_R(2.0) * k[3] * a[2];
+        cr = t2 - k[3] * k[3] - k[0] - ADE_R(2.0) * k[3] * a[0];
+        n = ca * ca + cb * cb;
+        d = n - cr * cr;
+        if (!(n > ADE_R(0.0)) || d < ADE_R(0.0)) {
+            continue;
+        }
+        d = ADE_SQRT(d);
+        for (s = -1; s <= 1; s += 2) {
+            const ade_real c4 = (ca * cr - (ade_real)s * cb * d) / n;
+            const ade_real s4 = (cb * cr + (ade_real)s * ca * d) / n;
+            ik_visit_n2(c, k[0] + k[1] * c4 + k[2] * s4, best, p);
+        }
+    }
+}
+
+/* Regula falsi (Illinois) on g(t) = q_branch,j(t) - lim between ta and tb (g of opposite signs):
+ * the pan where branch's joint j crosses its limit; every point evaluated is recorded. */
+static ADE_NOINLINE void ik_crossing(const ik_ctx *c, int branch, int j, ade_real lim, ade_real ta, ade_real ga,
+                                     ade_real tb, ade_real gb, ik_best *best)
+{
+    ik_pan p;
+    int it, side = 0;
+    for (it = 0; it < ADE_IK_SECANT; ++it) {
+        const ade_real t = (ta * gb - tb * ga) / (gb - ga);
+        ade_real g;
+        (void)ik_visit(c, t, best, &p, -1);
+        g = p.q[branch][j] - lim;
+        if (ADE_FABS(g) < ADE_R(0.25) * ADE_IK_FEAS_EPS) {
+            break;
+        }
+        if ((g < ADE_R(0.0)) == (ga < ADE_R(0.0))) {
+            ta = t;
+            ga = g;
+            if (side == -1) {
+                gb *= ADE_HALF;
+            }
+            side = -1;
         } else {
-            a = x1;
-            x1 = x2;
-            f1 = f2;
-            x2 = a + r * (b - a);
-            f2 = ik_eval_at(c, x2, branch, fb, vb);
+            tb = t;
+            gb = g;
+            if (side == 1) {
+                ga *= ADE_HALF;
+            }
+            side = 1;
+        }
+    }
+}
+
+/* Between two grid samples (previous: qa, va; current: p), locate the limit crossings of the
+ * branches whose in-limit status changes there and whose other conditions hold at both ends. */
+static void ik_brackets(const ik_ctx *c, ade_real ta, const ik_pan *pa, ade_real tb, const ik_pan *pb,
+                        ik_best *best)
+{
+    int b, j;
+    for (b = 0; b < 4; ++b) {
+        if (IK_FEASIBLE(pa->v[b]) == IK_FEASIBLE(pb->v[b])) {
+            continue;
+        }
+        for (j = 1; j < 4; ++j) {
+            int i;
+            for (i = 0; i < 2; ++i) {
+                const ade_real lim = i ? ik_hi[j] : ik_lo[j];
+                const ade_real ga = pa->q[b][j] - lim;
+                const ade_real gb = pb->q[b][j] - lim;
+                if ((ga < ADE_R(0.0)) != (gb < ADE_R(0.0)) && ADE_FABS(ga - gb) < ADE_R(1.0)) {
+                    ik_crossing(c, b, j, lim, ta, ga, tb, gb, best);
+                }
+            }
+        }
+    }
+}
+
+/* The pan grid over the window [c->lo, c->hi]: at most ADE_IK_SAMPLES points, spaced no wider than
+ * the full range's grid; returns the spacing. */
+static ADE_NOINLINE ade_real ik_grid(const ik_ctx *c, ik_best *best)
+{
+    ik_pan p[2];
+    const ade_real hmax = (ik_hi[0] - ik_lo[0]) / (ade_real)(ADE_IK_SAMPLES - 1);
+    const ade_real width = c->hi - c->lo;
+    int n = (int)(width / hmax) + 2, k;
+    ade_real h, t = c->lo;
+    n = n < 3 ? 3 : (n > ADE_IK_SAMPLES ? ADE_IK_SAMPLES : n);
+    h = width / (ade_real)(n - 1);
+    (void)ik_visit(c, t, best, &p[0], -1);
+    for (k = 1; k < n; ++k) {
+        const ade_real tn = (k == n - 1) ? c->hi : c->lo + (ade_real)k * h;
+        (void)ik_visit(c, tn, best, &p[k & 1], -1);
+        ik_brackets(c, t, &p[(k - 1) & 1], tn, &p[k & 1], best);
+        t = tn;
+    }
+    return h;
+}
+
+/* Brent's minimisation of ``branch``'s objective over [a, b] from x (objective fx): parabolic
+ * steps through the three best points, golden-section steps when the parabola is not trusted. */
+static ADE_NOINLINE void ik_brent(const ik_ctx *c, int branch, ade_real a, ade_real b, ade_real x, ade_real fx,
+                                  ik_best *best)
+{
+    ik_pan p;
+    ade_real w = x, v = x, fw = fx, fv = fx, d = ADE_R(0.0), e = ADE_R(0.0);
+    int it;
+    for (it = 0; it < ADE_IK_BRENT; ++it) {
+        const ade_real m = ADE_HALF * (a + b);
+        const ade_real tol = ADE_IK_PAN_TOL;
+        ade_real u, fu;
+        int golden = 1;
+        if (ADE_FABS(x - m) <= ADE_R(2.0) * tol - ADE_HALF * (b - a)) {
+            break;
+        }
+        if (ADE_FABS(e) > tol) {
+            ade_real r = (x - w) * (fx - fv);
+            ade_real q = (x - v) * (fx - fw);
+            ade_real pp = (x - v) * q - (x - w) * r;
+            const ade_real etemp = e;
+            q = ADE_R(2.0) * (q - r);
+            if (q > ADE_R(0.0)) {
+                pp = -pp;
+            }
+            q = ADE_FABS(q);
+            if (ADE_FABS(pp) < ADE_FABS(ADE_HALF * q * etemp) && pp > q * (a - x) && pp < q * (b - x)) {
+                e = d;
+                d = pp / q;
+                u = x + d;
+                if (u - a < ADE_R(2.0) * tol || b - u < ADE_R(2.0) * tol) {
+                    d = (m > x) ? tol : -tol;
+                }
+                golden = 0;
+            }
+        }
+        if (golden) {
+            e = (x >= m) ? a - x : b - x;
+            d = ADE_IK_CG * e;
+        }
+        u = ADE_FABS(d) >= tol ? x + d : x + (d > ADE_R(0.0) ? tol : -tol);
+        fu = ik_visit(c, u, best, &p, branch);
+        if (fu <= fx) {
+            if (u >= x) {
+                a = x;
+            } else {
+                b = x;
+            }
+            v = w;
+            fv = fw;
+            w = x;
+            fw = fx;
+            x = u;
+            fx = fu;
+        } else {
+            if (u < x) {
+                a = u;
+            } else {
+                b = u;
+            }
+            if (fu <= fw || w == x) {
+                v = w;
+                fv = fw;
+                w = u;
+                fw = fu;
+            } else if (fu <= fv || v == x || v == w) {
+                v = u;
+                fv = fu;
+            }
+        }
+    }
+}
+
+/* index of the branch with the least cost not yet done, or -1 */
+static int ik_pick(const ik_best *best, const int done[4])
+{
+    int b, pick = -1;
+    for (b = 0; b < 4; ++b) {
+        if (!done[b] && best->f[b] < ADE_IK_BIG && (pick < 0 || best->f[b] < best->f[pick])) {
+            pick = b;
+        }
+    }
+    return pick;
+}
+
+/* The whole search (see the top of this section) into *best. */
+static ADE_NOINLINE void ik_search(ik_ctx *c, ik_best *best)
+{
+    ik_pan p;
+    ade_real s1 = c->seed[0], h, c0 = ADE_IK_BIG;
+    int b, k, done[4] = {0, 0, 0, 0};
+    for (b = 0; b < 4; ++b) {
+        best->f[b] = best->v[b] = ADE_IK_BIG;
+        best->tf[b] = best->tv[b] = ADE_R(0.0);
+    }
+    c->lo = ik_lo[0];
+    c->hi = ik_hi[0];
+    (void)ik_visit(c, clamp_joint(s1, 0), best, &p, -1);
+    for (b = 0; b < 4; ++b) {
+        c0 = best->f[b] < c0 ? best->f[b] : c0;
+    }
+    if (c0 < ADE_IK_BIG) { /* only pans within sqrt(c0) of the seed's can do better */
+        const ade_real r = ADE_SQRT(c0);
+        c->lo = s1 - r > c->lo ? s1 - r : c->lo;
+        c->hi = s1 + r < c->hi ? s1 + r : c->hi;
+    }
+    h = ik_grid(c, best);
+    ik_critical(c, best, &p);
+    for (k = 0; k < ADE_IK_REFINE; ++k) {
+        const int pick = ik_pick(best, done);
+        if (pick < 0) {
+            break;
+        }
+        done[pick] = 1;
+        {
+            const ade_real t = best->tf[pick];
+            ik_brent(c, pick, t - h > c->lo ? t - h : c->lo, t + h < c->hi ? t + h : c->hi, t, best->f[pick], best);
         }
     }
 }
@@ -1019,7 +1308,7 @@ static ade_real ik_refine(const ik_ctx *c, ade_real q[4], int iterations, ade_re
     ade_real e[3], trial[4], err, err_t;
     int it, j;
     for (j = 0; j < 4; ++j) {
-        q[j] = q[j] < ik_lo[j] ? ik_lo[j] : (q[j] > ik_hi[j] ? ik_hi[j] : q[j]);
+        q[j] = clamp_joint(q[j], j);
     }
     err = pos_error(c, q, e);
     for (it = 0; it < iterations && err > ADE_R(0.01) * ADE_IK_TOL_M; ++it) {
@@ -1027,8 +1316,7 @@ static ade_real ik_refine(const ik_ctx *c, ade_real q[4], int iterations, ade_re
             break;
         }
         for (j = 0; j < 4; ++j) {
-            const ade_real x = q[j] + trial[j];
-            trial[j] = x < ik_lo[j] ? ik_lo[j] : (x > ik_hi[j] ? ik_hi[j] : x);
+            trial[j] = clamp_joint(q[j] + trial[j], j);
         }
         err_t = pos_error(c, trial, e);
         if (err_t < err) {
@@ -1041,50 +1329,6 @@ static ade_real ik_refine(const ik_ctx *c, ade_real q[4], int iterations, ade_re
         }
     }
     return err;
-}
-
-/* Branch (f1, v1) more promising than (f2, v2): a solution beats none; then lower cost / violation. */
-static int ik_better(const ik_best *f1, const ik_best *v1, const ik_best *f2, const ik_best *v2)
-{
-    if (IK_FOUND(*f1) != IK_FOUND(*f2)) {
-        return IK_FOUND(*f1);
-    }
-    return IK_FOUND(*f1) ? f1->score < f2->score : v1->score < v2->score;
-}
-
-/* Sample the pan range (uniform grid plus the seed's pan), then refine the
- * best branches around their best sample: the best solution if any, else the least violating point. */
-static void ik_search(const ik_ctx *c, int samples, ik_best fb[4], ik_best vb[4])
-{
-    const ade_real lo = ik_lo[0];
-    const ade_real hi = ik_hi[0];
-    const ade_real h = (hi - lo) / (ade_real)(samples - 1);
-    ade_real t1, a, b;
-    int k, branch, done[4] = {0, 0, 0, 0};
-    for (k = 0; k < samples; ++k) {
-        (void)ik_eval_at(c, (k == samples - 1) ? hi : lo + (ade_real)k * h, -1, fb, vb);
-    }
-    (void)ik_eval_at(c, c->seed[0] < lo ? lo : (c->seed[0] > hi ? hi : c->seed[0]), -1, fb, vb);
-    /* refine the ADE_IK_REFINE most promising branches: feasible ones by cost, then by violation */
-    for (k = 0; k < ADE_IK_REFINE; ++k) {
-        int pick = -1;
-        for (branch = 0; branch < 4; ++branch) {
-            if (done[branch] || (!IK_FOUND(fb[branch]) && !IK_FOUND(vb[branch]))) {
-                continue;
-            }
-            if (pick < 0 || ik_better(&fb[branch], &vb[branch], &fb[pick], &vb[pick])) {
-                pick = branch;
-            }
-        }
-        if (pick < 0) {
-            break;
-        }
-        done[pick] = 1;
-        t1 = IK_FOUND(fb[pick]) ? fb[pick].t1 : vb[pick].t1;
-        a = t1 - h < lo ? lo : t1 - h;
-        b = t1 + h > hi ? hi : t1 + h;
-        ik_golden(c, a, b, pick, fb, vb);
-    }
 }
 
 /* |p_T(q) - target| for any finite target, without overflow (scaled norm, capped at ADE_REAL_MAX). */
@@ -1107,108 +1351,131 @@ static ADE_NOINLINE ade_real true_distance(const ade_real q[4], const ade_real t
     return d <= ADE_REAL_MAX ? d : ADE_REAL_MAX;
 }
 
-/* The outcome of the pan search: the branches worth refining, best first, at their pan angles. */
-typedef struct {
-    ade_real t1[4];
-    unsigned char branch[4];
-    unsigned char n;        /* number of candidates */
-    unsigned char feasible; /* 1: candidate 0 is an exact in-limit solution (the one closest to the seed) */
-} ik_plan;
-
-/* Pan search (ik_search, then the dense one if it found no solution) condensed into a plan: the best
- * solution if any, else every branch's least violating point, least violating first. Kept out of line
- * so that its frame and the refinement's are never on the stack together. */
-static ADE_NOINLINE void ik_plan_search(const ik_ctx *c, ik_plan *plan)
+/* The tangent of the solution curve at q: the null vector n of the 3x4 position Jacobian,
+ * n_j = (-1)^j det(J without column j). Returns |n|^2. */
+static ade_real ik_tangent(const ade_real q[4], ade_real n[4])
 {
-    ik_best fb[4], vb[4];
-    int i, k;
-    for (i = 0; i < 4; ++i) {
-        fb[i].score = vb[i].score = ADE_IK_BIG;
-        fb[i].t1 = vb[i].t1 = ADE_R(0.0);
+    ade_real J[12], s = ADE_R(0.0);
+    int j;
+    jac_v_left(q, J);
+    for (j = 0; j < 4; ++j) {
+        const int a = j == 0 ? 1 : 0, b = j <= 1 ? 2 : 1, d = j <= 2 ? 3 : 2;
+        const ade_real det = J[a] * (J[4 + b] * J[8 + d] - J[4 + d] * J[8 + b]) -
+                             J[b] * (J[4 + a] * J[8 + d] - J[4 + d] * J[8 + a]) +
+                             J[d] * (J[4 + a] * J[8 + b] - J[4 + b] * J[8 + a]);
+        n[j] = (j & 1) ? -det : det;
+        s += n[j] * n[j];
     }
-    /* one call site, so the search is inlined here (one frame less on the deepest path) */
-    for (k = 0; k < 2; ++k) {
-        ik_search(c, k == 0 ? ADE_IK_SAMPLES : ADE_IK_DENSE, fb, vb); /* dense: narrow feasible pan intervals */
-        if (IK_FOUND(fb[0]) || IK_FOUND(fb[1]) || IK_FOUND(fb[2]) || IK_FOUND(fb[3])) {
+    return s;
+}
+
+/* Newton steps on the seed cost along the solution curve from the accepted solution q (error err):
+ * a step along the tangent to the cost's minimum on the tangent line, clamped into the limits, then
+ * back onto the curve by the Newton polish; kept only if it stays a solution and the cost drops.
+ * This makes the answer a local minimum of the cost in joint space, whatever the pan search's
+ * resolution (the curve can turn fast in the pan parameter, near the folds of the branches). */
+static ADE_NOINLINE ade_real ik_closest(const ik_ctx *c, ade_real q[4], ade_real err)
+{
+    ade_real n[4], t[4], cost = seed_cost(c, q);
+    int it, j;
+    for (it = 0; it < ADE_IK_CLOSEST; ++it) {
+        const ade_real nn = ik_tangent(q, n);
+        ade_real g = ADE_R(0.0), step, e, ct;
+        if (!(nn > ADE_R(0.0))) {
             break;
         }
-    }
-    plan->n = 0;
-    plan->feasible = 0;
-    for (i = 0; i < 4; ++i) {
-        if (IK_FOUND(fb[i]) && (!plan->feasible || fb[i].score < fb[plan->branch[0]].score)) {
-            plan->feasible = 1;
-            plan->n = 1;
-            plan->branch[0] = (unsigned char)i;
-            plan->t1[0] = fb[i].t1;
+        for (j = 0; j < 4; ++j) {
+            g += n[j] * (c->seed[j] - q[j]);
         }
-    }
-    while (!plan->feasible && plan->n < 4) {
-        int pick = -1;
-        for (k = 0; k < 4; ++k) {
-            if (IK_FOUND(vb[k]) && (pick < 0 || vb[k].score < vb[pick].score)) {
-                pick = k;
+        step = g / nn; /* along n: d = step n */
+        {
+            const ade_real len = ADE_FABS(step) * ADE_SQRT(nn);
+            if (len > ADE_IK_STEP_MAX) {
+                step *= ADE_IK_STEP_MAX / len;
             }
         }
-        if (pick < 0) {
+        for (j = 0; j < 4; ++j) {
+            t[j] = q[j] + step * n[j];
+        }
+        e = ik_refine(c, t, ADE_IK_NEWTON, ADE_IK_LAMBDA_MIN);
+        ct = seed_cost(c, t);
+        if (!(e <= ADE_IK_ACCEPT_M) || !(ct < cost)) {
             break;
         }
-        vb[pick].score = ADE_IK_BIG;
-        plan->branch[plan->n] = (unsigned char)pick;
-        plan->t1[plan->n] = vb[pick].t1;
-        ++plan->n;
-    }
-}
-
-/* q of the plan's candidate i (the closed-form branch at its pan angle) */
-static ADE_NOINLINE void ik_recall(const ik_ctx *c, const ik_plan *plan, int i, ade_real q[4])
-{
-    const ade_real t1 = plan->t1[i];
-    (void)ik_branch(c, t1, ADE_COS(t1), ADE_SIN(t1), plan->branch[i], q);
-}
-
-/* The plan turned into q (left-arm joints) and its distance to the target (m): a few Newton steps on
- * the solution, or, with none, projected LM from each candidate (best first) keeping the closest (the
- * winner is recomputed rather than copied aside: the refinement is deterministic, and a copy would
- * sit on the deepest stack path). */
-static ade_real ik_finish(const ik_ctx *c, const ik_plan *plan, ade_real q[4])
-{
-    ade_real err, e;
-    int i, best = -1;
-    if (plan->feasible) {
-        ik_recall(c, plan, 0, q);
-        return ik_refine(c, q, ADE_IK_NEWTON, ADE_IK_LAMBDA_MIN);
-    }
-    copy_n(q, c->seed, 4);
-    err = ik_refine(c, q, 0, ADE_IK_LAMBDA0); /* the clamped seed: a finite fallback */
-    for (i = 0; i < plan->n && err > ADE_IK_TOL_M; ++i) {
-        ik_recall(c, plan, i, q);
-        e = ik_refine(c, q, ADE_IK_LM, ADE_IK_LAMBDA0);
-        if (e < err) {
-            err = e;
-            best = i;
+        copy_n(q, t, 4);
+        err = e;
+        if (cost - ct < ADE_IK_PAN_TOL * ADE_IK_PAN_TOL) {
+            break;
         }
-    }
-    if (plan->n == 0) { /* unreachable in practice: every sample yields a violation or a solution */
-        copy_n(q, c->seed, 4);
-        return ik_refine(c, q, ADE_IK_LM, ADE_IK_LAMBDA0);
-    }
-    if (best < 0) {
-        copy_n(q, c->seed, 4);
-        return ik_refine(c, q, 0, ADE_IK_LAMBDA0);
-    }
-    if (best != i - 1) {
-        ik_recall(c, plan, best, q);
-        err = ik_refine(c, q, ADE_IK_LM, ADE_IK_LAMBDA0);
+        cost = ct;
     }
     return err;
+}
+
+/* q of branch b at pan t1 (the closed-form branch, recomputed) */
+static ADE_NOINLINE void ik_recall(const ik_ctx *c, ade_real t1, int b, ade_real q[4])
+{
+    ik_pan p;
+    ik_eval_pan(c, t1, ADE_COS(t1), ADE_SIN(t1), &p);
+    copy_n(q, p.q[b], 4);
+}
+
+/* The search turned into q (left-arm joints) and its distance to the target (m): Newton steps on the
+ * best solution; if it does not reach the acceptance bound (or there is none), projected LM from each
+ * branch's best or least violating point, best first, keeping the closest (the winner is recomputed
+ * rather than copied aside: the refinement is deterministic, and a copy would sit on the deepest
+ * stack path). */
+static ade_real ik_finish(const ik_ctx *c, const ik_best *best, ade_real q[4])
+{
+    ade_real err = ADE_REAL_MAX, e;
+    int done[4] = {0, 0, 0, 0}, b, k, win = -1;
+    const int pick = ik_pick(best, done);
+    if (pick >= 0) {
+        ik_recall(c, best->tf[pick], pick, q);
+        err = ik_refine(c, q, ADE_IK_NEWTON, ADE_IK_LAMBDA_MIN);
+        if (err <= ADE_IK_ACCEPT_M) {
+            return ik_closest(c, q, err);
+        }
+    }
+    /* fallback: LM from every branch's best or least violating point, least violating first */
+    for (k = 0; k < 4; ++k) {
+        int cand = -1;
+        for (b = 0; b < 4; ++b) {
+            if (!done[b] && best->v[b] < ADE_IK_BIG && (cand < 0 || best->v[b] < best->v[cand])) {
+                cand = b;
+            }
+        }
+        if (cand < 0) {
+            break;
+        }
+        done[cand] = 1;
+        ik_recall(c, best->f[cand] < ADE_IK_BIG ? best->tf[cand] : best->tv[cand], cand, q);
+        e = ik_refine(c, q, ADE_IK_LM, ADE_IK_LAMBDA0);
+        if (e <= ADE_IK_ACCEPT_M) {
+            return e;
+        }
+        if (e < err) {
+            err = e;
+            win = cand;
+        }
+    }
+    if (win >= 0) { /* the closest LM result, recomputed */
+        ik_recall(c, best->f[win] < ADE_IK_BIG ? best->tf[win] : best->tv[win], win, q);
+        return ik_refine(c, q, ADE_IK_LM, ADE_IK_LAMBDA0);
+    }
+    if (pick >= 0) { /* the Newton result was the closest */
+        ik_recall(c, best->tf[pick], pick, q);
+        return ik_refine(c, q, ADE_IK_NEWTON, ADE_IK_LAMBDA_MIN);
+    }
+    copy_n(q, c->seed, 4); /* unreachable in practice: every pan yields a violation */
+    return ik_refine(c, q, ADE_IK_LM, ADE_IK_LAMBDA0);
 }
 
 ade_status ade_ik(ade_arm arm, const ade_real target[3], const ade_real q_seed[4],
                   ade_real q_out[4], ade_real *pos_err_m)
 {
     ik_ctx c;
-    ik_plan plan;
+    ik_best best;
     ade_real q[4], err, far = ADE_R(0.0);
     int i;
     if (!arm_ok(arm) || target == NULL || q_seed == NULL || q_out == NULL || pos_err_m == NULL) {
@@ -1234,8 +1501,8 @@ ade_status ade_ik(ade_arm arm, const ade_real target[3], const ade_real q_seed[4
     if (arm == ADE_RIGHT) {
         c.target[ADE_MIRROR_AXIS] = -c.target[ADE_MIRROR_AXIS];
     }
-    ik_plan_search(&c, &plan);
-    err = ik_finish(&c, &plan, q);
+    ik_search(&c, &best);
+    err = ik_finish(&c, &best, q);
     if (far > ADE_IK_FAR) {
         ade_real a[3];
         copy_n(a, target, 3);
@@ -1249,5 +1516,5 @@ ade_status ade_ik(ade_arm arm, const ade_real target[3], const ade_real q_seed[4
     }
     copy_n(q_out, q, 4);
     *pos_err_m = err;
-    return (far <= ADE_IK_FAR && err <= ADE_IK_TOL_M) ? ADE_OK : ADE_E_UNREACHABLE;
+    return (far <= ADE_IK_FAR && err <= ADE_IK_ACCEPT_M) ? ADE_OK : ADE_E_UNREACHABLE;
 }

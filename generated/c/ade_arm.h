@@ -2,7 +2,7 @@
  * ade_arm.h -- kinematics, gravity, pointing and IK of the two 4-DOF ADE arms (IntRoLab Johnny-0).
  *
  * GENERATED FILE -- do not edit. Regenerate with `derive all` (templates/c/ade_arm.h.j2).
- * Generator: derive 0.1.0 / codegen c-2
+ * Generator: derive 0.1.0 / codegen c-3
  * Model data (derive/data/model.toml) sha256: 5698df9be5deee80f86650bbbdbeda2c1abaa6e1f38cd0ba87c7489ac3ecf778
  *
  * C99; needs only <math.h> (libm). No heap, no I/O, no global mutable state, re-entrant,

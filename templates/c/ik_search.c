@@ -24,7 +24,8 @@
 #define ADE_IK_SAMPLES 13 /* pan grid points over the full pan range (fewer over a narrower window) */
 #endif
 #ifndef ADE_IK_BRENT
-#define ADE_IK_BRENT 10 /* evaluations of the local minimisation, per refined branch */
+#define ADE_IK_BRENT 10 /* evaluations of the Brent minimisation in the pan, per refined branch
+                         * (0: off, -0.8 KiB of .text; closeness to the seed then suffers: docs/c-ik.md) */
 #endif
 #ifndef ADE_IK_REFINE
 #define ADE_IK_REFINE 2 /* branches refined (the most promising first) */
@@ -318,6 +319,7 @@ static ADE_NOINLINE void ik_critical(const ik_ctx *c, ik_best *best, ik_pan *p)
     }
 }
 
+#if ADE_IK_SECANT > 0
 /* Regula falsi (Illinois) on g(t) = q_branch,j(t) - lim between ta and tb (g of opposite signs):
  * the pan where branch's joint j crosses its limit; every point evaluated is recorded. */
 static ADE_NOINLINE void ik_crossing(const ik_ctx *c, int branch, int j, ade_real lim, ade_real ta, ade_real ga,
@@ -375,6 +377,8 @@ static void ik_brackets(const ik_ctx *c, ade_real ta, const ik_pan *pa, ade_real
     }
 }
 
+#endif
+
 /* The pan grid over the window [c->lo, c->hi]: at most ADE_IK_SAMPLES points, spaced no wider than
  * the full range's grid; returns the spacing. */
 static ADE_NOINLINE ade_real ik_grid(const ik_ctx *c, ik_best *best)
@@ -390,12 +394,15 @@ static ADE_NOINLINE ade_real ik_grid(const ik_ctx *c, ik_best *best)
     for (k = 1; k < n; ++k) {
         const ade_real tn = (k == n - 1) ? c->hi : c->lo + (ade_real)k * h;
         (void)ik_visit(c, tn, best, &p[k & 1], -1);
+#if ADE_IK_SECANT > 0
         ik_brackets(c, t, &p[(k - 1) & 1], tn, &p[k & 1], best);
+#endif
         t = tn;
     }
     return h;
 }
 
+#if ADE_IK_BRENT > 0
 /* Brent's minimisation of ``branch``'s objective over [a, b] from x (objective fx): parabolic
  * steps through the three best points, golden-section steps when the parabola is not trusted. */
 static ADE_NOINLINE void ik_brent(const ik_ctx *c, int branch, ade_real a, ade_real b, ade_real x, ade_real fx,
@@ -469,6 +476,8 @@ static ADE_NOINLINE void ik_brent(const ik_ctx *c, int branch, ade_real a, ade_r
     }
 }
 
+#endif
+
 /* index of the branch with the least cost not yet done, or -1 */
 static int ik_pick(const ik_best *best, const int done[4])
 {
@@ -504,6 +513,7 @@ static ADE_NOINLINE void ik_search(ik_ctx *c, ik_best *best)
     }
     h = ik_grid(c, best);
     ik_critical(c, best, &p);
+#if ADE_IK_BRENT > 0
     for (k = 0; k < ADE_IK_REFINE; ++k) {
         const int pick = ik_pick(best, done);
         if (pick < 0) {
@@ -515,6 +525,11 @@ static ADE_NOINLINE void ik_search(ik_ctx *c, ik_best *best)
             ik_brent(c, pick, t - h > c->lo ? t - h : c->lo, t + h < c->hi ? t + h : c->hi, t, best->f[pick], best);
         }
     }
+#else
+    (void)h;
+    (void)k;
+    (void)done;
+#endif
 }
 
 static ade_real pos_error(const ik_ctx *c, const ade_real q[4], ade_real e[3])
@@ -676,6 +691,15 @@ static ADE_NOINLINE ade_real ik_closest(const ik_ctx *c, ade_real q[4], ade_real
                 step *= ADE_IK_STEP_MAX / len;
             }
         }
+        for (j = 0; j < 4; ++j) { /* stop at the first limit on the way: the curve's end there */
+            const ade_real x = q[j] + step * n[j];
+            if (x < ik_lo[j] || x > ik_hi[j]) {
+                step = ((x < ik_lo[j] ? ik_lo[j] : ik_hi[j]) - q[j]) / n[j];
+            }
+        }
+        if (ADE_FABS(step) * ADE_SQRT(nn) < ADE_IK_PAN_TOL) {
+            break; /* at a limit, the cost falling beyond it: the constrained minimum */
+        }
         for (j = 0; j < 4; ++j) {
             t[j] = q[j] + step * n[j];
         }
@@ -709,15 +733,34 @@ static ADE_NOINLINE void ik_recall(const ik_ctx *c, ade_real t1, int b, ade_real
  * stack path). */
 static ade_real ik_finish(const ik_ctx *c, const ik_best *best, ade_real q[4])
 {
-    ade_real err = ADE_REAL_MAX, e;
-    int done[4] = {0, 0, 0, 0}, b, k, win = -1;
-    const int pick = ik_pick(best, done);
-    if (pick >= 0) {
-        ik_recall(c, best->tf[pick], pick, q);
-        err = ik_refine(c, q, ADE_IK_NEWTON, ADE_IK_LAMBDA_MIN);
-        if (err <= ADE_IK_ACCEPT_M) {
-            return ik_closest(c, q, err);
+    ade_real err = ADE_REAL_MAX, e, qb[4], cb = ADE_IK_BIG;
+    int done[4] = {0, 0, 0, 0}, b, k, win = -1, pick = -1;
+    /* the ADE_IK_REFINE best branches' best points, each polished and moved along its curve towards
+     * the seed (ik_closest): the lowest cost wins */
+    for (k = 0; k < ADE_IK_REFINE; ++k) {
+        const int cand = ik_pick(best, done);
+        if (cand < 0) {
+            break;
         }
+        done[cand] = 1;
+        ik_recall(c, best->tf[cand], cand, q);
+        e = ik_refine(c, q, ADE_IK_NEWTON, ADE_IK_LAMBDA_MIN);
+        if (e <= ADE_IK_ACCEPT_M) {
+            e = ik_closest(c, q, e);
+            if (seed_cost(c, q) < cb) {
+                cb = seed_cost(c, q);
+                copy_n(qb, q, 4);
+                err = e;
+            }
+        }
+        pick = pick < 0 ? cand : pick;
+    }
+    if (cb < ADE_IK_BIG) {
+        copy_n(q, qb, 4);
+        return err;
+    }
+    for (b = 0; b < 4; ++b) {
+        done[b] = 0;
     }
     /* fallback: LM from every branch's best or least violating point, least violating first */
     for (k = 0; k < 4; ++k) {
@@ -745,7 +788,7 @@ static ade_real ik_finish(const ik_ctx *c, const ik_best *best, ade_real q[4])
         ik_recall(c, best->f[win] < ADE_IK_BIG ? best->tf[win] : best->tv[win], win, q);
         return ik_refine(c, q, ADE_IK_LM, ADE_IK_LAMBDA0);
     }
-    if (pick >= 0) { /* the Newton result was the closest */
+    if (pick >= 0) { /* the best branch's Newton result */
         ik_recall(c, best->tf[pick], pick, q);
         return ik_refine(c, q, ADE_IK_NEWTON, ADE_IK_LAMBDA_MIN);
     }

@@ -23,6 +23,9 @@
 #ifndef ADE_IK_SAMPLES
 #define ADE_IK_SAMPLES 13 /* pan grid points over the full pan range (fewer over a narrower window) */
 #endif
+#ifndef ADE_IK_DENSE
+#define ADE_IK_DENSE 97 /* pan grid points of a second pass when the first finds no in-limit point */
+#endif
 #ifndef ADE_IK_BRENT
 #define ADE_IK_BRENT 10 /* evaluations of the Brent minimisation in the pan, per refined branch
                          * (0: off, -0.8 KiB of .text; closeness to the seed then suffers: docs/c-ik.md) */
@@ -379,16 +382,16 @@ static void ik_brackets(const ik_ctx *c, ade_real ta, const ik_pan *pa, ade_real
 
 #endif
 
-/* The pan grid over the window [c->lo, c->hi]: at most ADE_IK_SAMPLES points, spaced no wider than
- * the full range's grid; returns the spacing. */
-static ADE_NOINLINE ade_real ik_grid(const ik_ctx *c, ik_best *best)
+/* The pan grid over the window [c->lo, c->hi]: at most ``samples`` points, spaced no wider than the
+ * full range's grid of that many; returns the spacing. */
+static ADE_NOINLINE ade_real ik_grid(const ik_ctx *c, ik_best *best, int samples)
 {
     ik_pan p[2];
-    const ade_real hmax = (ik_hi[0] - ik_lo[0]) / (ade_real)(ADE_IK_SAMPLES - 1);
+    const ade_real hmax = (ik_hi[0] - ik_lo[0]) / (ade_real)(samples - 1);
     const ade_real width = c->hi - c->lo;
     int n = (int)(width / hmax) + 2, k;
     ade_real h, t = c->lo;
-    n = n < 3 ? 3 : (n > ADE_IK_SAMPLES ? ADE_IK_SAMPLES : n);
+    n = n < 3 ? 3 : (n > samples ? samples : n);
     h = width / (ade_real)(n - 1);
     (void)ik_visit(c, t, best, &p[0], -1);
     for (k = 1; k < n; ++k) {
@@ -511,8 +514,11 @@ static ADE_NOINLINE void ik_search(ik_ctx *c, ik_best *best)
         c->lo = s1 - r > c->lo ? s1 - r : c->lo;
         c->hi = s1 + r < c->hi ? s1 + r : c->hi;
     }
-    h = ik_grid(c, best);
+    h = ik_grid(c, best, ADE_IK_SAMPLES);
     ik_critical(c, best, &p);
+    if (ik_pick(best, done) < 0) { /* no in-limit point: narrow feasible pan intervals, look closer */
+        h = ik_grid(c, best, ADE_IK_DENSE);
+    }
 #if ADE_IK_BRENT > 0
     for (k = 0; k < ADE_IK_REFINE; ++k) {
         const int pick = ik_pick(best, done);

@@ -1,0 +1,147 @@
+"""ade_ik at the joint limits (generated C via derive.native.cbridge), judged by the NumPy model
+(derive.where), independently of the solver's own flag: boundary target sets (1-3 joints exactly at
+a limit, within 1e-6 rad of one, the elbow at either extreme), the issue's repro, float honesty
+(ADE_OK means a true error <= ADE_IK_TOL_M measured in double) and closeness to the seed."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import derive
+from derive.native import cbridge
+
+OK = 0
+N_SET = 1500  # per arm and set here; bench/bench_ik_boundary.py runs >= 20k
+TOL = {"double": 1e-9, "float": 1e-5}
+#: rad: a solution counts as farther from the seed than q_true only beyond this joint-distance margin.
+#: float: 1e-4 rad moves the tool by ~30 um, the scale of the float tolerance (1e-5 m) over the arm's
+#: lever arms (0.3 m): below it, "closer" is within the float solution's own freedom.
+CLOSE_EPS = {"double": 1e-6, "float": 1e-4}
+
+
+def _limits(arm: str) -> tuple[np.ndarray, np.ndarray]:
+    m = derive.load_model(arm)
+    return np.array(m.q_min), np.array(m.q_max)
+
+
+def boundary_sets(arm: str, n: int, seed: int) -> dict[str, np.ndarray]:
+    """q_true (n, 4) per set: 'at1'..'at3' (k random joints exactly at a random limit), 'near' (one
+    joint within 1e-6 rad inside a limit), 'elbow' (theta4 exactly at either limit)."""
+    lo, hi = _limits(arm)
+    rng = np.random.default_rng(seed)
+    out = {}
+    for k in (1, 2, 3):
+        q = rng.uniform(lo, hi, (n, 4))
+        for row in q:
+            for j in rng.choice(4, k, replace=False):
+                row[j] = lo[j] if rng.random() < 0.5 else hi[j]
+        out[f"at{k}"] = q
+    q = rng.uniform(lo, hi, (n, 4))
+    j = rng.integers(0, 4, n)
+    inside = rng.uniform(0.0, 1e-6, n)
+    low = rng.random(n) < 0.5
+    q[np.arange(n), j] = np.where(low, lo[j] + inside, hi[j] - inside)
+    out["near"] = q
+    q = rng.uniform(lo, hi, (n, 4))
+    q[:, 3] = np.where(rng.random(n) < 0.5, lo[3], hi[3])
+    out["elbow"] = q
+    return out
+
+
+def _solve(arm: str, precision: str, targets: np.ndarray, seeds: np.ndarray):
+    lib = cbridge.load(precision)
+    t, s = targets.astype(lib.dtype), seeds.astype(lib.dtype)
+    q, err, status = lib.ik(t, s, arm)
+    q64 = q.astype(float)
+    true_err = np.linalg.norm(derive.where(q64, arm)[:, :3, 3] - t.astype(float), axis=1)
+    lo, hi = _limits(arm)
+    in_lim = np.all((q >= lo.astype(lib.dtype)) & (q <= hi.astype(lib.dtype)), axis=1)
+    return q64, s.astype(float), status, true_err, in_lim
+
+
+def _farther(q: np.ndarray, q_true: np.ndarray, seeds: np.ndarray, precision: str) -> np.ndarray:
+    d = np.linalg.norm(q - seeds, axis=1)
+    d_true = np.linalg.norm(q_true - seeds, axis=1)
+    return d > d_true + CLOSE_EPS[precision]
+
+
+@pytest.mark.parametrize("precision", ["double", "float"])
+def test_boundary_sets_all_reached(arm: str, precision: str) -> None:
+    """Every boundary target is reachable (its q_true is in limits): every call returns ADE_OK with a
+    true error within the tolerance and q_out within the limits."""
+    lo, hi = _limits(arm)
+    far = []
+    for i, (name, q_true) in enumerate(boundary_sets(arm, N_SET, seed=31).items()):
+        targets = derive.where(q_true, arm)[:, :3, 3]
+        seeds = np.random.default_rng(40 + i).uniform(lo, hi, q_true.shape)
+        q, s, status, true_err, in_lim = _solve(arm, precision, targets, seeds)
+        ok = (status == OK) & (true_err <= TOL[precision]) & in_lim
+        assert ok.all(), f"{arm} {precision} {name}: {np.sum(~ok)} misses, rows {np.where(~ok)[0][:8]}, errors {true_err[~ok][:4]}"
+        far.append(_farther(q, q_true, s, precision))
+    if precision == "double":  # float closeness at the limits: see test_closeness_random_and_tracking
+        share = np.concatenate(far).mean()
+        assert share <= 0.005, f"{arm}: {share:.4f} of the boundary solutions are farther from the seed than q_true"
+
+
+def test_issue_repro_isolated_point() -> None:
+    """Left arm, three joints at limits: the solution set is an isolated point (seed 0)."""
+    q_true = np.array([-0.5804552976252461, -np.pi / 2, np.pi / 2, 1.3962634015954636])
+    target = derive.where(q_true, "left")[:3, 3]
+    for precision in ("double", "float"):
+        q, _, status, true_err, in_lim = _solve("left", precision, target[None], np.zeros((1, 4)))
+        assert status[0] == OK and true_err[0] <= TOL[precision] and in_lim[0], (precision, q, true_err)
+
+
+def _o2(arm: str, t1: np.ndarray) -> np.ndarray:
+    """Frame-2 origin in the base frame (on the pan axis' offset circle): the tool point's distance
+    to it depends on theta4 only. Found from the model: the point of frame 4's chain whose distance to
+    the tool does not change with theta2 and theta3 (checked below)."""
+    from derive.emit.codegen import ik_structure
+    from derive.symbolic.symbols import parameter_values
+
+    delta = float(ik_structure(arm)["delta"].subs(parameter_values(derive.load_model(arm))))
+    return np.stack([-np.sin(t1) * delta, np.cos(t1) * delta, np.zeros_like(t1)], axis=1)
+
+
+def test_float_ok_is_honest_beyond_max_reach() -> None:
+    """Targets 0.9e-5 .. 1.1e-5 m beyond the reach sphere of their pan (theta4 at the |p_2|-maximising
+    angle, pushed outwards from O_2): a float ADE_OK must mean a true (double) error <= 1e-5 m."""
+    arm = "left"
+    lo, hi = _limits(arm)
+    rng = np.random.default_rng(33)
+    n = 3000
+    th4 = np.linspace(lo[3], hi[3], 20001)
+    q = np.zeros((th4.size, 4))
+    q[:, 3] = th4
+    r = np.linalg.norm(derive.where(q, arm)[:, :3, 3] - _o2(arm, q[:, 0]), axis=1)
+    q_true = rng.uniform(lo, hi, (n, 4))
+    q_true[:, 3] = th4[np.argmax(r)]
+    p = derive.where(q_true, arm)[:, :3, 3]
+    o2 = _o2(arm, q_true[:, 0])
+    # the reach from O_2 is independent of theta2/theta3 (the structure the push relies on)
+    assert np.allclose(np.linalg.norm(p - o2, axis=1), r.max(), atol=1e-12)
+    d = (p - o2) / np.linalg.norm(p - o2, axis=1)[:, None]
+    targets = p + d * rng.uniform(0.9e-5, 1.1e-5, (n, 1))
+    seeds = rng.uniform(lo, hi, (n, 4))
+    _, _, status, true_err, _ = _solve(arm, "float", targets, seeds)
+    bad = (status == OK) & (true_err > TOL["float"])
+    assert not bad.any(), f"{bad.sum()} float ADE_OK with true errors up to {true_err[bad].max():.4g} m"
+
+
+@pytest.mark.parametrize("precision", ["double", "float"])
+def test_closeness_random_and_tracking(arm: str, precision: str) -> None:
+    """Share of solutions farther from the seed than the q_true that generated the target <= 0.5 %,
+    for random in-limit seeds and for tracking seeds (q_true + N(0, 0.01 rad), clipped to the limits)."""
+    lo, hi = _limits(arm)
+    rng = np.random.default_rng(34)
+    n = 4000
+    q_true = rng.uniform(lo, hi, (n, 4))
+    targets = derive.where(q_true, arm)[:, :3, 3]
+    for name, seeds in (("random", rng.uniform(lo, hi, (n, 4))),
+                        ("tracking", np.clip(q_true + rng.normal(0.0, 0.01, (n, 4)), lo, hi))):
+        q, s, status, true_err, in_lim = _solve(arm, precision, targets, seeds)
+        ok = (status == OK) & (true_err <= TOL[precision]) & in_lim
+        assert ok.all(), f"{name}: {np.sum(~ok)} misses"
+        share = _farther(q, q_true, s, precision).mean()
+        assert share <= 0.005, f"{arm} {precision} {name}: {share:.4f} farther from the seed than q_true"

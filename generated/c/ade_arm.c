@@ -790,6 +790,7 @@ ade_status ade_check_limits(ade_arm arm, const ade_real q[4])
 #define ADE_IK_ERR_ROUND ADE_R(1e-13)
 #endif
 #define ADE_IK_ACCEPT_M (ADE_IK_TOL_M - ADE_IK_ERR_ROUND)
+#define ADE_IK_ROOT_TOL (ADE_R(0.25) * ADE_IK_FEAS_EPS) /* rad: a limit crossing is located this closely */
 
 /* the left arm's limits (the right arm is solved as its mirror) */
 static const ade_real ik_lo[4] = {ADE_LEFT_Q1_MIN, ADE_LEFT_Q2_MIN, ADE_LEFT_Q3_MIN, ADE_LEFT_Q4_MIN};
@@ -1053,7 +1054,7 @@ static ADE_NOINLINE void ik_crossing(const ik_ctx *c, int branch, int j, ade_rea
         ade_real g;
         (void)ik_visit(c, t, best, &p, -1);
         g = p.q[branch][j] - lim;
-        if (ADE_FABS(g) < ADE_R(0.25) * ADE_IK_FEAS_EPS) {
+        if (ADE_FABS(g) < ADE_IK_ROOT_TOL) {
             break;
         }
         if ((g < ADE_R(0.0)) == (ga < ADE_R(0.0))) {

@@ -25,6 +25,7 @@ bench: $(STAMP)
 	$(PY) -m pip install -q -e '.[bench]'
 	$(PY) bench/bench_ik.py
 	$(PY) bench/bench_c.py
+	$(PY) bench/bench_ik_boundary.py
 
 clean:
 	rm -rf $(VENV) build *.egg-info

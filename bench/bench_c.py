@@ -195,13 +195,12 @@ def main(argv: list[str] | None = None) -> int:
     return 0
 
 
-IK_VARIANTS = [("8 samples, golden 10", ("-DADE_IK_SAMPLES=8", "-DADE_IK_GOLDEN=10")),
-               ("12 samples, golden 12, no siblings", ("-DADE_IK_SIBLINGS=0",)),
-               ("16 samples, golden 14, no siblings", ("-DADE_IK_SAMPLES=16", "-DADE_IK_GOLDEN=14", "-DADE_IK_SIBLINGS=0")),
-               ("16 samples, golden 14, siblings", ("-DADE_IK_SAMPLES=16", "-DADE_IK_GOLDEN=14")),
-               ("default: 12 samples, golden 12, siblings", ()),
-               ("24 samples, golden 28, 4 branches refined", ("-DADE_IK_SAMPLES=24", "-DADE_IK_GOLDEN=28", "-DADE_IK_REFINE=4")),
-               ("48 samples, golden 28", ("-DADE_IK_SAMPLES=48", "-DADE_IK_GOLDEN=28"))]
+IK_VARIANTS = [("default: 13 samples, Brent 10, crossings, 2 branches moved along the curve", ()),
+               ("no Brent (-0.8 KiB .text)", ("-DADE_IK_BRENT=0",)),
+               ("no Brent, no crossings", ("-DADE_IK_BRENT=0", "-DADE_IK_SECANT=0")),
+               ("9 samples", ("-DADE_IK_SAMPLES=9",)),
+               ("17 samples, Brent 14", ("-DADE_IK_SAMPLES=17", "-DADE_IK_BRENT=14")),
+               ("1 branch refined", ("-DADE_IK_REFINE=1",))]
 
 
 def ik_variants(build: Path, cc: str, callgrind: bool) -> str:

@@ -60,27 +60,33 @@ int main(int argc, char **argv)
     for (int i = 0; i < PIN_N; ++i)
         for (int j = 0; j < 4; ++j) qs[i](j) = PIN_Q[i][j];
     Data::Matrix6x J(6, 4);
-    auto run = [&](const std::string &name, int k) {
+    const char *names[] = {"pin_fk_frame", "pin_frame_jacobian", "pin_gravity"};
+    // the function by index, resolved once per timing loop: no per-call string (malloc/free) in the loop
+    auto kind_of = [&](const char *name) {
+        for (int i = 0; i < 3; ++i)
+            if (!std::strcmp(name, names[i])) return i;
+        return -1;
+    };
+    auto run = [&](int kind, int k) {
         const Eigen::VectorXd &q = qs[k % PIN_N];
-        if (name == "pin_fk_frame") {
+        if (kind == 0) {
             forwardKinematics(model, data, q);
             updateFramePlacement(model, data, tool);
             sink += data.oMf[tool].translation()(0);
-        } else if (name == "pin_frame_jacobian") {
+        } else if (kind == 1) {
             J.setZero();
             computeFrameJacobian(model, data, q, tool, LOCAL_WORLD_ALIGNED, J);
             sink += J(0, 0);
-        } else if (name == "pin_gravity") {
+        } else if (kind == 2) {
             sink += computeGeneralizedGravity(model, data, q)(1);
         }
     };
-    const char *names[] = {"pin_fk_frame", "pin_frame_jacobian", "pin_gravity"};
     if (argc >= 2 && !std::strcmp(argv[1], "check")) {
         // tool position, base Jacobian and holding torque at the first configuration, for bench_c.py
-        run("pin_fk_frame", 0);
+        run(0, 0);
         const Eigen::Vector3d p = data.oMf[tool].translation();
         std::printf("p %.17g %.17g %.17g\n", p(0), p(1), p(2));
-        run("pin_frame_jacobian", 0);
+        run(1, 0);
         std::printf("J");
         for (int r = 0; r < 6; ++r)
             for (int c = 0; c < 4; ++c) std::printf(" %.17g", J(r, c));
@@ -91,22 +97,24 @@ int main(int argc, char **argv)
     }
     if (argc >= 4 && !std::strcmp(argv[1], "count")) {
         long n = std::atol(argv[3]);
-        for (long k = 0; k < n; ++k) run(argv[2], (int)k);
+        const int kind = kind_of(argv[2]);
+        for (long k = 0; k < n; ++k) run(kind, (int)k);
         return 0;
     }
     for (const char *name : names) {
+        const int kind = kind_of(name);
         long n = 64;
         using clk = std::chrono::steady_clock;
         for (;;) {
             auto t0 = clk::now();
-            for (long i = 0; i < n; ++i) run(name, (int)i);
+            for (long i = 0; i < n; ++i) run(kind, (int)i);
             if (std::chrono::duration<double>(clk::now() - t0).count() > 0.02 || n > 100000000L) break;
             n *= 2;
         }
         std::vector<double> trials;
         for (int t = 0; t < 7; ++t) {
             auto t0 = clk::now();
-            for (long i = 0; i < n; ++i) run(name, (int)i);
+            for (long i = 0; i < n; ++i) run(kind, (int)i);
             trials.push_back(std::chrono::duration<double, std::nano>(clk::now() - t0).count() / (double)n);
         }
         std::sort(trials.begin(), trials.end());

@@ -74,6 +74,22 @@
 #define ADE_IK_ACCEPT_M (ADE_IK_TOL_M - ADE_IK_ERR_ROUND)
 #define ADE_IK_ROOT_TOL (ADE_R(0.25) * ADE_IK_FEAS_EPS) /* rad: a limit crossing is located this closely */
 
+/* atan(a) ~ a P(a^2) on |a| <= tan(pi/8), P fitted (weighted least squares) on that interval; the
+ * maximum error over a dense grid of the interval: 1.2e-10 rad (double: 6 terms), 1.1e-7 rad (float:
+ * 4 terms, below the float rounding of the argument). docs/c-ik.md gives the fit. */
+#define ADE_IK_TAN_PI_8 ADE_R(0.41421356237309503)
+#define ADE_IK_PI_4 ADE_R(0.7853981633974483)
+#define ADE_IK_PI_2 ADE_R(1.5707963267948966)
+#ifdef ADE_SINGLE_PRECISION
+#define ADE_IK_ATAN_POLY(z) \
+    (ADE_R(0.9999976177053634) + (z) * (ADE_R(-0.3331421974414847) + (z) * (ADE_R(0.19581649150484837) + \
+    (z) * ADE_R(-0.10782237609061664))))
+#else
+#define ADE_IK_ATAN_POLY(z) \
+    (ADE_R(0.9999999962821173) + (z) * (ADE_R(-0.33333271256756963) + (z) * (ADE_R(0.19997028550173426) + \
+    (z) * (ADE_R(-0.14224239036106023) + (z) * (ADE_R(0.1048108660986293) + (z) * ADE_R(-0.058389005627338175))))))
+#endif
+
 /* the left arm's limits (the right arm is solved as its mirror) */
 static const ade_real ik_lo[4] = {ADE_LEFT_Q1_MIN, ADE_LEFT_Q2_MIN, ADE_LEFT_Q3_MIN, ADE_LEFT_Q4_MIN};
 static const ade_real ik_hi[4] = {ADE_LEFT_Q1_MAX, ADE_LEFT_Q2_MAX, ADE_LEFT_Q3_MAX, ADE_LEFT_Q4_MAX};
@@ -115,6 +131,27 @@ static ade_real wrap_joint(ade_real x, ade_real lo, ade_real hi)
 {
     const ade_real y = x < lo ? x + ADE_TWO_PI : x - ADE_TWO_PI;
     return limit_excess(y, lo, hi) < limit_excess(x, lo, hi) ? y : x;
+}
+
+/* atan2(y, x) of the search (never a returned angle: the answer is polished by Newton steps on the
+ * exact kernels): octant reduction to |a| <= tan(pi/8), then the polynomial above. */
+static ade_real ik_atan2(ade_real y, ade_real x)
+{
+    const ade_real ax = ADE_FABS(x), ay = ADE_FABS(y);
+    const int swap = ay > ax;
+    ade_real a, r, off = ADE_R(0.0);
+    if (!(swap ? ay > ADE_R(0.0) : ax > ADE_R(0.0))) {
+        return ADE_R(0.0); /* (0, 0) or NaN: as atan2's 0 (a NaN still fails every limit test below) */
+    }
+    a = swap ? ax / ay : ay / ax; /* in [0, 1] */
+    if (a > ADE_IK_TAN_PI_8) {    /* atan a = pi/4 + atan((a - 1) / (a + 1)) */
+        a = (a - ADE_R(1.0)) / (a + ADE_R(1.0));
+        off = ADE_IK_PI_4;
+    }
+    r = off + a * ADE_IK_ATAN_POLY(a * a);
+    r = swap ? ADE_IK_PI_2 - r : r;
+    r = x < ADE_R(0.0) ? ADE_PI - r : r;
+    return y < ADE_R(0.0) ? -r : r;
 }
 
 /* Clamp *a to [-1, 1]; return the excess. */
@@ -173,7 +210,7 @@ static void ik_eval_pan(const ik_ctx *c, ade_real t1, ade_real c1, ade_real s1, 
             const ade_real sa = i4 ? -sa4 : sa4;
             const ade_real c4 = cb4 * a4 - sb4 * sa;
             const ade_real s4 = sb4 * a4 + cb4 * sa;
-            const ade_real th4 = wrap_joint(ADE_ATAN2(s4, c4), ik_lo[3], ik_hi[3]);
+            const ade_real th4 = wrap_joint(ik_atan2(s4, c4), ik_lo[3], ik_hi[3]);
             ade_real plane[3], a3, v3, sa3, cg = ADE_R(1.0), sg = ADE_R(0.0);
             ik_plane_left(c4, s4, plane);
             {
@@ -198,8 +235,8 @@ static void ik_eval_pan(const ik_ctx *c, ade_real t1, ade_real c1, ade_real s1, 
                 ik_p2xy_left(c3, s3, c4, s4, p2);
                 /* theta2 = angle from (p_2x, p_2y) to (u_x, -u_z) */
                 p->q[b][0] = t1; /* within the pan window by construction */
-                p->q[b][1] = wrap_joint(ADE_ATAN2(p2[0] * (-uz) - p2[1] * ux, p2[0] * ux - p2[1] * uz), ik_lo[1], ik_hi[1]);
-                p->q[b][2] = wrap_joint(ADE_ATAN2(s3, c3), ik_lo[2], ik_hi[2]);
+                p->q[b][1] = wrap_joint(ik_atan2(p2[0] * (-uz) - p2[1] * ux, p2[0] * ux - p2[1] * uz), ik_lo[1], ik_hi[1]);
+                p->q[b][2] = wrap_joint(ik_atan2(s3, c3), ik_lo[2], ik_hi[2]);
                 p->q[b][3] = th4;
                 for (j = 1; j < 4; ++j) {
                     v += limit_excess(p->q[b][j], ik_lo[j], ik_hi[j]);

@@ -195,7 +195,8 @@ def main(argv: list[str] | None = None) -> int:
     return 0
 
 
-IK_VARIANTS = [("default: 13 samples, Brent 10, crossings, 2 branches moved along the curve", ()),
+IK_VARIANTS = [("default: 13 samples, Brent 6, crossings, 2 branches moved along the curve", ()),
+               ("Brent 10", ("-DADE_IK_BRENT=10",)),
                ("no Brent (-0.8 KiB .text)", ("-DADE_IK_BRENT=0",)),
                ("no Brent, no crossings", ("-DADE_IK_BRENT=0", "-DADE_IK_SECANT=0")),
                ("9 samples", ("-DADE_IK_SAMPLES=9",)),

@@ -27,7 +27,7 @@
 #define ADE_IK_DENSE 97 /* pan grid points of a second pass when the first finds no in-limit point */
 #endif
 #ifndef ADE_IK_BRENT
-#define ADE_IK_BRENT 10 /* evaluations of the Brent minimisation in the pan, per refined branch
+#define ADE_IK_BRENT 6 /* evaluations of the Brent minimisation in the pan, per refined branch
                          * (0: off, -0.8 KiB of .text; closeness to the seed then suffers: docs/c-ik.md) */
 #endif
 #ifndef ADE_IK_REFINE

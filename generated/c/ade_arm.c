@@ -820,7 +820,7 @@ typedef struct {
 
 /* the four branches at one pan angle */
 typedef struct {
-    ade_real q[4][4]; /* q[b]: joints of branch b (wrapped towards the limits, not clamped) */
+    ade_real q[4][3]; /* q[b]: joints 2..4 of branch b (wrapped towards the limits, not clamped) */
     ade_real v[4];    /* violation of branch b: acos-domain and limit excesses (rad), 0 if exact */
 } ik_pan;
 
@@ -909,7 +909,7 @@ static void ik_pz_affine(ade_real c3, ade_real s3, ade_real a[3])
 /* All four closed-form branches (bit 0: theta4 sign, bit 1: theta3 sign) at pan t1 (cos c1, sin s1),
  * sharing theta4 and, by pairs, theta3. cos/sin of theta4 and theta3 follow algebraically from the
  * acos arguments (cos(beta -/+ alpha) with cos alpha = a). */
-static void ik_eval_pan(const ik_ctx *c, ade_real t1, ade_real c1, ade_real s1, ik_pan *p)
+static void ik_eval_pan(const ik_ctx *c, ade_real c1, ade_real s1, ik_pan *p)
 {
     ade_real k[4];
     int i4, i3, j;
@@ -952,12 +952,11 @@ static void ik_eval_pan(const ik_ctx *c, ade_real t1, ade_real c1, ade_real s1, 
                 ade_real p2[2], v = v4 + v3;
                 ik_p2xy_left(c3, s3, c4, s4, p2);
                 /* theta2 = angle from (p_2x, p_2y) to (u_x, -u_z) */
-                p->q[b][0] = t1; /* within the pan window by construction */
-                p->q[b][1] = wrap_joint(ik_atan2(p2[0] * (-uz) - p2[1] * ux, p2[0] * ux - p2[1] * uz), ik_lo[1], ik_hi[1]);
-                p->q[b][2] = wrap_joint(ik_atan2(s3, c3), ik_lo[2], ik_hi[2]);
-                p->q[b][3] = th4;
+                p->q[b][0] = wrap_joint(ik_atan2(p2[0] * (-uz) - p2[1] * ux, p2[0] * ux - p2[1] * uz), ik_lo[1], ik_hi[1]);
+                p->q[b][1] = wrap_joint(ik_atan2(s3, c3), ik_lo[2], ik_hi[2]);
+                p->q[b][2] = th4;
                 for (j = 1; j < 4; ++j) {
-                    v += limit_excess(p->q[b][j], ik_lo[j], ik_hi[j]);
+                    v += limit_excess(p->q[b][j - 1], ik_lo[j], ik_hi[j]);
                 }
                 p->v[b] = v;
             }
@@ -965,15 +964,21 @@ static void ik_eval_pan(const ik_ctx *c, ade_real t1, ade_real c1, ade_real s1, 
     }
 }
 
-static ade_real seed_cost(const ik_ctx *c, const ade_real q[4])
+/* squared joint distance to the seed of (t1, q3[0..2]) */
+static ade_real pan_cost(const ik_ctx *c, ade_real t1, const ade_real q3[3])
 {
-    ade_real s = ADE_R(0.0);
+    ade_real s = (t1 - c->seed[0]) * (t1 - c->seed[0]);
     int i;
-    for (i = 0; i < 4; ++i) {
-        const ade_real d = q[i] - c->seed[i];
+    for (i = 0; i < 3; ++i) {
+        const ade_real d = q3[i] - c->seed[i + 1];
         s += d * d;
     }
     return s < ADE_IK_COST_MAX ? s : ADE_IK_COST_MAX; /* absurd seeds: ties, still a solution */
+}
+
+static ade_real seed_cost(const ik_ctx *c, const ade_real q[4])
+{
+    return pan_cost(c, q[0], q + 1);
 }
 
 /* Evaluate the four branches at t1 and record them in *best. Returns the objective of ``branch``:
@@ -983,12 +988,12 @@ static ade_real ik_visit(const ik_ctx *c, ade_real t1, ik_best *best, ik_pan *p,
 {
     ade_real obj = ADE_IK_BIG;
     int b;
-    ik_eval_pan(c, t1, ADE_COS(t1), ADE_SIN(t1), p);
+    ik_eval_pan(c, ADE_COS(t1), ADE_SIN(t1), p);
     for (b = 0; b < 4; ++b) {
         const ade_real v = p->v[b];
         ade_real o;
         if (IK_FEASIBLE(v)) {
-            o = seed_cost(c, p->q[b]);
+            o = pan_cost(c, t1, p->q[b]);
             if (o < best->f[b]) {
                 best->f[b] = o;
                 best->tf[b] = t1;
@@ -1090,7 +1095,7 @@ static ADE_NOINLINE void ik_crossing(const ik_ctx *c, int branch, int j, ade_rea
         const ade_real t = (ta * gb - tb * ga) / (gb - ga);
         ade_real g;
         (void)ik_visit(c, t, best, &p, -1);
-        g = p.q[branch][j] - lim;
+        g = p.q[branch][j - 1] - lim;
         if (ADE_FABS(g) < ADE_IK_ROOT_TOL) {
             break;
         }
@@ -1126,8 +1131,8 @@ static void ik_brackets(const ik_ctx *c, ade_real ta, const ik_pan *pa, ade_real
             int i;
             for (i = 0; i < 2; ++i) {
                 const ade_real lim = i ? ik_hi[j] : ik_lo[j];
-                const ade_real ga = pa->q[b][j] - lim;
-                const ade_real gb = pb->q[b][j] - lim;
+                const ade_real ga = pa->q[b][j - 1] - lim;
+                const ade_real gb = pb->q[b][j - 1] - lim;
                 if ((ga < ADE_R(0.0)) != (gb < ADE_R(0.0)) && ADE_FABS(ga - gb) < ADE_R(1.0)) {
                     ik_crossing(c, b, j, lim, ta, ga, tb, gb, best);
                 }
@@ -1484,8 +1489,9 @@ static ADE_NOINLINE ade_real ik_closest(const ik_ctx *c, ade_real q[4], ade_real
 static ADE_NOINLINE void ik_recall(const ik_ctx *c, ade_real t1, int b, ade_real q[4])
 {
     ik_pan p;
-    ik_eval_pan(c, t1, ADE_COS(t1), ADE_SIN(t1), &p);
-    copy_n(q, p.q[b], 4);
+    ik_eval_pan(c, ADE_COS(t1), ADE_SIN(t1), &p);
+    q[0] = t1;
+    copy_n(q + 1, p.q[b], 3);
 }
 
 /* The search turned into q (left-arm joints) and its distance to the target (m): Newton steps on the
@@ -1493,7 +1499,7 @@ static ADE_NOINLINE void ik_recall(const ik_ctx *c, ade_real t1, int b, ade_real
  * branch's best or least violating point, best first, keeping the closest (the winner is recomputed
  * rather than copied aside: the refinement is deterministic, and a copy would sit on the deepest
  * stack path). */
-static ade_real ik_finish(const ik_ctx *c, const ik_best *best, ade_real q[4])
+static ADE_NOINLINE ade_real ik_finish(const ik_ctx *c, const ik_best *best, ade_real q[4])
 {
     ade_real err = ADE_REAL_MAX, e, qb[4], cb = ADE_IK_BIG;
     int done[4] = {0, 0, 0, 0}, b, k, win = -1, pick = -1;

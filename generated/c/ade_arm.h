@@ -84,21 +84,25 @@ ade_status ade_point(ade_arm arm, const ade_real target[3], int solution, ade_re
  * q_seed: current joint angles (rad, finite; may be outside the limits). Among the solutions within
  * the joint limits (4 joints, 3 equations: a one-parameter family, parametrised by the pan angle,
  * with 4 closed-form branches per pan angle) returns the one closest to q_seed (sum of squared joint
- * differences; found by a bounded search over the pan range, so close to, not always exactly, the
- * minimum), polished by a few Newton steps.
- *   ADE_OK: q_out within the limits, *pos_err_m = |p_T(q_out) - target| <= ADE_IK_TOL_M.
+ * differences): a bounded search over the pan window that can hold a closer solution (|pan - seed pan|
+ * < sqrt(cost at the seed's pan): narrow when tracking), including the pans where a joint sits
+ * exactly at a limit, then Newton steps along the solution curve towards the seed (a local minimum
+ * of that distance; docs/c-ik.md).
+ *   ADE_OK: q_out within the limits, *pos_err_m = |p_T(q_out) - target| <= ADE_IK_TOL_M less the
+ *     rounding bound of that error (so in float, the error measured in double is within ADE_IK_TOL_M too).
  *   ADE_E_UNREACHABLE: no in-limit solution was found; q_out = the closest in-limit configuration
  *     found (a local minimum of the distance, from the best closed-form branch) and *pos_err_m = its
  *     distance to the target (m). Both outputs are written in this case. A target farther than
  *     100 m is solved for its direction at 100 m; its distance is capped at the largest finite value.
  *   ADE_E_ARG, ADE_E_NONFINITE: outputs untouched.
- * Work is bounded (fixed sample count and iteration caps); q_out and *pos_err_m are always finite.
- * The library's deepest call: measured <= 512 B of stack on a Cortex-M4F in float (gcc 12, -Os/-O2,
- * libm included; README, "Using the C library in firmware"). */
+ * Work is bounded (fixed sample counts and iteration caps); q_out and *pos_err_m are always finite.
+ * Stack: the deepest call of the library; measured 800 B on a Cortex-M4F in float (gcc 12, -Os;
+ * docs/c-ik.md). */
 ade_status ade_ik(ade_arm arm, const ade_real target[3], const ade_real q_seed[4],
                   ade_real q_out[4], ade_real *pos_err_m);
 
-/* Position tolerance of ade_ik (m): 1e-9 in double, 1e-5 in float (observed float errors are below 2e-7 m). */
+/* Position tolerance of ade_ik (m): 1e-9 in double, 1e-5 in float (observed float errors are below 2e-7 m;
+ * a float ADE_OK needs a computed error <= 1e-5 - 1.5e-6 m, the rounding bound of the error itself). */
 #ifdef ADE_SINGLE_PRECISION
 #define ADE_IK_TOL_M 1e-5f
 #else

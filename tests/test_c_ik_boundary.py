@@ -105,24 +105,30 @@ def _o2(arm: str, t1: np.ndarray) -> np.ndarray:
 
 
 def test_float_ok_is_honest_beyond_max_reach() -> None:
-    """Targets 0.9e-5 .. 1.1e-5 m beyond the reach sphere of their pan (theta4 at the |p_2|-maximising
-    angle, pushed outwards from O_2): a float ADE_OK must mean a true (double) error <= 1e-5 m."""
+    """Targets 0.99e-5 .. 1.01e-5 m beyond the arm's maximum reach (left arm): a float ADE_OK must
+    mean a true (double) error <= 1e-5 m. The reach from O_2 (frame 2's origin, on a circle of radius
+    delta about the pan axis) is R = max |p_2| over theta4; a target at frame-1 coordinates
+    u = (0, delta + r cos phi, r sin phi) has its nearest O_2 at exactly that pan (u_x = 0), so with
+    r = R + e it is at least e beyond reach (the theta2/theta3 limits only take more away)."""
     arm = "left"
     lo, hi = _limits(arm)
     rng = np.random.default_rng(33)
-    n = 3000
-    th4 = np.linspace(lo[3], hi[3], 20001)
+    n = 4000
+    th4 = np.linspace(lo[3], hi[3], 200001)
     q = np.zeros((th4.size, 4))
     q[:, 3] = th4
-    r = np.linalg.norm(derive.where(q, arm)[:, :3, 3] - _o2(arm, q[:, 0]), axis=1)
-    q_true = rng.uniform(lo, hi, (n, 4))
-    q_true[:, 3] = th4[np.argmax(r)]
-    p = derive.where(q_true, arm)[:, :3, 3]
-    o2 = _o2(arm, q_true[:, 0])
-    # the reach from O_2 is independent of theta2/theta3 (the structure the push relies on)
-    assert np.allclose(np.linalg.norm(p - o2, axis=1), r.max(), atol=1e-12)
-    d = (p - o2) / np.linalg.norm(p - o2, axis=1)[:, None]
-    targets = p + d * rng.uniform(0.9e-5, 1.1e-5, (n, 1))
+    reach = np.linalg.norm(derive.where(q, arm)[:, :3, 3] - _o2(arm, q[:, 0]), axis=1).max()
+    # the reach from O_2 is independent of theta2/theta3 (the structure the construction relies on)
+    qr = rng.uniform(lo, hi, (50, 4))
+    qr[:, 3] = th4[np.argmax(np.linalg.norm(derive.where(q, arm)[:, :3, 3] - _o2(arm, q[:, 0]), axis=1))]
+    assert np.allclose(np.linalg.norm(derive.where(qr, arm)[:, :3, 3] - _o2(arm, qr[:, 0]), axis=1), reach, atol=1e-12)
+    delta = _o2(arm, np.zeros(1))[0, 1]
+    t1 = rng.uniform(lo[0], hi[0], n)
+    phi = rng.uniform(-np.pi, np.pi, n)
+    r = reach + rng.uniform(0.99e-5, 1.01e-5, n)
+    u = np.stack([np.zeros(n), delta + r * np.cos(phi), r * np.sin(phi)], axis=1)
+    c, s = np.cos(t1), np.sin(t1)
+    targets = np.stack([c * u[:, 0] - s * u[:, 1], s * u[:, 0] + c * u[:, 1], u[:, 2]], axis=1)
     seeds = rng.uniform(lo, hi, (n, 4))
     _, _, status, true_err, _ = _solve(arm, "float", targets, seeds)
     bad = (status == OK) & (true_err > TOL["float"])

@@ -341,21 +341,29 @@ def _tool_body(arm: str, origin_only: bool = False) -> Body:
     return make_body(arm, exprs, names, [(s, f"A[{i}]") for i, s in enumerate(a)])
 
 
+def jacobian_axes(arm: str) -> sp.Matrix:
+    """6x4: column i = [p_T - o_i; z_i] (base frame, m and unit vectors), the ingredients of
+    derive.symbolic.kinematics.jacobian_base's column [z_i x (p_T - o_i); z_i]. The C code forms the
+    cross products itself, so each joint's sin/cos is computed once and no differentiated body is
+    emitted."""
+    p_t = kin.where(arm)[:3, 3]
+    cols = [sp.Matrix.vstack(p_t - t[:3, 3], t[:3, 2]) for t in kin.base_transforms(arm)]
+    return kin.simplify_matrix(sp.Matrix.hstack(*cols))
+
+
 @lru_cache(maxsize=None)
 def arm_spec(arm: str) -> dict[str, object]:
     """Everything the templates need for the arm whose expressions are emitted (the left one; the
     right arm is computed through the sagittal mirror, see :func:`mirror_spec`)."""
     target = [(s, f"target[{i}]") for i, s in enumerate(pnt.TARGET)]
     points = {sol: make_body(arm, list(pnt.pointing(arm)[sol]), ["out[0]", "out[1]"], target) for sol in (1, 2)}
-    jb = kin.jacobian_base(arm)
     return {
         "name": arm,
         "upper": arm.upper(),
         "fk": _matrix_body(arm, kin.fk(arm)[:3, :], "T"),
         "tool": _tool_body(arm),
         "tool_pos": _tool_body(arm, origin_only=True),
-        "jac_v": _matrix_body(arm, jb[:3, :], "J"),
-        "jac_w": _matrix_body(arm, jb[3:, :], "J"),
+        "jac_axes": _matrix_body(arm, jacobian_axes(arm), "J"),
         "gravity": _matrix_body(arm, grav.gravity_torque(arm), "tau", ((PAYLOAD, "payload_kg"),)),
         "point1": points[1],
         "point2": points[2],

@@ -252,94 +252,83 @@ static void pos_left(const ade_real q[4], ade_real p[3])
     tool_pos_left(A, p);
 }
 
-/* base-form Jacobian, linear rows vx vy vz (derive.symbolic.kinematics.jacobian_base) */
-static void jac_v_left(const ade_real q[4], ade_real J[12])
+/* Jacobian ingredients (derive.emit.codegen.jacobian_axes): J[4 r + i] = (p_T - o_i)_r, the tool origin
+ * seen from frame i's origin, and J[12 + 4 r + i] = (z_i)_r, joint i's axis, both in the base frame */
+static void jac_axes_left(const ade_real q[4], ade_real J[24])
 {
     const ade_real theta1 = q[0];
     const ade_real theta2 = q[1];
     const ade_real theta3 = q[2];
     const ade_real theta4 = q[3];
-    const ade_real t0 = ADE_COS(theta1);
-    const ade_real t1 = ADE_SIN(theta3);
-    const ade_real t2 = ADE_LEFT_A3*t1;
-    const ade_real t3 = t0*t2;
-    const ade_real t4 = ADE_SIN(theta1);
-    const ade_real t5 = ADE_SIN(theta2);
-    const ade_real t6 = ADE_LEFT_D3*t5;
-    const ade_real t7 = ADE_COS(theta3);
-    const ade_real t8 = t0*t7;
-    const ade_real t9 = ADE_LEFT_D4*t8;
-    const ade_real t10 = ADE_LEFT_TOOL_Z*t8;
-    const ade_real t11 = ADE_COS(theta2);
-    const ade_real t12 = t4*t7;
-    const ade_real t13 = ADE_LEFT_A3*t12;
-    const ade_real t14 = ADE_SIN(theta4);
-    const ade_real t15 = ADE_LEFT_TOOL_X*t14;
-    const ade_real t16 = t15*t5;
-    const ade_real t17 = ADE_COS(theta4);
-    const ade_real t18 = ADE_LEFT_TOOL_Y*t17;
-    const ade_real t19 = t18*t5;
-    const ade_real t20 = t0*t1;
-    const ade_real t21 = ADE_LEFT_TOOL_Y*t14;
-    const ade_real t22 = t1*t4;
-    const ade_real t23 = ADE_LEFT_TOOL_Z*t22;
-    const ade_real t24 = ADE_LEFT_D4*t22;
-    const ade_real t25 = ADE_LEFT_TOOL_X*t17;
-    const ade_real t26 = t11*t21;
-    const ade_real t27 = t11*t25;
-    const ade_real t28 = ADE_LEFT_D3*t11;
-    const ade_real t29 = ADE_LEFT_D4*t20;
-    const ade_real t30 = t0*t11;
-    const ade_real t31 = t25*t8;
-    const ade_real t32 = t12*t25;
-    const ade_real t33 = t0*t5;
-    const ade_real t34 = t11*t8;
-    const ade_real t35 = ADE_LEFT_TOOL_Z*t12;
-    const ade_real t36 = ADE_LEFT_A3*t8;
-    const ade_real t37 = ADE_LEFT_TOOL_Z*t20;
-    const ade_real t38 = t11*t4;
-    const ade_real t39 = t11*t12;
-    const ade_real t40 = t11*t7;
-    const ade_real t41 = t1*t11;
-    J[0] = -ADE_LEFT_D2*t0 - t10 + t11*t13 + t11*t23 - t11*t24 + t12*t26 - t12*t27 + t16*t4 + t19*t4 + t20*t21 - t20*t25 + t3 + t4*t6 + t9;
-    J[1] = ADE_LEFT_A3*t0*t5*t7 + ADE_LEFT_TOOL_Y*t0*t14*t5*t7 + ADE_LEFT_TOOL_Z*t0*t1*t5 - t0*t28 - t15*t30 - t18*t30 - t29*t5 - t31*t5;
-    J[2] = -t10*t11 + t11*t3 + t11*t9 + t12*t21 + t13 + t20*t26 - t20*t27 + t23 - t24 - t32;
-    J[3] = t15*t22 - t15*t34 + t18*t22 - t18*t34 + t21*t33 - t25*t33;
-    J[4] = ADE_LEFT_A3*t1*t4 - ADE_LEFT_D2*t4 + ADE_LEFT_D4*t0*t1*t11 + ADE_LEFT_D4*t4*t7 + ADE_LEFT_TOOL_X*t0*t11*t17*t7 + ADE_LEFT_TOOL_Y*t1*t14*t4 - t0*t16 - t0*t19 - t0*t6 - t11*t36 - t11*t37 - t22*t25 - t26*t8 - t35;
-    J[5] = ADE_LEFT_A3*t4*t5*t7 + ADE_LEFT_TOOL_Y*t14*t4*t5*t7 + ADE_LEFT_TOOL_Z*t1*t4*t5 - t15*t38 - t18*t38 - t24*t5 - t28*t4 - t32*t5;
-    J[6] = ADE_LEFT_D4*t11*t12 + t11*t2*t4 - t11*t35 - t21*t8 + t22*t26 - t22*t27 + t29 + t31 - t36 - t37;
-    J[7] = ADE_LEFT_TOOL_Y*t14*t4*t5 - t15*t20 - t15*t39 - t18*t20 - t18*t39 - t25*t4*t5;
-    J[8] = ADE_R(0.0);
-    J[9] = ADE_LEFT_A3*t40 - ADE_LEFT_D4*t41 + ADE_LEFT_TOOL_Z*t41 + t16 + t19 + t21*t40 - t25*t40 + t6;
-    J[10] = -ADE_LEFT_D4*t5*t7 + ADE_LEFT_TOOL_X*t1*t17*t5 + ADE_LEFT_TOOL_Z*t5*t7 - t1*t21*t5 - t2*t5;
-    J[11] = t16*t7 + t19*t7 + t26 - t27;
-}
-
-/* base-form Jacobian, angular rows wx wy wz (derive.symbolic.kinematics.jacobian_base) */
-static void jac_w_left(const ade_real q[4], ade_real J[12])
-{
-    const ade_real theta1 = q[0];
-    const ade_real theta2 = q[1];
-    const ade_real theta3 = q[2];
     const ade_real t0 = ADE_SIN(theta1);
     const ade_real t1 = ADE_SIN(theta2);
     const ade_real t2 = ADE_COS(theta1);
-    const ade_real t3 = ADE_COS(theta3);
+    const ade_real t3 = t1*t2;
     const ade_real t4 = ADE_SIN(theta3);
-    const ade_real t5 = ADE_COS(theta2);
-    const ade_real t6 = t4*t5;
-    J[0] = ADE_R(0.0);
-    J[1] = -t0;
-    J[2] = t1*t2;
-    J[3] = -t0*t3 - t2*t6;
-    J[4] = ADE_R(0.0);
-    J[5] = t2;
-    J[6] = t0*t1;
-    J[7] = -t0*t6 + t2*t3;
-    J[8] = ADE_R(1.0);
-    J[9] = ADE_R(0.0);
-    J[10] = t5;
-    J[11] = t1*t4;
+    const ade_real t5 = ADE_COS(theta3);
+    const ade_real t6 = t2*t5;
+    const ade_real t7 = ADE_COS(theta2);
+    const ade_real t8 = ADE_LEFT_A3*t7;
+    const ade_real t9 = t0*t5;
+    const ade_real t10 = ADE_COS(theta4);
+    const ade_real t11 = ADE_LEFT_TOOL_X*t10;
+    const ade_real t12 = ADE_SIN(theta4);
+    const ade_real t13 = ADE_LEFT_TOOL_X*t12;
+    const ade_real t14 = ADE_LEFT_TOOL_Y*t10;
+    const ade_real t15 = t4*t7;
+    const ade_real t16 = t15*t2;
+    const ade_real t17 = ADE_LEFT_TOOL_Y*t12;
+    const ade_real t18 = -ADE_LEFT_TOOL_X*t10*t2*t5*t7 - ADE_LEFT_TOOL_Y*t0*t12*t4 + ADE_LEFT_TOOL_Z*t16 + ADE_LEFT_TOOL_Z*t9 + t0*t11*t4 + t13*t3 + t14*t3 + t17*t6*t7;
+    const ade_real t19 = -ADE_LEFT_A3*t0*t4 - ADE_LEFT_D4*t0*t5 - ADE_LEFT_D4*t2*t4*t7 + t18 + t6*t8;
+    const ade_real t20 = ADE_LEFT_D3*t3 + t19;
+    const ade_real t21 = t0*t1;
+    const ade_real t22 = t0*t15;
+    const ade_real t23 = -ADE_LEFT_TOOL_X*t0*t10*t5*t7 - ADE_LEFT_TOOL_X*t10*t2*t4 - ADE_LEFT_TOOL_Z*t2*t5 + ADE_LEFT_TOOL_Z*t22 + t13*t21 + t14*t21 + t17*t2*t4 + t17*t7*t9;
+    const ade_real t24 = ADE_LEFT_A3*t2*t4 - ADE_LEFT_D4*t0*t4*t7 + ADE_LEFT_D4*t6 + t23 + t8*t9;
+    const ade_real t25 = ADE_LEFT_D3*t21 + t24;
+    const ade_real t26 = t1*t4;
+    const ade_real t27 = -ADE_LEFT_TOOL_Y*t1*t12*t5 - ADE_LEFT_TOOL_Z*t1*t4 + t1*t11*t5 + t13*t7 + t14*t7;
+    const ade_real t28 = -ADE_LEFT_A3*t1*t5 + ADE_LEFT_D4*t26 + t27;
+    const ade_real t29 = -ADE_LEFT_D3*t7 - t28;
+    J[0] = -ADE_LEFT_D2*t0 - t20;
+    J[1] = -t20;
+    J[2] = -t19;
+    J[3] = -t18;
+    J[4] = ADE_LEFT_D2*t2 - t25;
+    J[5] = -t25;
+    J[6] = -t24;
+    J[7] = -t23;
+    J[8] = t29;
+    J[9] = t29;
+    J[10] = -t28;
+    J[11] = -t27;
+    J[12] = ADE_R(0.0);
+    J[13] = -t0;
+    J[14] = t3;
+    J[15] = -t16 - t9;
+    J[16] = ADE_R(0.0);
+    J[17] = t2;
+    J[18] = t21;
+    J[19] = t2*t5 - t22;
+    J[20] = ADE_R(1.0);
+    J[21] = ADE_R(0.0);
+    J[22] = t7;
+    J[23] = t26;
+}
+
+/* base-form Jacobian (derive.symbolic.kinematics.jacobian_base): column i = [z_i x (p_T - o_i); z_i],
+ * the cross products formed in place from the FK quantities above (one sin/cos per joint) */
+static void jac_left(const ade_real q[4], ade_real J[24])
+{
+    int i;
+    jac_axes_left(q, J);
+    for (i = 0; i < 4; ++i) {
+        const ade_real dx = J[i], dy = J[4 + i], dz = J[8 + i];
+        const ade_real zx = J[12 + i], zy = J[16 + i], zz = J[20 + i];
+        J[i] = zy * dz - zz * dy;
+        J[4 + i] = zz * dx - zx * dz;
+        J[8 + i] = zx * dy - zy * dx;
+    }
 }
 
 /* holding torque tau = dV/dq (derive.symbolic.gravity.gravity_torque) */
@@ -543,8 +532,7 @@ static void jacobian_arm(ade_arm arm, const ade_real q[4], ade_real J[24])
 {
     ade_real ql[4];
     left_q(arm, q, ql);
-    jac_v_left(ql, J);
-    jac_w_left(ql, J + 12);
+    jac_left(ql, J);
     if (arm == ADE_RIGHT) {
         negate(&J[4 * ADE_MIRROR_AXIS], 4, 1);
         negate(&J[12 + 4 * ADE_MIRROR_AXIS], 4, 1);
@@ -1321,9 +1309,9 @@ static ade_real pos_error(const ik_ctx *c, const ade_real q[4], ade_real e[3])
  * Returns 0 if it is not positive definite (or not finite). */
 static ADE_NOINLINE int dls_step(const ade_real q[4], const ade_real e[3], ade_real lambda, ade_real dq[4])
 {
-    ade_real J[12], L[6], y0, y1, y2;
+    ade_real J[24], L[6], y0, y1, y2; /* J: rows vx vy vz used, the axes rows are scratch */
     int i, j, r;
-    jac_v_left(q, J);
+    jac_left(q, J);
     for (j = 0; j < 4; ++j) {
         const ade_real g = J[j] * e[0] + J[4 + j] * e[1] + J[8 + j] * e[2];
         if ((q[j] <= ik_lo[j] && g < ADE_R(0.0)) || (q[j] >= ik_hi[j] && g > ADE_R(0.0))) {
@@ -1426,9 +1414,9 @@ static ADE_NOINLINE ade_real true_distance(const ade_real q[4], const ade_real t
  * n_j = (-1)^j det(J without column j). Returns |n|^2. */
 static ade_real ik_tangent(const ade_real q[4], ade_real n[4])
 {
-    ade_real J[12], s = ADE_R(0.0);
+    ade_real J[24], s = ADE_R(0.0); /* rows vx vy vz used */
     int j;
-    jac_v_left(q, J);
+    jac_left(q, J);
     for (j = 0; j < 4; ++j) {
         const int a = j == 0 ? 1 : 0, b = j <= 1 ? 2 : 1, d = j <= 2 ? 3 : 2;
         const ade_real det = J[a] * (J[4 + b] * J[8 + d] - J[4 + d] * J[8 + b]) -

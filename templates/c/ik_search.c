@@ -603,9 +603,9 @@ static ade_real pos_error(const ik_ctx *c, const ade_real q[4], ade_real e[3])
  * Returns 0 if it is not positive definite (or not finite). */
 static ADE_NOINLINE int dls_step(const ade_real q[4], const ade_real e[3], ade_real lambda, ade_real dq[4])
 {
-    ade_real J[12], L[6], y0, y1, y2;
+    ade_real J[24], L[6], y0, y1, y2; /* J: rows vx vy vz used, the axes rows are scratch */
     int i, j, r;
-    jac_v_left(q, J);
+    jac_left(q, J);
     for (j = 0; j < 4; ++j) {
         const ade_real g = J[j] * e[0] + J[4 + j] * e[1] + J[8 + j] * e[2];
         if ((q[j] <= ik_lo[j] && g < ADE_R(0.0)) || (q[j] >= ik_hi[j] && g > ADE_R(0.0))) {
@@ -708,9 +708,9 @@ static ADE_NOINLINE ade_real true_distance(const ade_real q[4], const ade_real t
  * n_j = (-1)^j det(J without column j). Returns |n|^2. */
 static ade_real ik_tangent(const ade_real q[4], ade_real n[4])
 {
-    ade_real J[12], s = ADE_R(0.0);
+    ade_real J[24], s = ADE_R(0.0); /* rows vx vy vz used */
     int j;
-    jac_v_left(q, J);
+    jac_left(q, J);
     for (j = 0; j < 4; ++j) {
         const int a = j == 0 ? 1 : 0, b = j <= 1 ? 2 : 1, d = j <= 2 ? 3 : 2;
         const ade_real det = J[a] * (J[4 + b] * J[8 + d] - J[4 + d] * J[8 + b]) -

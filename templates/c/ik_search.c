@@ -373,18 +373,18 @@ static ADE_NOINLINE void ik_critical(const ik_ctx *c, ik_best *best, ik_pan *p)
 }
 
 #if ADE_IK_SECANT > 0
+#define IK_BRACKETS ik_brackets
 /* Regula falsi (Illinois) on g(t) = q_branch,j(t) - lim between ta and tb (g of opposite signs):
  * the pan where branch's joint j crosses its limit; every point evaluated is recorded. */
-static ADE_NOINLINE void ik_crossing(const ik_ctx *c, int branch, int j, ade_real lim, ade_real ta, ade_real ga,
-                                     ade_real tb, ade_real gb, ik_best *best)
+static void ik_crossing(const ik_ctx *c, int branch, int j, ade_real lim, ade_real ta, ade_real ga,
+                                     ade_real tb, ade_real gb, ik_best *best, ik_pan *p)
 {
-    ik_pan p;
     int it, side = 0;
     for (it = 0; it < ADE_IK_SECANT; ++it) {
         const ade_real t = (ta * gb - tb * ga) / (gb - ga);
         ade_real g;
-        (void)ik_visit(c, t, best, &p, -1);
-        g = p.q[branch][j - 1] - lim;
+        (void)ik_visit(c, t, best, p, -1);
+        g = p->q[branch][j - 1] - lim;
         if (ADE_FABS(g) < ADE_IK_ROOT_TOL) {
             break;
         }
@@ -406,50 +406,70 @@ static ADE_NOINLINE void ik_crossing(const ik_ctx *c, int branch, int j, ade_rea
     }
 }
 
-/* Between two grid samples (previous: qa, va; current: p), locate the limit crossings of the
- * branches whose in-limit status changes there and whose other conditions hold at both ends. */
-static void ik_brackets(const ik_ctx *c, ade_real ta, const ik_pan *pa, ade_real tb, const ik_pan *pb,
-                        ik_best *best)
+/* Between two grid samples ta < tb, locate the limit crossings of ``branch`` (whose in-limit status
+ * changes there). Both ends are evaluated again into the one scratch pan *p, keeping only the
+ * branch's joints: the grid then holds a single pan state (ade_ik's stack budget). */
+static ADE_NOINLINE void ik_brackets(const ik_ctx *c, int branch, ade_real ta, ade_real tb, ik_best *best, ik_pan *p)
 {
-    int b, j;
-    for (b = 0; b < 4; ++b) {
-        if (IK_FEASIBLE(pa->v[b]) == IK_FEASIBLE(pb->v[b])) {
-            continue;
-        }
-        for (j = 1; j < 4; ++j) {
-            int i;
-            for (i = 0; i < 2; ++i) {
-                const ade_real lim = i ? ik_hi[j] : ik_lo[j];
-                const ade_real ga = pa->q[b][j - 1] - lim;
-                const ade_real gb = pb->q[b][j - 1] - lim;
-                if ((ga < ADE_R(0.0)) != (gb < ADE_R(0.0)) && ADE_FABS(ga - gb) < ADE_R(1.0)) {
-                    ik_crossing(c, b, j, lim, ta, ga, tb, gb, best);
-                }
+    ade_real qa[3], qb[3];
+    int j, i;
+    (void)ik_visit(c, ta, best, p, -1);
+    copy_n(qa, p->q[branch], 3);
+    (void)ik_visit(c, tb, best, p, -1);
+    copy_n(qb, p->q[branch], 3);
+    for (j = 1; j < 4; ++j) {
+        for (i = 0; i < 2; ++i) {
+            const ade_real lim = i ? ik_hi[j] : ik_lo[j];
+            const ade_real ga = qa[j - 1] - lim;
+            const ade_real gb = qb[j - 1] - lim;
+            if ((ga < ADE_R(0.0)) != (gb < ADE_R(0.0)) && ADE_FABS(ga - gb) < ADE_R(1.0)) {
+                ik_crossing(c, branch, j, lim, ta, ga, tb, gb, best, p);
             }
         }
     }
 }
-
 #endif
 
-/* The pan grid over the window [c->lo, c->hi]: at most ``samples`` points, spaced no wider than the
- * full range's grid of that many; returns the spacing. */
-static ADE_NOINLINE ade_real ik_grid(const ik_ctx *c, ik_best *best, int samples)
+#if !(ADE_IK_SECANT > 0)
+#define IK_BRACKETS(c, b, ta, tb, best, p) ((void)0)
+#endif
+
+/* bit b set: branch b of *p is within the limits */
+static unsigned ik_feasible_mask(const ik_pan *p)
 {
-    ik_pan p[2];
+    unsigned m = 0u;
+    int b;
+    for (b = 0; b < 4; ++b) {
+        m |= IK_FEASIBLE(p->v[b]) ? (1u << b) : 0u;
+    }
+    return m;
+}
+
+/* The pan grid over the window [c->lo, c->hi]: at most ``samples`` points, spaced no wider than the
+ * full range's grid of that many; returns the spacing. *p is scratch. */
+static ADE_NOINLINE ade_real ik_grid(const ik_ctx *c, ik_best *best, int samples, ik_pan *p)
+{
     const ade_real hmax = (ik_hi[0] - ik_lo[0]) / (ade_real)(samples - 1);
     const ade_real width = c->hi - c->lo;
     int n = (int)(width / hmax) + 2, k;
     ade_real h, t = c->lo;
+    unsigned prev;
     n = n < 3 ? 3 : (n > samples ? samples : n);
     h = width / (ade_real)(n - 1);
-    (void)ik_visit(c, t, best, &p[0], -1);
+    (void)ik_visit(c, t, best, p, -1);
+    prev = ik_feasible_mask(p);
     for (k = 1; k < n; ++k) {
         const ade_real tn = (k == n - 1) ? c->hi : c->lo + (ade_real)k * h;
-        (void)ik_visit(c, tn, best, &p[k & 1], -1);
-#if ADE_IK_SECANT > 0
-        ik_brackets(c, t, &p[(k - 1) & 1], tn, &p[k & 1], best);
-#endif
+        unsigned cur;
+        int b;
+        (void)ik_visit(c, tn, best, p, -1);
+        cur = ik_feasible_mask(p);
+        for (b = 0; b < 4 && ADE_IK_SECANT > 0; ++b) {
+            if (((prev ^ cur) >> b) & 1u) {
+                IK_BRACKETS(c, b, t, tn, best, p);
+            }
+        }
+        prev = cur;
         t = tn;
     }
     return h;
@@ -459,9 +479,8 @@ static ADE_NOINLINE ade_real ik_grid(const ik_ctx *c, ik_best *best, int samples
 /* Brent's minimisation of ``branch``'s objective over [a, b] from x (objective fx): parabolic
  * steps through the three best points, golden-section steps when the parabola is not trusted. */
 static ADE_NOINLINE void ik_brent(const ik_ctx *c, int branch, ade_real a, ade_real b, ade_real x, ade_real fx,
-                                  ik_best *best)
+                                  ik_best *best, ik_pan *p)
 {
-    ik_pan p;
     ade_real w = x, v = x, fw = fx, fv = fx, d = ADE_R(0.0), e = ADE_R(0.0);
     int it;
     for (it = 0; it < ADE_IK_BRENT; ++it) {
@@ -497,7 +516,7 @@ static ADE_NOINLINE void ik_brent(const ik_ctx *c, int branch, ade_real a, ade_r
             d = ADE_IK_CG * e;
         }
         u = ADE_FABS(d) >= tol ? x + d : x + (d > ADE_R(0.0) ? tol : -tol);
-        fu = ik_visit(c, u, best, &p, branch);
+        fu = ik_visit(c, u, best, p, branch);
         if (fu <= fx) {
             if (u >= x) {
                 a = x;
@@ -531,12 +550,12 @@ static ADE_NOINLINE void ik_brent(const ik_ctx *c, int branch, ade_real a, ade_r
 
 #endif
 
-/* index of the branch with the least cost not yet done, or -1 */
-static int ik_pick(const ik_best *best, const int done[4])
+/* index of the branch with the least cost not yet done (bit b of ``done``), or -1 */
+static int ik_pick(const ik_best *best, unsigned done)
 {
     int b, pick = -1;
     for (b = 0; b < 4; ++b) {
-        if (!done[b] && best->f[b] < ADE_IK_BIG && (pick < 0 || best->f[b] < best->f[pick])) {
+        if (!((done >> b) & 1u) && best->f[b] < ADE_IK_BIG && (pick < 0 || best->f[b] < best->f[pick])) {
             pick = b;
         }
     }
@@ -548,7 +567,8 @@ static ADE_NOINLINE void ik_search(ik_ctx *c, ik_best *best)
 {
     ik_pan p;
     ade_real s1 = c->seed[0], h, c0 = ADE_IK_BIG;
-    int b, k, done[4] = {0, 0, 0, 0};
+    int b, k;
+    unsigned done = 0u;
     for (b = 0; b < 4; ++b) {
         best->f[b] = best->v[b] = ADE_IK_BIG;
         best->tf[b] = best->tv[b] = ADE_R(0.0);
@@ -564,10 +584,10 @@ static ADE_NOINLINE void ik_search(ik_ctx *c, ik_best *best)
         c->lo = s1 - r > c->lo ? s1 - r : c->lo;
         c->hi = s1 + r < c->hi ? s1 + r : c->hi;
     }
-    h = ik_grid(c, best, ADE_IK_SAMPLES);
+    h = ik_grid(c, best, ADE_IK_SAMPLES, &p);
     ik_critical(c, best, &p);
     if (ik_pick(best, done) < 0) { /* no in-limit point: narrow feasible pan intervals, look closer */
-        h = ik_grid(c, best, ADE_IK_DENSE);
+        h = ik_grid(c, best, ADE_IK_DENSE, &p);
     }
 #if ADE_IK_BRENT > 0
     for (k = 0; k < ADE_IK_REFINE; ++k) {
@@ -575,10 +595,10 @@ static ADE_NOINLINE void ik_search(ik_ctx *c, ik_best *best)
         if (pick < 0) {
             break;
         }
-        done[pick] = 1;
+        done |= 1u << pick;
         {
             const ade_real t = best->tf[pick];
-            ik_brent(c, pick, t - h > c->lo ? t - h : c->lo, t + h < c->hi ? t + h : c->hi, t, best->f[pick], best);
+            ik_brent(c, pick, t - h > c->lo ? t - h : c->lo, t + h < c->hi ? t + h : c->hi, t, best->f[pick], best, &p);
         }
     }
 #else
@@ -603,7 +623,8 @@ static ade_real pos_error(const ik_ctx *c, const ade_real q[4], ade_real e[3])
  * Returns 0 if it is not positive definite (or not finite). */
 static ADE_NOINLINE int dls_step(const ade_real q[4], const ade_real e[3], ade_real lambda, ade_real dq[4])
 {
-    ade_real J[24], L[6], y0, y1, y2; /* J: rows vx vy vz used, the axes rows are scratch */
+    ade_real J[24], y0, y1, y2; /* J: rows vx vy vz used, the axes rows hold L (stack budget) */
+    ade_real *const L = J + 12;
     int i, j, r;
     jac_left(q, J);
     for (j = 0; j < 4; ++j) {
@@ -684,12 +705,16 @@ static ade_real ik_refine(const ik_ctx *c, ade_real q[4], int iterations, ade_re
     return err;
 }
 
-/* |p_T(q) - target| for any finite target, without overflow (scaled norm, capped at ADE_REAL_MAX). */
-static ADE_NOINLINE ade_real true_distance(const ade_real q[4], const ade_real target[3])
+/* |p_T(q) - target| for any finite target (the arm's frame: mirrored here for the right arm),
+ * without overflow (scaled norm, capped at ADE_REAL_MAX). */
+static ADE_NOINLINE ade_real true_distance(ade_arm arm, const ade_real q[4], const ade_real target[3])
 {
     ade_real p[3], e[3], m = ADE_R(0.0), s = ADE_R(0.0), d;
     int i;
     pos_left(q, p);
+    if (arm == ADE_RIGHT) {
+        p[ADE_MIRROR_AXIS] = -p[ADE_MIRROR_AXIS];
+    }
     for (i = 0; i < 3; ++i) {
         e[i] = target[i] - p[i];
         m = ADE_FABS(e[i]) > m ? ADE_FABS(e[i]) : m;
@@ -706,7 +731,7 @@ static ADE_NOINLINE ade_real true_distance(const ade_real q[4], const ade_real t
 
 /* The tangent of the solution curve at q: the null vector n of the 3x4 position Jacobian,
  * n_j = (-1)^j det(J without column j). Returns |n|^2. */
-static ade_real ik_tangent(const ade_real q[4], ade_real n[4])
+static ADE_NOINLINE ade_real ik_tangent(const ade_real q[4], ade_real n[4])
 {
     ade_real J[24], s = ADE_R(0.0); /* rows vx vy vz used */
     int j;
@@ -791,7 +816,8 @@ static ADE_NOINLINE void ik_recall(const ik_ctx *c, ade_real t1, int b, ade_real
 static ADE_NOINLINE ade_real ik_finish(const ik_ctx *c, const ik_best *best, ade_real q[4])
 {
     ade_real err = ADE_REAL_MAX, e, qb[4], cb = ADE_IK_BIG;
-    int done[4] = {0, 0, 0, 0}, b, k, win = -1, pick = -1;
+    int b, k, win = -1, pick = -1;
+    unsigned done = 0u;
     /* the ADE_IK_REFINE best branches' best points, each polished and moved along its curve towards
      * the seed (ik_closest): the lowest cost wins */
     for (k = 0; k < ADE_IK_REFINE; ++k) {
@@ -799,7 +825,7 @@ static ADE_NOINLINE ade_real ik_finish(const ik_ctx *c, const ik_best *best, ade
         if (cand < 0) {
             break;
         }
-        done[cand] = 1;
+        done |= 1u << cand;
         ik_recall(c, best->tf[cand], cand, q);
         e = ik_refine(c, q, ADE_IK_NEWTON, ADE_IK_LAMBDA_MIN);
         if (e <= ADE_IK_ACCEPT_M) {
@@ -816,21 +842,19 @@ static ADE_NOINLINE ade_real ik_finish(const ik_ctx *c, const ik_best *best, ade
         copy_n(q, qb, 4);
         return err;
     }
-    for (b = 0; b < 4; ++b) {
-        done[b] = 0;
-    }
+    done = 0u;
     /* fallback: LM from every branch's best or least violating point, least violating first */
     for (k = 0; k < 4; ++k) {
         int cand = -1;
         for (b = 0; b < 4; ++b) {
-            if (!done[b] && best->v[b] < ADE_IK_BIG && (cand < 0 || best->v[b] < best->v[cand])) {
+            if (!((done >> b) & 1u) && best->v[b] < ADE_IK_BIG && (cand < 0 || best->v[b] < best->v[cand])) {
                 cand = b;
             }
         }
         if (cand < 0) {
             break;
         }
-        done[cand] = 1;
+        done |= 1u << cand;
         ik_recall(c, best->f[cand] < ADE_IK_BIG ? best->tf[cand] : best->tv[cand], cand, q);
         e = ik_refine(c, q, ADE_IK_LM, ADE_IK_LAMBDA0);
         if (e <= ADE_IK_ACCEPT_M) {
@@ -886,12 +910,7 @@ ade_status ade_ik(ade_arm arm, const ade_real target[3], const ade_real q_seed[4
     ik_search(&c, &best);
     err = ik_finish(&c, &best, q);
     if (far > ADE_IK_FAR) {
-        ade_real a[3];
-        copy_n(a, target, 3);
-        if (arm == ADE_RIGHT) {
-            a[ADE_MIRROR_AXIS] = -a[ADE_MIRROR_AXIS];
-        }
-        err = true_distance(q, a);
+        err = true_distance(arm, q, target);
     }
     if (arm == ADE_RIGHT) {
         mirror_q(q);

@@ -121,7 +121,7 @@ typedef struct {
 
 #define IK_FEASIBLE(v) ((v) <= ADE_IK_FEAS_EPS)
 
-static ade_real limit_excess(ade_real x, ade_real lo, ade_real hi)
+static ADE_NOINLINE ade_real limit_excess(ade_real x, ade_real lo, ade_real hi)
 {
     if (x < lo) {
         return lo - x;
@@ -134,7 +134,7 @@ static ade_real limit_excess(ade_real x, ade_real lo, ade_real hi)
 
 /* x (an atan2 result, in [-pi, pi]) or x -/+ 2 pi: the in-limit one (every joint range is narrower
  * than 2 pi, so there is at most one), else the one nearest the limits. */
-static ade_real wrap_joint(ade_real x, ade_real lo, ade_real hi)
+static ADE_NOINLINE ade_real wrap_joint(ade_real x, ade_real lo, ade_real hi)
 {
     const ade_real y = x < lo ? x + ADE_TWO_PI : x - ADE_TWO_PI;
     return limit_excess(y, lo, hi) < limit_excess(x, lo, hi) ? y : x;
@@ -808,18 +808,16 @@ static ADE_NOINLINE void ik_recall(const ik_ctx *c, ade_real t1, int b, ade_real
     copy_n(q + 1, p.q[b], 3);
 }
 
-/* The search turned into q (left-arm joints) and its distance to the target (m): Newton steps on the
- * best solution; if it does not reach the acceptance bound (or there is none), projected LM from each
- * branch's best or least violating point, best first, keeping the closest (the winner is recomputed
- * rather than copied aside: the refinement is deterministic, and a copy would sit on the deepest
- * stack path). */
+/* The search turned into q (left-arm joints) and its distance to the target (m): the ADE_IK_REFINE
+ * best branches' best points, each polished by Newton steps and moved along its curve towards the
+ * seed (ik_closest), the lowest cost winning; if none reaches the acceptance bound, projected LM from
+ * each branch's best or least violating point, least violating first, keeping the closest. */
 static ADE_NOINLINE ade_real ik_finish(const ik_ctx *c, const ik_best *best, ade_real q[4])
 {
     ade_real err = ADE_REAL_MAX, e, qb[4], cb = ADE_IK_BIG;
-    int b, k, win = -1, pick = -1;
+    int b, k;
     unsigned done = 0u;
-    /* the ADE_IK_REFINE best branches' best points, each polished and moved along its curve towards
-     * the seed (ik_closest): the lowest cost wins */
+    copy_n(qb, c->seed, 4); /* kept only if every pan failed to give a finite violation */
     for (k = 0; k < ADE_IK_REFINE; ++k) {
         const int cand = ik_pick(best, done);
         if (cand < 0) {
@@ -836,15 +834,8 @@ static ADE_NOINLINE ade_real ik_finish(const ik_ctx *c, const ik_best *best, ade
                 err = e;
             }
         }
-        pick = pick < 0 ? cand : pick;
     }
-    if (cb < ADE_IK_BIG) {
-        copy_n(q, qb, 4);
-        return err;
-    }
-    done = 0u;
-    /* fallback: LM from every branch's best or least violating point, least violating first */
-    for (k = 0; k < 4; ++k) {
+    for (done = 0u, k = 0; cb >= ADE_IK_BIG && k < 4; ++k) {
         int cand = -1;
         for (b = 0; b < 4; ++b) {
             if (!((done >> b) & 1u) && best->v[b] < ADE_IK_BIG && (cand < 0 || best->v[b] < best->v[cand])) {
@@ -857,24 +848,16 @@ static ADE_NOINLINE ade_real ik_finish(const ik_ctx *c, const ik_best *best, ade
         done |= 1u << cand;
         ik_recall(c, best->f[cand] < ADE_IK_BIG ? best->tf[cand] : best->tv[cand], cand, q);
         e = ik_refine(c, q, ADE_IK_LM, ADE_IK_LAMBDA0);
-        if (e <= ADE_IK_ACCEPT_M) {
-            return e;
-        }
         if (e < err) {
             err = e;
-            win = cand;
+            copy_n(qb, q, 4);
+        }
+        if (e <= ADE_IK_ACCEPT_M) {
+            break;
         }
     }
-    if (win >= 0) { /* the closest LM result, recomputed */
-        ik_recall(c, best->f[win] < ADE_IK_BIG ? best->tf[win] : best->tv[win], win, q);
-        return ik_refine(c, q, ADE_IK_LM, ADE_IK_LAMBDA0);
-    }
-    if (pick >= 0) { /* the best branch's Newton result */
-        ik_recall(c, best->tf[pick], pick, q);
-        return ik_refine(c, q, ADE_IK_NEWTON, ADE_IK_LAMBDA_MIN);
-    }
-    copy_n(q, c->seed, 4); /* unreachable in practice: every pan yields a violation */
-    return ik_refine(c, q, ADE_IK_LM, ADE_IK_LAMBDA0);
+    copy_n(q, qb, 4);
+    return err < ADE_REAL_MAX ? err : ik_refine(c, q, ADE_IK_LM, ADE_IK_LAMBDA0);
 }
 
 ade_status ade_ik(ade_arm arm, const ade_real target[3], const ade_real q_seed[4],

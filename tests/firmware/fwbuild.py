@@ -4,6 +4,7 @@ Used by tests/test_firmware.py and tests/test_firmware_budgets.py, and by hand:
 
     .venv/bin/python tests/firmware/fwbuild.py report [BUILD_DIR]   # size/stack table, symbols
     .venv/bin/python tests/firmware/fwbuild.py run [BUILD_DIR]      # vectors + firmware under QEMU
+    .venv/bin/python tests/firmware/fwbuild.py icount [BUILD_DIR]   # instructions per call (QEMU -icount)
 
 Target: QEMU ``mps2-an386`` (Cortex-M4 + FPv4-SP FPU), arm-none-eabi-gcc + newlib (rdimon semihosting).
 The library is compiled alone (``ade_arm.o``) in float (``-DADE_SINGLE_PRECISION``: hardware single
@@ -308,6 +309,43 @@ def run_firmware(out: Path, lib: LibBuild, harness: list[Path]) -> FirmwareRun:
     return r
 
 
+# ---- instruction counts (QEMU -icount, SysTick) ------------------------------------------------
+
+ICOUNT_SHIFT = 5  # 2^5 ns of virtual time per instruction: SysTick (25 MHz) ticks 0.8 times per instruction
+_ICOUNT = re.compile(r"^ICOUNT (\S+) (\d+) (\S+) (\S+)$")
+
+
+def count_instructions(out: Path, lib: LibBuild) -> dict[str, tuple[float, float]]:
+    """Mean and max instructions per call of each public function (tests/firmware/icount.c) for one
+    library build, under QEMU with -icount shift=5. Instruction counts: a lower bound on cycles."""
+    d = lib.obj.parent
+    main_o = d / "icount.o"
+    _run([CC, *CPU, "-std=c99", "-Wall", "-Wextra", "-Werror", "-O2", *precision_flags(lib.precision),
+          "-I", str(HERE), "-I", str(LIB_DIR), "-c", str(HERE / "icount.c"), "-o", str(main_o)])
+    startup = d / "startup.o"
+    _run([CC, *CPU, "-std=c99", "-Wall", "-Wextra", "-Werror", "-O1", "-c", str(HERE / "startup.c"), "-o", str(startup)])
+    elf = d / "icount.elf"
+    _run([CC, *CPU, "--specs=rdimon.specs", "-nostartfiles", "-T", str(HERE / "mps2_an386.ld"), "-Wl,--gc-sections",
+          str(startup), str(main_o), str(lib.obj), "-lm", "-o", str(elf)])
+    cmd = [QEMU, "-M", "mps2-an386", "-nographic", "-semihosting", "-monitor", "none", "-serial", "none",
+           "-icount", f"shift={ICOUNT_SHIFT}", "-kernel", str(elf)]
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=QEMU_TIMEOUT_S * 5)
+    counts = {m[1]: (float(m[3]), float(m[4])) for m in map(_ICOUNT.match, p.stdout.splitlines()) if m}
+    if p.returncode != 0 or not counts:
+        raise RuntimeError(f"icount firmware failed ({p.returncode}):\n{p.stdout}{p.stderr}")
+    return counts
+
+
+def icount_table(out: Path) -> str:
+    """Markdown table: mean (max) instructions per call, float/double at -Os/-O2."""
+    cols = [(p, o) for p in PRECISIONS for o in OPTS]
+    res = {(p, o): count_instructions(out, compile_library(out, p, o)) for p, o in cols}
+    names = list(res[cols[0]])
+    head = "| function | " + " | ".join(f"{p} {o}" for p, o in cols) + " |\n| --- |" + " ---: |" * len(cols)
+    rows = [f"| `{n}` | " + " | ".join(f"{res[c][n][0]:,.0f} ({res[c][n][1]:,.0f})" for c in cols) + " |" for n in names]
+    return "\n".join([head] + rows)
+
+
 # ---- report -------------------------------------------------------------------------------------
 
 def budget_table(libs: list[LibBuild], runs: dict[str, FirmwareRun] | None = None) -> str:
@@ -360,7 +398,7 @@ def build_all(out: Path) -> list[LibBuild]:
 
 
 def _main(argv: list[str]) -> int:
-    if len(argv) < 2 or argv[1] not in ("report", "run"):
+    if len(argv) < 2 or argv[1] not in ("report", "run", "icount"):
         print(__doc__)
         return 2
     missing = missing_tools()
@@ -368,6 +406,11 @@ def _main(argv: list[str]) -> int:
         print(toolchain_message(missing))
         return 2
     out = Path(argv[2]) if len(argv) > 2 else Path(tempfile.mkdtemp(prefix="ade-fw-"))
+    if argv[1] == "icount":
+        print("Instructions per call on the emulated Cortex-M4F (QEMU mps2-an386, -icount shift=5, SysTick;")
+        print("mean (max) over the calls of tests/firmware/icount.c; a lower bound on cycles):")
+        print(icount_table(out))
+        return 0
     libs = build_all(out)
     runs: dict[str, FirmwareRun] = {}
     if argv[1] == "run":

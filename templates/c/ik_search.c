@@ -270,7 +270,8 @@ static ade_real seed_cost(const ik_ctx *c, const ade_real q[4])
     return pan_cost(c, q[0], q + 1);
 }
 
-/* Evaluate the four branches at t1 and record them in *best. Returns the objective of ``branch``:
+/* Evaluate the four branches at t1 into *p and record them in *best (unless best is NULL: evaluation
+ * only). Returns the objective of ``branch``:
  * its cost if in limits, else ADE_IK_BIG (1 + violation), which ranks every infeasible point after
  * every solution and keeps the violation resolvable (BIG + v would round to BIG). */
 static ade_real ik_visit(const ik_ctx *c, ade_real t1, ik_best *best, ik_pan *p, int branch)
@@ -278,7 +279,7 @@ static ade_real ik_visit(const ik_ctx *c, ade_real t1, ik_best *best, ik_pan *p,
     ade_real obj = ADE_IK_BIG;
     int b;
     ik_eval_pan(c, ADE_COS(t1), ADE_SIN(t1), p);
-    for (b = 0; b < 4; ++b) {
+    for (b = 0; b < 4 && best != NULL; ++b) {
         const ade_real v = p->v[b];
         ade_real o;
         if (IK_FEASIBLE(v)) {
@@ -409,7 +410,7 @@ static void ik_crossing(const ik_ctx *c, int branch, int j, ade_real lim, ade_re
 /* Between two grid samples ta < tb, locate the limit crossings of ``branch`` (whose in-limit status
  * changes there). Both ends are evaluated again into the one scratch pan *p, keeping only the
  * branch's joints: the grid then holds a single pan state (ade_ik's stack budget). */
-static ADE_NOINLINE void ik_brackets(const ik_ctx *c, int branch, ade_real ta, ade_real tb, ik_best *best, ik_pan *p)
+static void ik_brackets(const ik_ctx *c, int branch, ade_real ta, ade_real tb, ik_best *best, ik_pan *p)
 {
     ade_real qa[3], qb[3];
     int j, i;
@@ -754,7 +755,7 @@ static ADE_NOINLINE ade_real ik_tangent(const ade_real q[4], ade_real n[4])
  * resolution (the curve can turn fast in the pan parameter, near the folds of the branches). */
 static ADE_NOINLINE ade_real ik_closest(const ik_ctx *c, ade_real q[4], ade_real err)
 {
-    ade_real n[4], t[4], cost = seed_cost(c, q);
+    ade_real n[4], cost = seed_cost(c, q); /* n: the tangent, then (in place) the trial point */
     int it, j;
     for (it = 0; it < ADE_IK_CLOSEST; ++it) {
         const ade_real nn = ik_tangent(q, n);
@@ -782,14 +783,14 @@ static ADE_NOINLINE ade_real ik_closest(const ik_ctx *c, ade_real q[4], ade_real
             break; /* at a limit, the cost falling beyond it: the constrained minimum */
         }
         for (j = 0; j < 4; ++j) {
-            t[j] = q[j] + step * n[j];
+            n[j] = q[j] + step * n[j];
         }
-        e = ik_refine(c, t, ADE_IK_NEWTON, ADE_IK_LAMBDA_MIN);
-        ct = seed_cost(c, t);
+        e = ik_refine(c, n, ADE_IK_NEWTON, ADE_IK_LAMBDA_MIN);
+        ct = seed_cost(c, n);
         if (!(e <= ADE_IK_ACCEPT_M) || !(ct < cost)) {
             break;
         }
-        copy_n(q, t, 4);
+        copy_n(q, n, 4);
         err = e;
         if (cost - ct < ADE_IK_PAN_TOL * ADE_IK_PAN_TOL) {
             break;
@@ -803,7 +804,7 @@ static ADE_NOINLINE ade_real ik_closest(const ik_ctx *c, ade_real q[4], ade_real
 static ADE_NOINLINE void ik_recall(const ik_ctx *c, ade_real t1, int b, ade_real q[4])
 {
     ik_pan p;
-    ik_eval_pan(c, ADE_COS(t1), ADE_SIN(t1), &p);
+    (void)ik_visit(c, t1, NULL, &p, -1);
     q[0] = t1;
     copy_n(q + 1, p.q[b], 3);
 }

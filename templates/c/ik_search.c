@@ -27,20 +27,20 @@
 #define ADE_IK_DENSE 97 /* pan grid points of a second pass when the first finds no in-limit point */
 #endif
 #ifndef ADE_IK_BRENT
-#define ADE_IK_BRENT 6 /* evaluations of the Brent minimisation in the pan, per refined branch
+#define ADE_IK_BRENT 0 /* evaluations of the Brent minimisation in the pan, per refined branch
                          * (0: off, -0.8 KiB of .text; closeness to the seed then suffers: docs/c-ik.md) */
 #endif
 #ifndef ADE_IK_REFINE
-#define ADE_IK_REFINE 2 /* branches refined (the most promising first) */
+#define ADE_IK_REFINE 4 /* branches refined (the most promising first) */
 #endif
 #ifndef ADE_IK_SECANT
-#define ADE_IK_SECANT 6 /* regula falsi steps locating a joint-limit crossing */
+#define ADE_IK_SECANT 0 /* regula falsi steps locating a joint-limit crossing */
 #endif
 #ifndef ADE_IK_NEWTON
 #define ADE_IK_NEWTON 4 /* Newton polish steps */
 #endif
 #ifndef ADE_IK_CLOSEST
-#define ADE_IK_CLOSEST 4 /* Newton steps along the solution curve towards the seed (final closeness) */
+#define ADE_IK_CLOSEST 8 /* Newton steps along the solution curve towards the seed (final closeness) */
 #endif
 #ifndef ADE_IK_LM
 #define ADE_IK_LM 40 /* projected Levenberg-Marquardt iterations (unreachable / fallback) */
@@ -753,9 +753,9 @@ static ADE_NOINLINE ade_real ik_tangent(const ade_real q[4], ade_real n[4])
  * back onto the curve by the Newton polish; kept only if it stays a solution and the cost drops.
  * This makes the answer a local minimum of the cost in joint space, whatever the pan search's
  * resolution (the curve can turn fast in the pan parameter, near the folds of the branches). */
-static ADE_NOINLINE ade_real ik_closest(const ik_ctx *c, ade_real q[4], ade_real err)
+static ade_real ik_closest(const ik_ctx *c, ade_real q[4], ade_real err)
 {
-    ade_real n[4], cost = seed_cost(c, q); /* n: the tangent, then (in place) the trial point */
+    ade_real n[4], cost = seed_cost(c, q), shrink = ADE_R(1.0); /* n: tangent, then trial point */
     int it, j;
     for (it = 0; it < ADE_IK_CLOSEST; ++it) {
         const ade_real nn = ik_tangent(q, n);
@@ -766,7 +766,7 @@ static ADE_NOINLINE ade_real ik_closest(const ik_ctx *c, ade_real q[4], ade_real
         for (j = 0; j < 4; ++j) {
             g += n[j] * (c->seed[j] - q[j]);
         }
-        step = g / nn; /* along n: d = step n */
+        step = shrink * g / nn; /* along n: d = step n */
         {
             const ade_real len = ADE_FABS(step) * ADE_SQRT(nn);
             if (len > ADE_IK_STEP_MAX) {
@@ -788,7 +788,8 @@ static ADE_NOINLINE ade_real ik_closest(const ik_ctx *c, ade_real q[4], ade_real
         e = ik_refine(c, n, ADE_IK_NEWTON, ADE_IK_LAMBDA_MIN);
         ct = seed_cost(c, n);
         if (!(e <= ADE_IK_ACCEPT_M) || !(ct < cost)) {
-            break;
+            shrink *= ADE_R(0.25); /* the curve turned away from its tangent: a shorter step */
+            continue;
         }
         copy_n(q, n, 4);
         err = e;

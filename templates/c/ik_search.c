@@ -551,12 +551,13 @@ static ADE_NOINLINE void ik_brent(const ik_ctx *c, int branch, ade_real a, ade_r
 
 #endif
 
-/* index of the branch with the least cost not yet done (bit b of ``done``), or -1 */
-static int ik_pick(const ik_best *best, unsigned done)
+/* index of the branch with the least key (cost or violation) below ADE_IK_BIG not yet done (bit b
+ * of ``done``), or -1 */
+static int ik_least(const ade_real key[4], unsigned done)
 {
     int b, pick = -1;
     for (b = 0; b < 4; ++b) {
-        if (!((done >> b) & 1u) && best->f[b] < ADE_IK_BIG && (pick < 0 || best->f[b] < best->f[pick])) {
+        if (!((done >> b) & 1u) && key[b] < ADE_IK_BIG && (pick < 0 || key[b] < key[pick])) {
             pick = b;
         }
     }
@@ -587,12 +588,12 @@ static ADE_NOINLINE void ik_search(ik_ctx *c, ik_best *best)
     }
     h = ik_grid(c, best, ADE_IK_SAMPLES, &p);
     ik_critical(c, best, &p);
-    if (ik_pick(best, done) < 0) { /* no in-limit point: narrow feasible pan intervals, look closer */
+    if (ik_least(best->f, done) < 0) { /* no in-limit point: narrow feasible pan intervals, look closer */
         h = ik_grid(c, best, ADE_IK_DENSE, &p);
     }
 #if ADE_IK_BRENT > 0
     for (k = 0; k < ADE_IK_REFINE; ++k) {
-        const int pick = ik_pick(best, done);
+        const int pick = ik_least(best->f, done);
         if (pick < 0) {
             break;
         }
@@ -706,27 +707,19 @@ static ade_real ik_refine(const ik_ctx *c, ade_real q[4], int iterations, ade_re
     return err;
 }
 
-/* |p_T(q) - target| for any finite target (the arm's frame: mirrored here for the right arm),
- * without overflow (scaled norm, capped at ADE_REAL_MAX). */
-static ADE_NOINLINE ade_real true_distance(ade_arm arm, const ade_real q[4], const ade_real target[3])
+/* |p_T(q) - target| (m) for a far target (far = its largest |coordinate| > ADE_IK_FAR), scaled into
+ * c->target by ADE_IK_FAR / far: far times the norm of (target - p_T) / far, so that nothing
+ * overflows (capped at ADE_REAL_MAX). Both are in the left arm's frame (the mirror keeps norms). */
+static ADE_NOINLINE ade_real far_distance(const ik_ctx *c, const ade_real q[4], ade_real far)
 {
-    ade_real p[3], e[3], m = ADE_R(0.0), s = ADE_R(0.0), d;
+    ade_real p[3], s = ADE_R(0.0), d;
     int i;
     pos_left(q, p);
-    if (arm == ADE_RIGHT) {
-        p[ADE_MIRROR_AXIS] = -p[ADE_MIRROR_AXIS];
-    }
     for (i = 0; i < 3; ++i) {
-        e[i] = target[i] - p[i];
-        m = ADE_FABS(e[i]) > m ? ADE_FABS(e[i]) : m;
+        const ade_real e = c->target[i] / ADE_IK_FAR - p[i] / far;
+        s += e * e;
     }
-    if (!(m > ADE_R(0.0)) || !ADE_ISFINITE(m)) {
-        return ADE_ISFINITE(m) ? ADE_R(0.0) : ADE_REAL_MAX;
-    }
-    for (i = 0; i < 3; ++i) {
-        s += (e[i] / m) * (e[i] / m);
-    }
-    d = m * ADE_SQRT(s);
+    d = far * ADE_SQRT(s);
     return d <= ADE_REAL_MAX ? d : ADE_REAL_MAX;
 }
 
@@ -816,37 +809,25 @@ static ADE_NOINLINE void ik_recall(const ik_ctx *c, ade_real t1, int b, ade_real
  * each branch's best or least violating point, least violating first, keeping the closest. */
 static ADE_NOINLINE ade_real ik_finish(const ik_ctx *c, const ik_best *best, ade_real q[4])
 {
-    ade_real err = ADE_REAL_MAX, e, qb[4], cb = ADE_IK_BIG;
-    int b, k;
+    ade_real err = ADE_REAL_MAX, e, ct, qb[4], cb = ADE_IK_BIG;
+    int k, cand;
     unsigned done = 0u;
     copy_n(qb, c->seed, 4); /* kept only if every pan failed to give a finite violation */
-    for (k = 0; k < ADE_IK_REFINE; ++k) {
-        const int cand = ik_pick(best, done);
-        if (cand < 0) {
-            break;
-        }
+    for (k = 0; k < ADE_IK_REFINE && (cand = ik_least(best->f, done)) >= 0; ++k) {
         done |= 1u << cand;
         ik_recall(c, best->tf[cand], cand, q);
         e = ik_refine(c, q, ADE_IK_NEWTON, ADE_IK_LAMBDA_MIN);
         if (e <= ADE_IK_ACCEPT_M) {
             e = ik_closest(c, q, e);
-            if (seed_cost(c, q) < cb) {
-                cb = seed_cost(c, q);
+            ct = seed_cost(c, q);
+            if (ct < cb) {
+                cb = ct;
                 copy_n(qb, q, 4);
                 err = e;
             }
         }
     }
-    for (done = 0u, k = 0; cb >= ADE_IK_BIG && k < 4; ++k) {
-        int cand = -1;
-        for (b = 0; b < 4; ++b) {
-            if (!((done >> b) & 1u) && best->v[b] < ADE_IK_BIG && (cand < 0 || best->v[b] < best->v[cand])) {
-                cand = b;
-            }
-        }
-        if (cand < 0) {
-            break;
-        }
+    for (done = 0u; cb >= ADE_IK_BIG && (cand = ik_least(best->v, done)) >= 0;) {
         done |= 1u << cand;
         ik_recall(c, best->f[cand] < ADE_IK_BIG ? best->tf[cand] : best->tv[cand], cand, q);
         e = ik_refine(c, q, ADE_IK_LM, ADE_IK_LAMBDA0);
@@ -895,7 +876,7 @@ ade_status ade_ik(ade_arm arm, const ade_real target[3], const ade_real q_seed[4
     ik_search(&c, &best);
     err = ik_finish(&c, &best, q);
     if (far > ADE_IK_FAR) {
-        err = true_distance(arm, q, target);
+        err = far_distance(&c, q, far);
     }
     if (arm == ADE_RIGHT) {
         mirror_q(q);

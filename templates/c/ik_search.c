@@ -30,6 +30,9 @@
 #define ADE_IK_BRENT 0 /* evaluations of the Brent minimisation in the pan, per refined branch
                          * (0: off, -0.8 KiB of .text; closeness to the seed then suffers: docs/c-ik.md) */
 #endif
+#ifndef ADE_IK_FAST_ATAN2
+#define ADE_IK_FAST_ATAN2 0 /* 1: polynomial atan2 in the branch evaluation (fewer instructions, +0.2 KiB) */
+#endif
 #ifndef ADE_IK_REFINE
 #define ADE_IK_REFINE 4 /* branches refined (the most promising first) */
 #endif
@@ -140,6 +143,7 @@ static ADE_NOINLINE ade_real wrap_joint(ade_real x, ade_real lo, ade_real hi)
     return limit_excess(y, lo, hi) < limit_excess(x, lo, hi) ? y : x;
 }
 
+#if ADE_IK_FAST_ATAN2
 /* atan2(y, x) of the search (never a returned angle: the answer is polished by Newton steps on the
  * exact kernels): octant reduction to |a| <= tan(pi/8), then the polynomial above. */
 static ade_real ik_atan2(ade_real y, ade_real x)
@@ -160,6 +164,9 @@ static ade_real ik_atan2(ade_real y, ade_real x)
     r = x < ADE_R(0.0) ? ADE_PI - r : r;
     return y < ADE_R(0.0) ? -r : r;
 }
+#else
+#define ik_atan2 ADE_ATAN2 /* libm: 0.2 KiB less .text than the polynomial */
+#endif
 
 /* Clamp *a to [-1, 1]; return the excess. */
 static ade_real clamp_unit(ade_real *a)
@@ -621,7 +628,7 @@ static ade_real pos_error(const ik_ctx *c, const ade_real q[4], ade_real e[3])
 }
 
 /* One damped least-squares step dq = Jf^T (Jf Jf^T + lambda I)^-1 e on the free joints (a joint at a
- * limit whose gradient J^T e pushes it outwards is frozen); the 3x3 system is solved by Cholesky.
+ * limit whose gradient J^T e pushes it outwards is frozen); the 3x3 system is solved by its adjugate.
  * Returns 0 if it is not positive definite (or not finite). */
 static ADE_NOINLINE int dls_step(const ade_real q[4], const ade_real e[3], ade_real lambda, ade_real dq[4])
 {
@@ -647,30 +654,20 @@ static ADE_NOINLINE int dls_step(const ade_real q[4], const ade_real e[3], ade_r
             L[i * (i + 1) / 2 + r] = s;
         }
     }
-    /* Cholesky A = L L^T in place (NaN fails the pivot tests), then L z = e and L^T y = z */
-    if (!(L[0] > ADE_R(0.0))) {
-        return 0;
+    /* y = A^-1 e by the adjugate (symmetric: six cofactors); A must be positive definite, by
+     * Sylvester's criterion its leading minors L[0], m2 and det are > 0 (NaN fails the tests) */
+    {
+        const ade_real c00 = L[2] * L[5] - L[4] * L[4], c01 = L[4] * L[3] - L[1] * L[5];
+        const ade_real c02 = L[1] * L[4] - L[2] * L[3], c11 = L[0] * L[5] - L[3] * L[3];
+        const ade_real c12 = L[1] * L[3] - L[0] * L[4], m2 = L[0] * L[2] - L[1] * L[1];
+        const ade_real det = L[0] * c00 + L[1] * c01 + L[3] * c02;
+        if (!(L[0] > ADE_R(0.0)) || !(m2 > ADE_R(0.0)) || !(det > ADE_R(0.0))) {
+            return 0;
+        }
+        y0 = (c00 * e[0] + c01 * e[1] + c02 * e[2]) / det;
+        y1 = (c01 * e[0] + c11 * e[1] + c12 * e[2]) / det;
+        y2 = (c02 * e[0] + c12 * e[1] + m2 * e[2]) / det;
     }
-    L[0] = ADE_SQRT(L[0]);
-    L[1] /= L[0];
-    L[3] /= L[0];
-    L[2] -= L[1] * L[1];
-    if (!(L[2] > ADE_R(0.0))) {
-        return 0;
-    }
-    L[2] = ADE_SQRT(L[2]);
-    L[4] = (L[4] - L[3] * L[1]) / L[2];
-    L[5] -= L[3] * L[3] + L[4] * L[4];
-    if (!(L[5] > ADE_R(0.0))) {
-        return 0;
-    }
-    L[5] = ADE_SQRT(L[5]);
-    y0 = e[0] / L[0];
-    y1 = (e[1] - L[1] * y0) / L[2];
-    y2 = (e[2] - L[3] * y0 - L[4] * y1) / L[5];
-    y2 /= L[5];
-    y1 = (y1 - L[4] * y2) / L[2];
-    y0 = (y0 - L[1] * y1 - L[3] * y2) / L[0];
     for (j = 0; j < 4; ++j) {
         dq[j] = J[j] * y0 + J[4 + j] * y1 + J[8 + j] * y2;
     }

@@ -459,7 +459,7 @@ static void negate(ade_real *v, int n, int stride)
 }
 
 /* the left-arm joint vector of the mirror (s q) */
-static void mirror_q(ade_real q[4])
+static ADE_NOINLINE void mirror_q(ade_real q[4])
 {
     q[0] = -q[0];
     q[2] = -q[2];
@@ -875,7 +875,7 @@ static ade_real ik_atan2(ade_real y, ade_real x)
 #endif
 
 /* Clamp *a to [-1, 1]; return the excess. */
-static ade_real clamp_unit(ade_real *a)
+static ADE_NOINLINE ade_real clamp_unit(ade_real *a)
 {
     if (*a > ADE_R(1.0)) {
         const ade_real e = *a - ADE_R(1.0);
@@ -890,7 +890,7 @@ static ade_real clamp_unit(ade_real *a)
     return ADE_R(0.0);
 }
 
-static ade_real clamp_joint(ade_real x, int j)
+static ADE_NOINLINE ade_real clamp_joint(ade_real x, int j)
 {
     return x < ik_lo[j] ? ik_lo[j] : (x > ik_hi[j] ? ik_hi[j] : x);
 }

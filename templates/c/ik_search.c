@@ -169,7 +169,7 @@ static ade_real ik_atan2(ade_real y, ade_real x)
 #endif
 
 /* Clamp *a to [-1, 1]; return the excess. */
-static ade_real clamp_unit(ade_real *a)
+static ADE_NOINLINE ade_real clamp_unit(ade_real *a)
 {
     if (*a > ADE_R(1.0)) {
         const ade_real e = *a - ADE_R(1.0);
@@ -184,7 +184,7 @@ static ade_real clamp_unit(ade_real *a)
     return ADE_R(0.0);
 }
 
-static ade_real clamp_joint(ade_real x, int j)
+static ADE_NOINLINE ade_real clamp_joint(ade_real x, int j)
 {
     return x < ik_lo[j] ? ik_lo[j] : (x > ik_hi[j] ? ik_hi[j] : x);
 }

@@ -1433,12 +1433,17 @@ static ADE_NOINLINE ade_real ik_tangent(const ade_real q[4], ade_real n[4])
     ade_real J[24], s = ADE_R(0.0); /* rows vx vy vz used */
     int j;
     jac_left(q, J);
+    { /* the 2x2 minors of the rows vy, vz, then the cofactor expansion along vx */
+        const ade_real *const x = J, *const y = J + 4, *const z = J + 8;
+        const ade_real m01 = y[0] * z[1] - y[1] * z[0], m02 = y[0] * z[2] - y[2] * z[0];
+        const ade_real m03 = y[0] * z[3] - y[3] * z[0], m12 = y[1] * z[2] - y[2] * z[1];
+        const ade_real m13 = y[1] * z[3] - y[3] * z[1], m23 = y[2] * z[3] - y[3] * z[2];
+        n[0] = x[1] * m23 - x[2] * m13 + x[3] * m12;
+        n[1] = x[2] * m03 - x[0] * m23 - x[3] * m02;
+        n[2] = x[0] * m13 - x[1] * m03 + x[3] * m01;
+        n[3] = x[1] * m02 - x[0] * m12 - x[2] * m01;
+    }
     for (j = 0; j < 4; ++j) {
-        const int a = j == 0 ? 1 : 0, b = j <= 1 ? 2 : 1, d = j <= 2 ? 3 : 2;
-        const ade_real det = J[a] * (J[4 + b] * J[8 + d] - J[4 + d] * J[8 + b]) -
-                             J[b] * (J[4 + a] * J[8 + d] - J[4 + d] * J[8 + a]) +
-                             J[d] * (J[4 + a] * J[8 + b] - J[4 + b] * J[8 + a]);
-        n[j] = (j & 1) ? -det : det;
         s += n[j] * n[j];
     }
     return s;

@@ -180,6 +180,26 @@ def make_body(arm: str, exprs: list[sp.Expr], outputs: list[str], inputs: list[t
     return Body(ins, tuple((str(t), c_code(e)) for t, e in temps), tuple((o, c_code(e)) for o, e in zip(outputs, reduced)))
 
 
+def nested_trig(m: sp.Matrix, extra: tuple[sp.Symbol, ...] = ()) -> sp.Matrix:
+    """``m`` (polynomial in cos/sin of the joints and in ``extra``) collected recursively, one factor at
+    a time (sin/cos of theta1, theta2, ... then ``extra``): an exact rewriting with far fewer
+    operations than the expanded form, which CSE alone does not find (the gravity torque: 303 -> 164
+    operations, 0.3 KiB less float .text on the M4F)."""
+    c = [sp.Dummy(f"c{i}") for i in range(len(Q))]
+    s = [sp.Dummy(f"s{i}") for i in range(len(Q))]
+    fwd = {f(q): v for q, cv, sv in zip(Q, c, s) for f, v in ((sp.cos, cv), (sp.sin, sv))}
+    back = {v: k for k, v in fwd.items()}
+    gens = [v for pair in zip(s, c) for v in pair] + list(extra)
+
+    def nest(e: sp.Expr, rest: list[sp.Symbol]) -> sp.Expr:
+        e = sp.expand(e)
+        if not rest or e == 0:
+            return e
+        return sp.Add(*[nest(coef, rest[1:]) * rest[0] ** k for (k,), coef in sp.Poly(e, rest[0]).terms()])
+
+    return m.applyfunc(lambda e: nest(e.xreplace(fwd), gens).xreplace(back))
+
+
 def _matrix_body(arm: str, m: sp.Matrix, out: str, extra: tuple[tuple[sp.Symbol, str], ...] = ()) -> Body:
     rows, cols = m.shape
     names = [f"{out}[{cols * r + c}]" for r in range(rows) for c in range(cols)]
@@ -364,7 +384,7 @@ def arm_spec(arm: str) -> dict[str, object]:
         "tool": _tool_body(arm),
         "tool_pos": _tool_body(arm, origin_only=True),
         "jac_axes": _matrix_body(arm, jacobian_axes(arm), "J"),
-        "gravity": _matrix_body(arm, grav.gravity_torque(arm), "tau", ((PAYLOAD, "payload_kg"),)),
+        "gravity": _matrix_body(arm, nested_trig(grav.gravity_torque(arm), (PAYLOAD,)), "tau", ((PAYLOAD, "payload_kg"),)),
         "point1": points[1],
         "point2": points[2],
         **_ik_bodies(arm),

@@ -339,38 +339,26 @@ static void gravity_left(const ade_real q[4], ade_real payload_kg, ade_real tau[
     const ade_real theta4 = q[3];
     const ade_real m_payload = payload_kg;
     const ade_real t0 = ADE_SIN(theta2);
-    const ade_real t1 = ADE_LEFT_G*t0;
-    const ade_real t2 = ADE_LEFT_D3*t1;
-    const ade_real t3 = ADE_LEFT_M_ROLL*t1;
-    const ade_real t4 = ADE_LEFT_G*ADE_COS(theta2);
-    const ade_real t5 = ADE_LEFT_M_FOREARM*t4;
-    const ade_real t6 = ADE_COS(theta3);
-    const ade_real t7 = ADE_LEFT_A3*t6;
-    const ade_real t8 = m_payload*t4;
-    const ade_real t9 = ADE_SIN(theta4);
-    const ade_real t10 = ADE_LEFT_M_FOREARM*t1;
-    const ade_real t11 = ADE_LEFT_C_FOREARM_X*t10*t9;
-    const ade_real t12 = ADE_COS(theta4);
-    const ade_real t13 = ADE_LEFT_C_FOREARM_Y*t10;
-    const ade_real t14 = t12*t13;
-    const ade_real t15 = ADE_SIN(theta3);
-    const ade_real t16 = t15*t5;
-    const ade_real t17 = ADE_LEFT_M_ROLL*t4;
-    const ade_real t18 = m_payload*t1;
-    const ade_real t19 = ADE_LEFT_TOOL_X*t18*t9;
-    const ade_real t20 = ADE_LEFT_TOOL_Y*t18;
-    const ade_real t21 = t12*t20;
-    const ade_real t22 = t15*t8;
-    const ade_real t23 = ADE_LEFT_C_FOREARM_Y*t5*t9;
-    const ade_real t24 = ADE_LEFT_TOOL_Y*t8*t9;
-    const ade_real t25 = ADE_LEFT_C_FOREARM_X*t12*t5;
-    const ade_real t26 = ADE_LEFT_TOOL_X*t12*t8;
-    const ade_real t27 = ADE_LEFT_A3*t15;
-    const ade_real t28 = t15*t9;
+    const ade_real t1 = ADE_LEFT_G*ADE_LEFT_M_TILT;
+    const ade_real t2 = ADE_LEFT_G*ADE_LEFT_M_FOREARM;
+    const ade_real t3 = ADE_LEFT_G*ADE_LEFT_M_ROLL;
+    const ade_real t4 = ADE_LEFT_G*m_payload;
+    const ade_real t5 = ADE_SIN(theta4);
+    const ade_real t6 = ADE_LEFT_C_FOREARM_X*t2 + ADE_LEFT_TOOL_X*t4;
+    const ade_real t7 = ADE_COS(theta4);
+    const ade_real t8 = ADE_LEFT_C_FOREARM_Y*t2 + ADE_LEFT_TOOL_Y*t4;
+    const ade_real t9 = t5*t6 + t7*t8;
+    const ade_real t10 = ADE_COS(theta2);
+    const ade_real t11 = ADE_SIN(theta3);
+    const ade_real t12 = ADE_LEFT_D4*ADE_LEFT_G;
+    const ade_real t13 = ADE_LEFT_C_FOREARM_Z*t2 - ADE_LEFT_C_ROLL_Y*t3 - ADE_LEFT_M_FOREARM*t12 + m_payload*(ADE_LEFT_G*ADE_LEFT_TOOL_Z - t12);
+    const ade_real t14 = ADE_COS(theta3);
+    const ade_real t15 = t5*t8 - t6*t7;
+    const ade_real t16 = ADE_LEFT_A3*t2 + ADE_LEFT_A3*t4 + ADE_LEFT_C_ROLL_X*t3;
     tau[0] = ADE_R(0.0);
-    tau[1] = ADE_LEFT_C_FOREARM_Z*t16 + ADE_LEFT_C_ROLL_X*t17*t6 - ADE_LEFT_C_ROLL_Y*t15*t17 - ADE_LEFT_C_ROLL_Z*t3 - ADE_LEFT_C_TILT_X*ADE_LEFT_M_TILT*t4 + ADE_LEFT_C_TILT_Y*ADE_LEFT_M_TILT*t1 - ADE_LEFT_D4*t16 - ADE_LEFT_D4*t22 + ADE_LEFT_M_FOREARM*t2 + ADE_LEFT_M_ROLL*t2 + ADE_LEFT_TOOL_Z*t22 + m_payload*t2 + t11 + t14 + t19 + t21 + t23*t6 + t24*t6 - t25*t6 - t26*t6 + t5*t7 + t7*t8;
-    tau[2] = ADE_LEFT_C_FOREARM_X*ADE_LEFT_G*ADE_LEFT_M_FOREARM*t0*t12*t15 + ADE_LEFT_C_FOREARM_Z*ADE_LEFT_G*ADE_LEFT_M_FOREARM*t0*t6 - ADE_LEFT_C_ROLL_X*t15*t3 - ADE_LEFT_C_ROLL_Y*t3*t6 - ADE_LEFT_D4*t10*t6 - ADE_LEFT_D4*t18*t6 + ADE_LEFT_G*ADE_LEFT_TOOL_X*m_payload*t0*t12*t15 + ADE_LEFT_G*ADE_LEFT_TOOL_Z*m_payload*t0*t6 - t10*t27 - t13*t28 - t18*t27 - t20*t28;
-    tau[3] = t11*t6 + t14*t6 + t19*t6 + t21*t6 + t23 + t24 - t25 - t26;
+    tau[1] = t0*(-ADE_LEFT_C_ROLL_Z*t3 + ADE_LEFT_C_TILT_Y*t1 + ADE_LEFT_D3*t2 + ADE_LEFT_D3*t3 + ADE_LEFT_D3*t4 + t9) + t10*(-ADE_LEFT_C_TILT_X*t1 + t11*t13 + t14*(t15 + t16));
+    tau[2] = t0*(t11*(-t16 - t5*t8 + t6*t7) + t13*t14);
+    tau[3] = t0*t14*t9 + t10*t15;
 }
 
 /* pointing, solution 1 (derive.symbolic.pointing.pointing) */
@@ -759,8 +747,9 @@ ade_status ade_check_limits(ade_arm arm, const ade_real q[4])
 #define ADE_IK_R3_MIN ADE_R(1e-12)  /* m: below, the theta3 equation is degenerate */
 #define ADE_IK_LAMBDA0 ADE_R(1e-3)  /* m^2: initial LM damping of the fallback */
 #define ADE_IK_FAR ADE_R(100.0)     /* m: farther targets are solved for their direction (see ade_ik) */
-#define ADE_IK_CG ADE_R(0.3819660112501051)
-#define ADE_IK_STEP_MAX ADE_R(0.2) /* rad: longest step along the solution curve's tangent */ /* golden-section fraction (3 - sqrt 5) / 2 */
+#define ADE_IK_CG ADE_R(0.3819660112501051) /* golden-section fraction (3 - sqrt 5) / 2 */
+#define ADE_IK_STEP_MAX ADE_R(0.2) /* rad: longest step along the solution curve's tangent */
+#define ADE_IK_BACKTRACK ADE_R(0.25) /* step factor along the curve after a rejected step */
 #ifdef ADE_SINGLE_PRECISION
 #define ADE_REAL_MAX ADE_R(3.40282347e38)
 #define ADE_IK_LAMBDA_MIN ADE_R(1e-10)
@@ -1489,7 +1478,7 @@ static ade_real ik_closest(const ik_ctx *c, ade_real q[4], ade_real err)
         e = ik_refine(c, n, ADE_IK_NEWTON, ADE_IK_LAMBDA_MIN);
         ct = seed_cost(c, n);
         if (!(e <= ADE_IK_ACCEPT_M) || !(ct < cost)) {
-            shrink *= ADE_R(0.25); /* the curve turned away from its tangent: a shorter step */
+            shrink *= ADE_IK_BACKTRACK; /* the curve turned away from its tangent: a shorter step */
             continue;
         }
         copy_n(q, n, 4);

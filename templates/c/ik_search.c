@@ -53,8 +53,9 @@
 #define ADE_IK_R3_MIN ADE_R(1e-12)  /* m: below, the theta3 equation is degenerate */
 #define ADE_IK_LAMBDA0 ADE_R(1e-3)  /* m^2: initial LM damping of the fallback */
 #define ADE_IK_FAR ADE_R(100.0)     /* m: farther targets are solved for their direction (see ade_ik) */
-#define ADE_IK_CG ADE_R(0.3819660112501051)
-#define ADE_IK_STEP_MAX ADE_R(0.2) /* rad: longest step along the solution curve's tangent */ /* golden-section fraction (3 - sqrt 5) / 2 */
+#define ADE_IK_CG ADE_R(0.3819660112501051) /* golden-section fraction (3 - sqrt 5) / 2 */
+#define ADE_IK_STEP_MAX ADE_R(0.2) /* rad: longest step along the solution curve's tangent */
+#define ADE_IK_BACKTRACK ADE_R(0.25) /* step factor along the curve after a rejected step */
 #ifdef ADE_SINGLE_PRECISION
 #define ADE_REAL_MAX ADE_R(3.40282347e38)
 #define ADE_IK_LAMBDA_MIN ADE_R(1e-10)
@@ -783,7 +784,7 @@ static ade_real ik_closest(const ik_ctx *c, ade_real q[4], ade_real err)
         e = ik_refine(c, n, ADE_IK_NEWTON, ADE_IK_LAMBDA_MIN);
         ct = seed_cost(c, n);
         if (!(e <= ADE_IK_ACCEPT_M) || !(ct < cost)) {
-            shrink *= ADE_R(0.25); /* the curve turned away from its tangent: a shorter step */
+            shrink *= ADE_IK_BACKTRACK; /* the curve turned away from its tangent: a shorter step */
             continue;
         }
         copy_n(q, n, 4);

@@ -851,7 +851,8 @@ ade_status ade_ik(ade_arm arm, const ade_real target[3], const ade_real q_seed[4
 {
     ik_ctx c;
     ik_best best;
-    ade_real q[4], err, far = ADE_R(0.0);
+    ade_real *const q = q_out; /* the work array (stack budget): no input is read after the copies into c */
+    ade_real err, far = ADE_R(0.0);
     int i;
     if (!arm_ok(arm) || target == NULL || q_seed == NULL || q_out == NULL || pos_err_m == NULL) {
         return ADE_E_ARG;
@@ -884,7 +885,6 @@ ade_status ade_ik(ade_arm arm, const ade_real target[3], const ade_real q_seed[4
     if (arm == ADE_RIGHT) {
         mirror_q(q);
     }
-    copy_n(q_out, q, 4);
     *pos_err_m = err;
     return (far <= ADE_IK_FAR && err <= ADE_IK_ACCEPT_M) ? ADE_OK : ADE_E_UNREACHABLE;
 }

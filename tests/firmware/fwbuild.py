@@ -161,8 +161,9 @@ def _parse_su(path: Path, b: LibBuild) -> None:
 
 
 def _canon(name: str) -> str:
-    """GCC clones: the .su file says 'ik_finish.constprop', the .ci file 'ik_finish.constprop.0'."""
-    return re.sub(r"(\.\d+)+$", "", name)
+    """GCC clones: the .su file says 'ik_finish.constprop' or 'ik_visit.constprop.isra', the .ci file
+    'ik_finish.constprop.0' or 'ik_visit.constprop.0.isra.0': the clone numbers are dropped."""
+    return re.sub(r"\.\d+(?=\.|$)", "", name)
 
 
 _NODE = re.compile(r'node:\s*\{\s*title:\s*"([^"]+)"')

@@ -117,10 +117,11 @@ typedef struct {
     ade_real v[4];    /* violation of branch b: acos-domain and limit excesses (rad), 0 if exact */
 } ik_pan;
 
-/* per branch: the best in-limit point and the least violating point found so far (pan angles) */
+/* per branch: the point of least objective found so far (see ik_visit): the best in-limit point if
+ * there is one (f < ADE_IK_BIG), else the least violating one (f = ADE_IK_BIG (1 + violation)) */
 typedef struct {
-    ade_real f[4], tf[4]; /* cost, ADE_IK_BIG if none yet */
-    ade_real v[4], tv[4]; /* violation, ADE_IK_BIG if none yet */
+    ade_real f[4];  /* objective, ADE_REAL_MAX if nothing evaluated yet */
+    ade_real tf[4]; /* its pan angle */
 } ik_best;
 
 #define IK_FEASIBLE(v) ((v) <= ADE_IK_FEAS_EPS)
@@ -289,19 +290,10 @@ static ade_real ik_visit(const ik_ctx *c, ade_real t1, ik_best *best, ik_pan *p,
     ik_eval_pan(c, ADE_COS(t1), ADE_SIN(t1), p);
     for (b = 0; b < 4 && best != NULL; ++b) {
         const ade_real v = p->v[b];
-        ade_real o;
-        if (IK_FEASIBLE(v)) {
-            o = pan_cost(c, t1, p->q[b]);
-            if (o < best->f[b]) {
-                best->f[b] = o;
-                best->tf[b] = t1;
-            }
-        } else {
-            o = ADE_IK_BIG * (ADE_R(1.0) + v);
-        }
-        if (v < best->v[b]) {
-            best->v[b] = v;
-            best->tv[b] = t1;
+        const ade_real o = IK_FEASIBLE(v) ? pan_cost(c, t1, p->q[b]) : ADE_IK_BIG * (ADE_R(1.0) + v);
+        if (o < best->f[b]) {
+            best->f[b] = o;
+            best->tf[b] = t1;
         }
         obj = (b == branch) ? o : obj;
     }
@@ -559,13 +551,14 @@ static ADE_NOINLINE void ik_brent(const ik_ctx *c, int branch, ade_real a, ade_r
 
 #endif
 
-/* index of the branch with the least key (cost or violation) below ADE_IK_BIG not yet done (bit b
- * of ``done``), or -1 */
-static int ik_least(const ade_real key[4], unsigned done)
+/* index of the branch with the least objective below ``bound`` not yet done (bit b of ``done``), or
+ * -1: bound ADE_IK_BIG takes in-limit points only, ADE_REAL_MAX any point evaluated */
+static int ik_least(const ik_best *best, ade_real bound, unsigned done)
 {
+    const ade_real *const key = best->f;
     int b, pick = -1;
     for (b = 0; b < 4; ++b) {
-        if (!((done >> b) & 1u) && key[b] < ADE_IK_BIG && (pick < 0 || key[b] < key[pick])) {
+        if (!((done >> b) & 1u) && key[b] < bound && (pick < 0 || key[b] < key[pick])) {
             pick = b;
         }
     }
@@ -580,8 +573,8 @@ static ADE_NOINLINE void ik_search(ik_ctx *c, ik_best *best)
     int b, k;
     unsigned done = 0u;
     for (b = 0; b < 4; ++b) {
-        best->f[b] = best->v[b] = ADE_IK_BIG;
-        best->tf[b] = best->tv[b] = ADE_R(0.0);
+        best->f[b] = ADE_REAL_MAX;
+        best->tf[b] = ADE_R(0.0);
     }
     c->lo = ik_lo[0];
     c->hi = ik_hi[0];
@@ -596,12 +589,12 @@ static ADE_NOINLINE void ik_search(ik_ctx *c, ik_best *best)
     }
     h = ik_grid(c, best, ADE_IK_SAMPLES, &p);
     ik_critical(c, best, &p);
-    if (ik_least(best->f, done) < 0) { /* no in-limit point: narrow feasible pan intervals, look closer */
+    if (ik_least(best, ADE_IK_BIG, done) < 0) { /* no in-limit point: narrow feasible pan intervals, look closer */
         h = ik_grid(c, best, ADE_IK_DENSE, &p);
     }
 #if ADE_IK_BRENT > 0
     for (k = 0; k < ADE_IK_REFINE; ++k) {
-        const int pick = ik_least(best->f, done);
+        const int pick = ik_least(best, ADE_IK_BIG, done);
         if (pick < 0) {
             break;
         }
@@ -816,7 +809,7 @@ static ADE_NOINLINE ade_real ik_finish(const ik_ctx *c, const ik_best *best, ade
     int k, cand;
     unsigned done = 0u;
     copy_n(qb, c->seed, 4); /* kept only if every pan failed to give a finite violation */
-    for (k = 0; k < ADE_IK_REFINE && (cand = ik_least(best->f, done)) >= 0; ++k) {
+    for (k = 0; k < ADE_IK_REFINE && (cand = ik_least(best, ADE_IK_BIG, done)) >= 0; ++k) {
         done |= 1u << cand;
         ik_recall(c, best->tf[cand], cand, q);
         e = ik_refine(c, q, ADE_IK_NEWTON, ADE_IK_LAMBDA_MIN);
@@ -830,9 +823,9 @@ static ADE_NOINLINE ade_real ik_finish(const ik_ctx *c, const ik_best *best, ade
             }
         }
     }
-    for (done = 0u; cb >= ADE_IK_BIG && (cand = ik_least(best->v, done)) >= 0;) {
+    for (done = 0u; cb >= ADE_IK_BIG && (cand = ik_least(best, ADE_REAL_MAX, done)) >= 0;) {
         done |= 1u << cand;
-        ik_recall(c, best->f[cand] < ADE_IK_BIG ? best->tf[cand] : best->tv[cand], cand, q);
+        ik_recall(c, best->tf[cand], cand, q);
         e = ik_refine(c, q, ADE_IK_LM, ADE_IK_LAMBDA0);
         if (e < err) {
             err = e;

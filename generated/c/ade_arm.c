@@ -968,7 +968,7 @@ static ade_real pan_cost(const ik_ctx *c, ade_real t1, const ade_real q3[3])
     return s < ADE_IK_COST_MAX ? s : ADE_IK_COST_MAX; /* absurd seeds: ties, still a solution */
 }
 
-static ade_real seed_cost(const ik_ctx *c, const ade_real q[4])
+static ADE_NOINLINE ade_real seed_cost(const ik_ctx *c, const ade_real q[4])
 {
     return pan_cost(c, q[0], q + 1);
 }

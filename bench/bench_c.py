@@ -195,13 +195,13 @@ def main(argv: list[str] | None = None) -> int:
     return 0
 
 
-IK_VARIANTS = [("default: 13 samples, Brent 6, crossings, 2 branches moved along the curve", ()),
-               ("Brent 10", ("-DADE_IK_BRENT=10",)),
-               ("no Brent (-0.8 KiB .text)", ("-DADE_IK_BRENT=0",)),
-               ("no Brent, no crossings", ("-DADE_IK_BRENT=0", "-DADE_IK_SECANT=0")),
+IK_VARIANTS = [("default: 13 samples, no Brent, no crossings, libm atan2, 4 branches moved along the curve", ()),
+               ("Brent 6 (+0.8 KiB .text)", ("-DADE_IK_BRENT=6",)),
+               ("Brent 6, crossings (+1.4 KiB .text)", ("-DADE_IK_BRENT=6", "-DADE_IK_SECANT=6")),
+               ("polynomial atan2 (+0.2 KiB .text)", ("-DADE_IK_FAST_ATAN2=1",)),
                ("9 samples", ("-DADE_IK_SAMPLES=9",)),
                ("17 samples, Brent 14", ("-DADE_IK_SAMPLES=17", "-DADE_IK_BRENT=14")),
-               ("1 branch refined", ("-DADE_IK_REFINE=1",))]
+               ("2 branches refined", ("-DADE_IK_REFINE=2",))]
 
 
 def ik_variants(build: Path, cc: str, callgrind: bool) -> str:

@@ -66,10 +66,9 @@ def problem(n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 def write_data(build: Path, n: int) -> None:
     m = derive.load_model(ARM)
     q, tgt, seeds = problem(n)
-    values = parameter_values(m)
     dh = []
     for row in m.dh:
-        dh.append([row.alpha, sp_float(row.a, values), sp_float(row.d, values), row.theta_offset])
+        dh.append([row.alpha, row.a.evaluate(m.distances), row.d.evaluate(m.distances), row.theta_offset])
     text = f"#define BENCH_N {n}\n#define BENCH_ARM ADE_{ARM.upper()}\n"
     text += _c_array("BENCH_Q", q) + _c_array("BENCH_TGT", tgt) + _c_array("BENCH_SEED", seeds)
     text += "#ifndef ADE_SINGLE_PRECISION\n"
@@ -77,10 +76,6 @@ def write_data(build: Path, n: int) -> None:
     text += f"static const double BENCH_LO[4] = {{{', '.join(map(repr, m.q_min))}}};\n"
     text += f"static const double BENCH_HI[4] = {{{', '.join(map(repr, m.q_max))}}};\n#endif\n"
     (build / "bench_data.h").write_text(text)
-
-
-def sp_float(expr: object, values: dict) -> float:
-    return float(expr.xreplace(values)) if hasattr(expr, "xreplace") else float(expr)
 
 
 def write_pin_model(build: Path, n: int) -> None:
@@ -238,10 +233,9 @@ def rtb_ik(n: int) -> dict[str, float] | None:
         return None
     import time
     m = derive.load_model(ARM)
-    values = parameter_values(m)
     ets = None
     for j, r in enumerate(m.dh):
-        e = rtb.ET.Rx(r.alpha) * rtb.ET.tx(sp_float(r.a, values)) * rtb.ET.Rz(r.theta_offset) * rtb.ET.Rz(jindex=j) * rtb.ET.tz(sp_float(r.d, values))
+        e = rtb.ET.Rx(r.alpha) * rtb.ET.tx(r.a.evaluate(m.distances)) * rtb.ET.Rz(r.theta_offset) * rtb.ET.Rz(jindex=j) * rtb.ET.tz(r.d.evaluate(m.distances))
         ets = e if ets is None else ets * e
     tool = np.eye(4)
     tool[:3, :3], tool[:3, 3] = np.array(m.frames["tool"].rotation), m.frames["tool"].origin

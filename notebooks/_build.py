@@ -242,7 +242,7 @@ def fk_where() -> list[nbformat.NotebookNode]:
 
 
         def length(expr, m):
-            return float(expr.subs({s: m.distances[s.name] for s in expr.free_symbols}))
+            return expr.evaluate(m.distances)
 
 
         def chain(q, m):

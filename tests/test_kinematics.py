@@ -19,11 +19,9 @@ def dh_numpy(alpha, a, theta, d):
 
 def fk_plain(q, arm):
     m = load_model(arm)
-    values = {sp.Symbol(k, real=True): v for k, v in m.distances.items()}
     t = np.eye(4)
     for row, qi in zip(m.dh, q):
-        a = float(row.a.subs(values))
-        d = float(row.d.subs(values))
+        a, d = row.a.evaluate(m.distances), row.d.evaluate(m.distances)
         t = t @ dh_numpy(row.alpha, a, row.theta_offset + qi, d)
     return t
 

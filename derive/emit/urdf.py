@@ -11,7 +11,6 @@ from pathlib import Path
 
 import jinja2
 import numpy as np
-import sympy as sp
 
 from derive.model.parse import ArmModel, Body
 
@@ -44,8 +43,7 @@ def _origin(t: np.ndarray) -> dict[str, str]:
 def _dh_origin(model: ArmModel, i: int) -> np.ndarray:
     """Constant part of the DH transform: RotX(alpha) TransX(a) RotZ(theta_offset) TransZ(d)."""
     row = model.dh[i]
-    values = {sp.Symbol(k, real=True): v for k, v in model.distances.items()}
-    a, d = float(row.a.subs(values)), float(row.d.subs(values))
+    a, d = row.a.evaluate(model.distances), row.d.evaluate(model.distances)
     ca, sa = np.cos(row.alpha), np.sin(row.alpha)
     ct, st = np.cos(row.theta_offset), np.sin(row.theta_offset)
     return np.array([[ct, -st, 0, a], [st * ca, ct * ca, -sa, -sa * d], [st * sa, ct * sa, ca, ca * d], [0, 0, 0, 1]])

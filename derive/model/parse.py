@@ -1,8 +1,10 @@
 """The ADE arm model data: loading, validation and the immutable objects the rest of the toolkit reads.
 
-Everything here is plain numbers from ``data/model.toml``. The right arm's tool/finger frames and mass
-properties are not in the file: ``derive.load_model`` (derive.symbolic.arms) derives them from the
-left arm by the sagittal mirror. This layer imports nothing of the derivation.
+Everything here is plain numbers from ``data/model.toml`` (or another file of the same schema,
+docs/model-file.md). The right arm's tool/finger frames and mass properties are not in the file:
+``derive.load_model`` (derive.symbolic.arms) derives them from the left arm by the sagittal mirror.
+This layer imports nothing of the derivation, and no SymPy: the DH length strings are parsed by the
+grammar of derive.model.expr, never evaluated as code.
 """
 
 from __future__ import annotations
@@ -16,13 +18,23 @@ from pathlib import Path
 from types import MappingProxyType
 from typing import Any, Mapping
 
-import sympy as sp
+from derive.model import checks as ck
+from derive.model.expr import LengthExpr, evaluate_length, parse_length
 
 DATA_FILE = Path(__file__).resolve().parent / "data" / "model.toml"
 ARMS = ("left", "right")
 LINK_FRAMES = ("1", "2", "3", "4")
 FIXED_FRAMES = ("tool", "finger_upper", "finger_lower")
 BODY_FRAMES = ("0",) + LINK_FRAMES + FIXED_FRAMES
+#: The value of the file's top-level ``schema`` key that this code reads.
+SCHEMA = "ade-arm-model/1"
+#: The named lengths of [distances], the only names a DH expression may use.
+DISTANCE_NAMES = ("d2", "d3", "a3", "d4")
+#: The bodies of [bodies]: the links (URDF, gravity), the fingers and the document's two checks.
+BODY_NAMES = ("shoulder_fixed", "pan", "tilt", "roll", "forearm", "forearm_with_gripper", "finger_lower",
+              "finger_upper", "gripper_block")
+TOP_LEVEL = ("schema", "distances", "arms", "gripper", "frames", "bodies", "gravity", "sensors")
+_INERTIA_KEYS = ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
 
 Vec3 = tuple[float, float, float]
 Mat3 = tuple[Vec3, Vec3, Vec3]
@@ -32,12 +44,14 @@ Mat3 = tuple[Vec3, Vec3, Vec3]
 class DHRow:
     """One modified-DH row: T(i-1 -> i) = RotX(alpha) TransX(a) RotZ(theta_offset + q_i) TransZ(d).
 
-    ``a`` and ``d`` are SymPy expressions over the named distances (d2, d3, a3, d4); angles in rad.
+    ``a`` and ``d`` are length expressions over the named distances (d2, d3, a3, d4), derive.model.expr:
+    ``row.a.evaluate(model.distances)`` gives metres; derive.symbolic.dh turns them into SymPy.
+    Angles in rad.
     """
 
     alpha: float
-    a: sp.Expr
-    d: sp.Expr
+    a: LengthExpr
+    d: LengthExpr
     theta_offset: float
 
 
@@ -95,172 +109,177 @@ class ArmModel:
             return v
         return tuple((f, freeze(getattr(self, f))) for f in self.__dataclass_fields__)
 
-    def __hash__(self) -> int:
+    @cached_property
+    def _hash(self) -> int:
         return hash(self.key)
 
+    def __hash__(self) -> int:
+        return self._hash
+
     def __eq__(self, other: object) -> bool:
-        return isinstance(other, ArmModel) and self.key == other.key
+        return self is other or (isinstance(other, ArmModel) and self._hash == other._hash and self.key == other.key)
 
 
-def _fail(field: str, problem: str) -> ValueError:
-    return ValueError(f"model data: {field}: {problem}")
-
-
-def _get(table: Mapping[str, Any], key: str, field: str) -> Any:
-    if not isinstance(table, Mapping) or key not in table:
-        raise _fail(f"{field}.{key}" if field else key, "missing field")
-    return table[key]
-
-
-def _real(value: Any, field: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise _fail(field, f"expected a number, got {value!r}")
-    if not math.isfinite(value):
-        raise _fail(field, f"non-finite value {value!r}")
-    return float(value)
-
-
-def _vector(value: Any, n: int, field: str) -> tuple[float, ...]:
-    if not isinstance(value, list) or len(value) != n:
-        raise _fail(field, f"expected a list of {n} numbers, got {value!r}")
-    return tuple(_real(v, f"{field}[{i}]") for i, v in enumerate(value))
-
-
-def _rotation(value: Any, field: str) -> Mat3:
-    if not isinstance(value, list) or len(value) != 3:
-        raise _fail(field, "expected 3 rows of 3 numbers")
-    rows = tuple(_vector(r, 3, f"{field}[{i}]") for i, r in enumerate(value))
-    m = sp.Matrix(rows)
-    if (m * m.T - sp.eye(3)).norm() > 1e-9 or abs(m.det() - 1) > 1e-9:
-        raise _fail(field, "not a proper rotation matrix (R R^T = I, det R = +1)")
-    return rows  # type: ignore[return-value]
-
-
-def _inertia(value: Any, field: str) -> Mat3:
-    keys = ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
-    i = {k: _real(_get(value, k, field), f"{field}.{k}") for k in keys}
-    return ((i["ixx"], i["ixy"], i["ixz"]), (i["ixy"], i["iyy"], i["iyz"]), (i["ixz"], i["iyz"], i["izz"]))
-
-
-def _length_expr(text: Any, names: Mapping[str, float], field: str) -> sp.Expr:
-    if not isinstance(text, str):
-        raise _fail(field, f"expected an expression string over {sorted(names)}, got {text!r}")
-    try:
-        expr = sp.sympify(text, locals={n: sp.Symbol(n, real=True) for n in names})
-    except (sp.SympifyError, SyntaxError) as exc:
-        raise _fail(field, f"cannot parse {text!r}") from exc
-    unknown = {s.name for s in expr.free_symbols} - set(names)
-    if unknown:
-        raise _fail(field, f"unknown distance(s) {sorted(unknown)} (known: {sorted(names)})")
+def _length_expr(text: Any, distances: Mapping[str, float], field: str) -> LengthExpr:
+    """A DH length: parsed by the grammar, evaluated once for the range check (m)."""
+    expr = parse_length(text, distances.keys(), field)
+    ck.length(evaluate_length(expr, distances, field), field)
     return expr
 
 
-def _limits(table: Mapping[str, Any], n: int, field: str) -> tuple[tuple[float, ...], tuple[float, ...]]:
-    lo = _vector(_get(table, "q_min", field), n, f"{field}.q_min")
-    hi = _vector(_get(table, "q_max", field), n, f"{field}.q_max")
-    for i, (a, b) in enumerate(zip(lo, hi)):
-        if a > b:
-            raise _fail(f"{field}.q_min[{i}]", f"lower limit {a} above upper limit {b}")
+def _limits(table: Any, n: int, field: str, extra: tuple[str, ...] = ()) -> tuple[tuple[float, ...], tuple[float, ...]]:
+    t = ck.table(table, field, ("q_min", "q_max") + extra)
+    lo = ck.vector(t["q_min"], n, f"{field}.q_min")
+    hi = ck.vector(t["q_max"], n, f"{field}.q_max")
+    ck.limits(lo, hi, field)
     return lo, hi
 
 
-def _dh(rows: Any, names: Mapping[str, float], field: str) -> tuple[DHRow, ...]:
-    if not isinstance(rows, list) or len(rows) != 4:
-        raise _fail(field, "expected 4 DH rows")
-    return tuple(
-        DHRow(
-            alpha=_real(_get(r, "alpha", f"{field}[{i}]"), f"{field}[{i}].alpha"),
-            a=_length_expr(_get(r, "a", f"{field}[{i}]"), names, f"{field}[{i}].a"),
-            d=_length_expr(_get(r, "d", f"{field}[{i}]"), names, f"{field}[{i}].d"),
-            theta_offset=_real(_get(r, "theta_offset", f"{field}[{i}]"), f"{field}[{i}].theta_offset"),
-        )
-        for i, r in enumerate(rows)
+def _dh_row(row: Any, distances: Mapping[str, float], field: str) -> DHRow:
+    r = ck.table(row, field, ("alpha", "a", "d", "theta_offset"))
+    return DHRow(
+        alpha=ck.angle(r["alpha"], f"{field}.alpha"),
+        a=_length_expr(r["a"], distances, f"{field}.a"),
+        d=_length_expr(r["d"], distances, f"{field}.d"),
+        theta_offset=ck.angle(r["theta_offset"], f"{field}.theta_offset"),
     )
 
 
-def _body(name: str, table: Mapping[str, Any]) -> Body:
+def _dh(rows: Any, distances: Mapping[str, float], field: str) -> tuple[DHRow, ...]:
+    if not isinstance(rows, list) or len(rows) != 4:
+        raise ck.fail(field, "expected 4 DH rows")
+    return tuple(_dh_row(r, distances, f"{field}[{i}]") for i, r in enumerate(rows))
+
+
+def _body(name: str, table: Any) -> Body:
     field = f"bodies.{name}"
-    frame = _get(table, "frame", field)
+    t = ck.table(table, field, ("frame", "mass", "com", "inertia"))
+    frame = t["frame"]
     if frame not in BODY_FRAMES:
-        raise _fail(f"{field}.frame", f"unknown frame {frame!r} (known: {list(BODY_FRAMES)})")
-    mass = _real(_get(table, "mass", field), f"{field}.mass")
-    if mass <= 0:
-        raise _fail(f"{field}.mass", f"mass must be positive, got {mass}")
+        raise ck.fail(f"{field}.frame", f"unknown frame {frame!r} (known: {list(BODY_FRAMES)})")
+    mass = ck.mass(t["mass"], f"{field}.mass")
+    raw_i = ck.table(t["inertia"], f"{field}.inertia", _INERTIA_KEYS)
+    components = {k: ck.real(raw_i[k], f"{field}.inertia.{k}") for k in _INERTIA_KEYS}
     return Body(
         name=name,
         frame=frame,
         mass=mass,
-        com=_vector(_get(table, "com", field), 3, f"{field}.com"),  # type: ignore[arg-type]
-        inertia=_inertia(_get(table, "inertia", field), f"{field}.inertia"),
+        com=ck.vector(t["com"], 3, f"{field}.com", ck.length),  # type: ignore[arg-type]
+        inertia=ck.inertia(components, mass, f"{field}.inertia"),
     )
 
 
 def _parse_arms(raw: Mapping[str, Any], distances: Mapping[str, float]) -> dict[str, tuple]:
-    arms = _get(raw, "arms", "")
+    arms = ck.table(raw["arms"], "arms", ARMS)
     per_arm = {}
     for arm in ARMS:
-        table = _get(arms, arm, "arms")
-        lo, hi = _limits(table, 4, f"arms.{arm}")
-        per_arm[arm] = (_dh(_get(table, "dh", f"arms.{arm}"), distances, f"arms.{arm}.dh"), lo, hi)
+        field = f"arms.{arm}"
+        lo, hi = _limits(arms[arm], 4, field, extra=("dh",))
+        per_arm[arm] = (_dh(arms[arm]["dh"], distances, f"{field}.dh"), lo, hi)
     return per_arm
 
 
 def _parse_frames(raw: Mapping[str, Any]) -> dict[str, FixedFrame]:
-    table = _get(raw, "frames", "")
+    table = ck.table(raw["frames"], "frames", FIXED_FRAMES)
     frames = {}
     for n in FIXED_FRAMES:
-        f = _get(table, n, "frames")
+        f = ck.table(table[n], f"frames.{n}", ("origin", "rotation"))
         frames[n] = FixedFrame(
-            origin=_vector(_get(f, "origin", f"frames.{n}"), 3, f"frames.{n}.origin"),  # type: ignore[arg-type]
-            rotation=_rotation(_get(f, "rotation", f"frames.{n}"), f"frames.{n}.rotation"),
+            origin=ck.vector(f["origin"], 3, f"frames.{n}.origin", ck.length),  # type: ignore[arg-type]
+            rotation=ck.rotation(f["rotation"], f"frames.{n}.rotation"),
         )
     return frames
 
 
 def _parse_gravity(raw: Mapping[str, Any], bodies: Mapping[str, Body]) -> tuple[float, tuple[float, ...], tuple[str, ...]]:
-    grav = _get(raw, "gravity", "")
-    links = tuple(_get(grav, "links", "gravity"))
-    if len(links) != 4 or any(l not in bodies for l in links):
-        raise _fail("gravity.links", f"expected 4 body names among {sorted(bodies)}, got {list(links)}")
+    grav = ck.table(raw["gravity"], "gravity", ("g", "direction", "links"))
+    links = grav["links"]
+    if not isinstance(links, list) or len(links) != 4 or any(not isinstance(l, str) or l not in bodies for l in links):
+        raise ck.fail("gravity.links", f"expected 4 body names among {sorted(bodies)}, got {links!r}")
     for frame, link in zip(LINK_FRAMES, links):
         if bodies[link].frame != frame:
-            raise _fail("gravity.links", f"body {link!r} is in frame {bodies[link].frame}, expected {frame}")
-    direction = _vector(_get(grav, "direction", "gravity"), 3, "gravity.direction")
+            raise ck.fail("gravity.links", f"body {link!r} is in frame {bodies[link].frame}, expected {frame}")
+    direction = ck.vector(grav["direction"], 3, "gravity.direction")
     if abs(math.sqrt(sum(c * c for c in direction)) - 1.0) > 1e-12:
-        raise _fail("gravity.direction", "must be a unit vector")
-    return _real(_get(grav, "g", "gravity"), "gravity.g"), direction, links
+        raise ck.fail("gravity.direction", "must be a unit vector")
+    return ck.gravity_g(grav["g"], "gravity.g"), direction, tuple(links)
+
+
+def _sign(value: Any, field: str) -> float:
+    x = ck.real(value, field)
+    if x not in (1.0, -1.0):
+        raise ck.fail(field, f"a sensor sign is 1 or -1, got {value!r}")
+    return x
+
+
+def _positive(value: Any, field: str) -> float:
+    x = ck.real(value, field)
+    if x <= 0:
+        raise ck.fail(field, f"must be positive (the sign is in position_sign), got {value!r}")
+    return x
+
+
+def _parse_sensors(raw: Mapping[str, Any]) -> tuple[dict[str, tuple[float, ...]], tuple[float, ...]]:
+    sensors = ck.table(raw["sensors"], "sensors", ("position_sign", "torque_nm_per_unit"))
+    signs = ck.table(sensors["position_sign"], "sensors.position_sign", ARMS)
+    per_arm = {a: ck.vector(signs[a], 4, f"sensors.position_sign.{a}", _sign) for a in ARMS}
+    return per_arm, ck.vector(sensors["torque_nm_per_unit"], 4, "sensors.torque_nm_per_unit", _positive)
+
+
+def _check_schema(raw: Any) -> None:
+    if not isinstance(raw, Mapping):
+        raise ck.fail("(top level)", "expected a table")
+    if "schema" not in raw:
+        raise ck.fail("schema", f"missing field: the file must start with schema = \"{SCHEMA}\"")
+    if raw["schema"] != SCHEMA:
+        raise ck.fail("schema", f"unknown schema {raw['schema']!r}; this toolkit reads {SCHEMA!r}")
 
 
 def parse_model_data(raw: Mapping[str, Any], data_hash: str = "") -> dict[str, Any]:
     """Validate the raw TOML mapping; return the typed pieces shared by both arms and the left arm.
 
-    Raises ValueError naming the offending field for any missing, mis-shaped or non-finite entry.
+    Raises ``ValueError("model data: <field>: ...")`` for a missing, unknown, mis-shaped, non-finite,
+    out-of-range or physically inconsistent entry (docs/model-file.md lists the rules).
     """
-    distances = {k: _real(v, f"distances.{k}") for k, v in _get(raw, "distances", "").items()}
-    bodies = {n: _body(n, t) for n, t in _get(raw, "bodies", "").items()}
+    _check_schema(raw)
+    ck.table(raw, "", TOP_LEVEL)
+    table = ck.table(raw["distances"], "distances", DISTANCE_NAMES)
+    distances = {k: ck.length(table[k], f"distances.{k}") for k in DISTANCE_NAMES}
+    bodies_table = ck.table(raw["bodies"], "bodies", BODY_NAMES)
+    bodies = {n: _body(n, bodies_table[n]) for n in BODY_NAMES}
     g, direction, links = _parse_gravity(raw, bodies)
-    sensors = _get(raw, "sensors", "")
-    signs = _get(sensors, "position_sign", "sensors")
+    signs, torque = _parse_sensors(raw)
     return {
         "distances": distances,
         "per_arm": _parse_arms(raw, distances),
-        "gripper": _limits(_get(raw, "gripper", ""), 2, "gripper"),
+        "gripper": _limits(raw["gripper"], 2, "gripper"),
         "frames": _parse_frames(raw),
         "bodies": bodies,
         "g": g,
         "direction": direction,
         "links": links,
-        "position_sign": {a: _vector(_get(signs, a, "sensors.position_sign"), 4, f"sensors.position_sign.{a}") for a in ARMS},
-        "torque_nm_per_unit": _vector(_get(sensors, "torque_nm_per_unit", "sensors"), 4, "sensors.torque_nm_per_unit"),
+        "position_sign": signs,
+        "torque_nm_per_unit": torque,
         "hash": data_hash,
     }
 
 
-@lru_cache(maxsize=None)
+@lru_cache(maxsize=16)
+def parse_blob(blob: bytes) -> dict[str, Any]:
+    """The validated pieces of a model file's bytes (cached by content; callers must not mutate)."""
+    try:
+        raw = tomllib.loads(blob.decode("utf-8"))
+    except UnicodeDecodeError as exc:
+        raise ck.fail("(file)", f"not UTF-8 text ({exc.reason} at byte {exc.start})") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise ck.fail("(file)", f"invalid TOML: {exc}") from None
+    return parse_model_data(raw, hashlib.sha256(blob).hexdigest())
+
+
 def parsed_file(path: Path = DATA_FILE) -> dict[str, Any]:
-    """The validated pieces of the model file at ``path`` (cached per path)."""
-    blob = path.read_bytes()
-    return parse_model_data(tomllib.loads(blob.decode("utf-8")), hashlib.sha256(blob).hexdigest())
+    """The validated pieces of the model file at ``path``, read now (a changed file is re-parsed).
+    A missing or unreadable file raises OSError."""
+    return parse_blob(Path(path).read_bytes())
 
 
 def arm_model(arm: str, p: Mapping[str, Any], frames: Mapping[str, FixedFrame], bodies: Mapping[str, Body]) -> ArmModel:

@@ -10,37 +10,49 @@ from functools import lru_cache, wraps
 from pathlib import Path
 from typing import Any, Callable, TypeVar
 
-from derive.model.parse import ARMS, DATA_FILE, ArmModel, arm_model, check_arm, parsed_file
+from derive.model.parse import ARMS, DATA_FILE, ArmModel, arm_model, check_arm, parse_blob
 from derive.symbolic.mirror import MirrorMap, derive_map, mirror_model
 
 F = TypeVar("F", bound=Callable[..., Any])
 
 
-@lru_cache(maxsize=None)
-def _load(arm: str, path: Path) -> ArmModel:
-    p = parsed_file(path)
+@lru_cache(maxsize=32)
+def _from_blob(arm: str, blob: bytes) -> ArmModel:
+    """One arm of the model file whose bytes are ``blob`` (cached by content, so an edited file is
+    re-read and re-mirrored, an unchanged one is not)."""
+    p = parse_blob(blob)
     left = arm_model("left", p, p["frames"], p["bodies"])
     if arm == "left":
         return left
     return mirror_model(left, arm_model("right", p, p["frames"], p["bodies"]))
 
 
+@lru_cache(maxsize=None)
+def _shipped(arm: str) -> ArmModel:
+    """The shipped model data's arm, read once per process."""
+    return _from_blob(arm, DATA_FILE.read_bytes())
+
+
 def load_model(arm: str = "left", path: str | Path | None = None) -> ArmModel:
     """Load one arm from the model file ``path`` (default: the shipped model data).
 
+    The file is read on every call with a ``path`` and parsed again only when its bytes changed.
     The right arm's fixed frames and bodies are the sagittal mirror of the left's. Bad data raise
-    ``ValueError("model data: <field>: ...")``.
+    ``ValueError("model data: <field>: ...")`` (docs/model-file.md); a missing file raises OSError.
     """
     check_arm(arm)
-    return _load(arm, Path(path).resolve() if path is not None else DATA_FILE)
+    if path is None:
+        return _shipped(arm)
+    return _from_blob(arm, Path(path).read_bytes())
 
 
 def resolve(arm: str | ArmModel) -> ArmModel:
-    """The model for ``arm``: an arm name of the shipped data (``"left"``/``"right"``) or a model object."""
+    """The model for ``arm``: an arm name of the shipped data (``"left"``/``"right"``) or a model object.
+    Cheap: a type check and, for a name, a cached lookup."""
     if isinstance(arm, ArmModel):
         return arm
     if isinstance(arm, str) and arm in ARMS:
-        return load_model(arm)
+        return _shipped(arm)
     raise ValueError(f"arm must be one of {ARMS} or an ArmModel, got {arm!r}")
 
 
@@ -56,7 +68,11 @@ def per_model(fn: F) -> F:
     return call  # type: ignore[return-value]
 
 
-@lru_cache(maxsize=None)
-def mirror_map(path: Path | None = None) -> MirrorMap:
+def mirror_map(path: str | Path | None = None) -> MirrorMap:
     """The left -> right mirror derived from the two DH tables of the model file (default: shipped data)."""
-    return derive_map(load_model("left", path), load_model("right", path))
+    return _mirror_map(load_model("left", path), load_model("right", path))
+
+
+@lru_cache(maxsize=None)
+def _mirror_map(left: ArmModel, right: ArmModel) -> MirrorMap:
+    return derive_map(left, right)

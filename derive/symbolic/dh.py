@@ -8,8 +8,9 @@ from __future__ import annotations
 
 import sympy as sp
 
+from derive.model.expr import BinOp, LengthExpr, Name, Neg, Node, Num
 from derive.model.parse import DHRow
-from derive.symbolic.symbols import Q
+from derive.symbolic.symbols import DISTANCES, Q
 
 
 def exact_angle(value: float) -> sp.Expr:
@@ -18,6 +19,28 @@ def exact_angle(value: float) -> sp.Expr:
     if ratio.q <= 12:
         return ratio * sp.pi
     return sp.Float(value)
+
+
+def length_sympy(expr: LengthExpr) -> sp.Expr:
+    """A DH length expression of the model data (derive.model.expr) as SymPy over the distance symbols
+    (derive.symbolic.symbols.DISTANCES); integer literals stay exact, decimals become Floats."""
+    return _node_sympy(expr.tree)
+
+
+def _node_sympy(node: Node) -> sp.Expr:
+    if isinstance(node, Num):
+        return sp.Integer(int(node.text)) if node.is_integer else sp.Float(node.text)
+    if isinstance(node, Name):
+        return DISTANCES[node.name]
+    if isinstance(node, Neg):
+        return -_node_sympy(node.operand)
+    assert isinstance(node, BinOp)
+    a, b = _node_sympy(node.left), _node_sympy(node.right)
+    if node.op == "+":
+        return a + b
+    if node.op == "-":
+        return a - b
+    return a * b if node.op == "*" else a / b
 
 
 def link_transform(alpha: sp.Expr, a: sp.Expr, theta: sp.Expr, d: sp.Expr) -> sp.Matrix:
@@ -35,4 +58,5 @@ def link_transform(alpha: sp.Expr, a: sp.Expr, theta: sp.Expr, d: sp.Expr) -> sp
 
 def dh_chain(dh: tuple[DHRow, ...], q: tuple[sp.Expr, ...] = Q) -> list[sp.Matrix]:
     """The link transforms [0_1T, 1_2T, 2_3T, 3_4T] of a DH table at joint angles ``q``."""
-    return [link_transform(exact_angle(r.alpha), r.a, exact_angle(r.theta_offset) + qi, r.d) for r, qi in zip(dh, q)]
+    return [link_transform(exact_angle(r.alpha), length_sympy(r.a), exact_angle(r.theta_offset) + qi, length_sympy(r.d))
+            for r, qi in zip(dh, q)]

@@ -19,7 +19,7 @@ import sympy as sp
 from derive.symbolic.algebra import canonical, is_zero
 from derive.model.parse import ArmModel, Body, FixedFrame
 from derive.symbolic.dh import dh_chain
-from derive.symbolic.symbols import DISTANCES, Q
+from derive.symbolic.symbols import Q
 
 _AXES = "xyz"
 
@@ -47,9 +47,7 @@ def _chains(left: ArmModel, right: ArmModel, signs: tuple[int, ...]) -> tuple[li
 
 def _dh_floats(model: ArmModel) -> list[tuple[float, float, float, float]]:
     """``model``'s DH rows as floats (alpha, a, d, theta_offset), distances substituted."""
-    values = {DISTANCES[k]: v for k, v in model.distances.items()}
-    return [(r.alpha, float(sp.sympify(r.a).xreplace(values)), float(sp.sympify(r.d).xreplace(values)), r.theta_offset)
-            for r in model.dh]
+    return [(r.alpha, r.a.evaluate(model.distances), r.d.evaluate(model.distances), r.theta_offset) for r in model.dh]
 
 
 def _numeric_chain(dh: list[tuple[float, float, float, float]], q: np.ndarray) -> list[np.ndarray]:

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import sympy as sp
 
-from derive.model.parse import FIXED_FRAMES, ArmModel
+from derive.model.parse import DISTANCE_NAMES, FIXED_FRAMES, ArmModel
 
 #: Joint angles q = (theta1 pan, theta2 tilt, theta3 roll, theta4 elbow), document DH convention, rad.
 Q = sp.symbols("theta1:5", real=True)
@@ -19,7 +19,7 @@ PAYLOAD = sp.Symbol("m_payload", real=True)
 #: Gravity magnitude, m/s^2.
 G = sp.Symbol("g", positive=True)
 
-DISTANCES = {n: sp.Symbol(n, real=True) for n in ("d2", "d3", "a3", "d4")}
+DISTANCES = {n: sp.Symbol(n, real=True) for n in DISTANCE_NAMES}
 #: Origins of the frames fixed to link 4, in frame 4 (m): x, y, z symbols per frame.
 FRAME_ORIGIN = {f: sp.symbols(f"{f}_x {f}_y {f}_z", real=True) for f in FIXED_FRAMES}
 LINK_NAMES = ("pan", "tilt", "roll", "forearm")
@@ -40,7 +40,7 @@ def model_symbols() -> list[sp.Symbol]:
 
 def parameter_values(model: ArmModel) -> dict[sp.Symbol, float]:
     """Numeric value of every model symbol for ``model`` (SI units)."""
-    values: dict[sp.Symbol, float] = {DISTANCES[k]: v for k, v in model.distances.items() if k in DISTANCES}
+    values: dict[sp.Symbol, float] = {DISTANCES[k]: v for k, v in model.distances.items()}
     for f in FIXED_FRAMES:
         values.update(zip(FRAME_ORIGIN[f], model.frames[f].origin))
     for n, body_name in zip(LINK_NAMES, model.gravity_links):

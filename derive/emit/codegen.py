@@ -23,7 +23,8 @@ from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
 
-from typing import Callable
+import inspect
+from typing import Callable, Mapping
 
 import jinja2
 import numpy as np
@@ -35,20 +36,25 @@ from derive.symbolic import gravity as grav
 from derive.symbolic import kinematics as kin
 from derive.numeric import api as numeric
 from derive.symbolic import pointing as pnt
-from derive.symbolic.arms import mirror_map
-from derive.model.parse import ARMS
-from derive.symbolic.arms import load_model
+from derive.model.parse import ARMS, ArmModel
+from derive.symbolic.arms import load_model, mirror_map_of, per_model, resolve
 from derive.symbolic.symbols import COM, DISTANCES, FRAME_ORIGIN, G, LINK_NAMES, MASS, PAYLOAD, Q, model_symbols, parameter_values
 
 #: Bump when the generated C changes for a reason other than the model data.
 GENERATOR_VERSION = f"derive {__version__} / codegen c-2"
 TEMPLATE_DIR = Path(__file__).resolve().parents[2] / "templates" / "c"
+#: How generated files name the shipped model data.
+SHIPPED_FILE = "derive/model/data/model.toml"
 OUTPUT_FILES = ("ade_arm.h", "ade_arm.c", "CMakeLists.txt", "Makefile")
 #: Further translation units of the same library, each rendered from templates/c/<name>.j2 with the
 #: context its function returns (merged over the main spec), and declared in ade_arm.h through a
 #: header fragment templates/c/<stem>.h.j2. Separate units keep the firmware budget of ade_arm.o
 #: measurable, and let a firmware that never calls them drop them at link time.
-EXTRA_UNITS: tuple[tuple[str, Callable[[], dict[str, object]]], ...] = ()
+#: The context function takes the models being emitted, {"left": ArmModel, "right": ArmModel}; one
+#: without parameters can only be emitted for the shipped model data (see :func:`_unit_context`).
+UnitContext = Callable[..., dict[str, object]]
+EXTRA_UNITS: tuple[tuple[str, UnitContext], ...] = ()
+Models = Mapping[str, ArmModel]
 
 _FUNCS = {"sin": "ADE_SIN", "cos": "ADE_COS", "atan2": "ADE_ATAN2", "acos": "ADE_ACOS", "sqrt": "ADE_SQRT"}
 #: Local symbols of the IK helpers: cos/sin of theta3 and theta4.
@@ -138,9 +144,11 @@ def _symbol_source(arm: str, sym: sp.Symbol) -> str:
     raise ValueError(f"codegen: no source for model symbol {sym}")
 
 
-def constants(arm: str) -> list[Constant]:
-    """Every model number of ``arm`` as a named C constant, in the fixed order of model_symbols()."""
-    model = load_model(arm)
+def constants(arm: str | ArmModel) -> list[Constant]:
+    """Every model number of ``arm`` (a name of the shipped data or a model) as a named C constant,
+    in the fixed order of model_symbols()."""
+    model = resolve(arm)
+    arm = model.arm
     values = parameter_values(model)
     out = [Constant(const_name(arm, s), f"ADE_R({values[s]!r})", _symbol_source(arm, s)) for s in model_symbols()]
     for i in range(4):
@@ -184,8 +192,8 @@ def _matrix_body(arm: str, m: sp.Matrix, out: str, extra: tuple[tuple[sp.Symbol,
     return make_body(arm, list(m), names, inputs)
 
 
-@lru_cache(maxsize=None)
-def ik_structure(arm: str) -> dict[str, sp.Expr]:
+@per_model
+def ik_structure(arm: ArmModel) -> dict[str, sp.Expr]:
     """The closed-form IK building blocks of ``arm`` (see the module docstring), with checks.
 
     Returns K0, Kc, Ks (|p_2|^2 = K0 + Kc c4 + Ks s4), P, S, R (p_2z = P c3 + S s3 + R, functions of
@@ -219,8 +227,8 @@ def ik_structure(arm: str) -> dict[str, sp.Expr]:
     }
 
 
-def _ik_bodies(arm: str) -> dict[str, Body]:
-    s = ik_structure(arm)
+def _ik_bodies(model: ArmModel) -> dict[str, Body]:
+    s, arm = ik_structure(model), model.arm
     cs = [(C3, "c3"), (S3, "s3"), (C4, "c4"), (S4, "s4")]
     return {
         "ik_const": make_body(arm, [s["K0"], s["Kc"], s["Ks"], s["delta"]], ["k[0]", "k[1]", "k[2]", "k[3]"], []),
@@ -229,7 +237,7 @@ def _ik_bodies(arm: str) -> dict[str, Body]:
     }
 
 
-def _mirror_funcs(arm: str) -> dict[str, object]:
+def _mirror_funcs(arm: ArmModel) -> dict[str, object]:
     """NumPy functions of ``arm``'s own SymPy expressions (derive.numeric.api's, shared with verify)."""
     funcs: dict[str, object] = {
         "fk": numeric._compiled(arm, "fk"),
@@ -246,12 +254,13 @@ def _wrapped(a: np.ndarray) -> np.ndarray:
     return np.angle(np.exp(1j * a))
 
 
-def _check_mirror(m3: np.ndarray, s: np.ndarray, d4: np.ndarray, dt: np.ndarray, n: int = 64) -> dict[int, int]:
+def _check_mirror(models: Models, m3: np.ndarray, s: np.ndarray, d4: np.ndarray, dt: np.ndarray,
+                  n: int = 64) -> dict[int, int]:
     """Check every relation the C code uses to compute the right arm from the left one, numerically
     against the right arm's own SymPy expressions (independent DH table); return the pointing
     solution map {right solution: left solution}. Raises ValueError on any violation."""
     rng = np.random.default_rng(20120)
-    left, right = _mirror_funcs("left"), _mirror_funcs("right")
+    left, right = _mirror_funcs(models["left"]), _mirror_funcs(models["right"])
     q = rng.uniform(-np.pi, np.pi, (n, 4))
     ql = (q * s).T
     def homog(d3: np.ndarray) -> np.ndarray:  # a 3x3 diagonal as a 4x4 homogeneous transform
@@ -285,18 +294,34 @@ def _check_mirror(m3: np.ndarray, s: np.ndarray, d4: np.ndarray, dt: np.ndarray,
     return sol_map
 
 
-@lru_cache(maxsize=None)
-def mirror_spec() -> dict[str, object]:
+def shipped_models() -> dict[str, ArmModel]:
+    """{"left": ..., "right": ...} of the shipped model data."""
+    return {a: load_model(a) for a in ARMS}
+
+
+def models_at(model_path: str | Path | None) -> dict[str, ArmModel]:
+    """{"left": ..., "right": ...} of the model file ``model_path`` (None: the shipped data)."""
+    return {a: load_model(a, model_path) for a in ARMS}
+
+
+def mirror_spec(models: Models | None = None) -> dict[str, object]:
     """The sagittal mirror as the C code applies it (derive.symbolic.arms.mirror_map, checked by _check_mirror):
     axis: the base axis M negates; qneg: joints with s_i = -1; d4neg / dtneg: the frame-4 / tool-frame
-    axes D_4 / D_T = R_4T^T D_4 R_4T negate; point: {right solution: left solution}."""
-    mm = mirror_map()
+    axes D_4 / D_T = R_4T^T D_4 R_4T negate; point: {right solution: left solution}.
+    ``models``: the two arms (default: the shipped data)."""
+    models = shipped_models() if models is None else models
+    return _mirror_spec(models["left"], models["right"])
+
+
+@lru_cache(maxsize=None)
+def _mirror_spec(left: ArmModel, right: ArmModel) -> dict[str, object]:
+    models = {"left": left, "right": right}
+    mm = mirror_map_of(left, right)
     axis = "xyz".index(mm.plane_normal)
     m3 = np.eye(3)
     m3[axis, axis] = -1.0
     s = np.array(mm.joint_signs, dtype=float)
     d4 = np.diag(np.array(mm.frame_flips[4], dtype=float))
-    left, right = load_model("left"), load_model("right")
     r4t = np.array(left.frames["tool"].rotation, dtype=float)
     if not np.array_equal(r4t, np.array(right.frames["tool"].rotation, dtype=float)):
         raise ValueError("codegen: the two arms' tool frames differ in rotation")
@@ -307,7 +332,7 @@ def mirror_spec() -> dict[str, object]:
         lo, hi = (left.q_min[i], left.q_max[i]) if s[i] > 0 else (-left.q_max[i], -left.q_min[i])
         if (lo, hi) != (right.q_min[i], right.q_max[i]):
             raise ValueError(f"codegen: joint {i + 1} limits of the right arm are not the mirror of the left")
-    sol_map = _check_mirror(m3, s, d4, dt)
+    sol_map = _check_mirror(models, m3, s, d4, dt)
     return {
         "axis": axis,
         "axis_name": mm.plane_normal,
@@ -319,7 +344,7 @@ def mirror_spec() -> dict[str, object]:
     }
 
 
-def _tool_body(arm: str, origin_only: bool = False) -> Body:
+def _tool_body(arm: ArmModel, origin_only: bool = False) -> Body:
     """0_TT from 0_4T: the product A 4_TT for a homogeneous A (symbols f0..f11 = A's top rows), so that
     WHERE reuses the FK body (4_TT is a constant signed permutation plus an offset); with
     ``origin_only`` just its translation column (the tool origin in the base frame)."""
@@ -332,41 +357,46 @@ def _tool_body(arm: str, origin_only: bool = False) -> Body:
         exprs, names = list(prod[:, 3]), [f"p[{i}]" for i in range(3)]
     else:
         exprs, names = list(prod), [f"T[{i}]" for i in range(12)]
-    return make_body(arm, exprs, names, [(s, f"A[{i}]") for i, s in enumerate(a)])
+    return make_body(arm.arm, exprs, names, [(s, f"A[{i}]") for i, s in enumerate(a)])
 
 
-@lru_cache(maxsize=None)
-def arm_spec(arm: str) -> dict[str, object]:
+@per_model
+def arm_spec(model: ArmModel) -> dict[str, object]:
     """Everything the templates need for the arm whose expressions are emitted (the left one; the
     right arm is computed through the sagittal mirror, see :func:`mirror_spec`)."""
+    arm = model.arm  # the name, for the constants' names; every expression comes from ``model``
     target = [(s, f"target[{i}]") for i, s in enumerate(pnt.TARGET)]
-    points = {sol: make_body(arm, list(pnt.pointing(arm)[sol]), ["out[0]", "out[1]"], target) for sol in (1, 2)}
-    jb = kin.jacobian_base(arm)
+    points = {sol: make_body(arm, list(pnt.pointing(model)[sol]), ["out[0]", "out[1]"], target) for sol in (1, 2)}
+    jb = kin.jacobian_base(model)
     return {
         "name": arm,
         "upper": arm.upper(),
-        "fk": _matrix_body(arm, kin.fk(arm)[:3, :], "T"),
-        "tool": _tool_body(arm),
-        "tool_pos": _tool_body(arm, origin_only=True),
+        "fk": _matrix_body(arm, kin.fk(model)[:3, :], "T"),
+        "tool": _tool_body(model),
+        "tool_pos": _tool_body(model, origin_only=True),
         "jac_v": _matrix_body(arm, jb[:3, :], "J"),
         "jac_w": _matrix_body(arm, jb[3:, :], "J"),
-        "gravity": _matrix_body(arm, grav.gravity_torque(arm), "tau", ((PAYLOAD, "payload_kg"),)),
+        "gravity": _matrix_body(arm, grav.gravity_torque(model), "tau", ((PAYLOAD, "payload_kg"),)),
         "point1": points[1],
         "point2": points[2],
-        **_ik_bodies(arm),
+        **_ik_bodies(model),
     }
 
 
-def spec() -> dict[str, object]:
+def spec(models: Models | None = None, model_file: str = SHIPPED_FILE) -> dict[str, object]:
     """The full codegen spec, deterministic: constants of both arms, expression bodies of the left arm
-    and the mirror map to the right one (checked against the right arm's own expressions)."""
-    hashes = sorted({load_model(a).data_hash for a in ARMS})
+    and the mirror map to the right one (checked against the right arm's own expressions).
+    ``models``: {"left", "right"} models to emit (default: the shipped data, :func:`models_at`);
+    ``model_file``: how the headers name their source file."""
+    models = shipped_models() if models is None else models
+    hashes = sorted({models[a].data_hash for a in ARMS})
     return {
         "version": GENERATOR_VERSION,
+        "model_file": model_file,
         "data_hash": ", ".join(hashes),
-        "constants": [{"name": a, "upper": a.upper(), "constants": constants(a)} for a in ARMS],
-        "arm": arm_spec("left"),
-        "mirror": mirror_spec(),
+        "constants": [{"name": a, "upper": a.upper(), "constants": constants(models[a])} for a in ARMS],
+        "arm": arm_spec(models["left"]),
+        "mirror": mirror_spec(models),
     }
 
 
@@ -381,11 +411,24 @@ def render(name: str, context: dict[str, object]) -> str:
     return env.get_template(name + ".j2").render(**context)
 
 
-def write_c(out_root: Path) -> list[Path]:
-    """Write generated/c/{ade_arm.h, ade_arm.c, CMakeLists.txt, Makefile} under ``out_root``."""
+def _unit_context(name: str, fn: UnitContext, models: Models) -> dict[str, object]:
+    """The context of extra unit ``name`` for ``models``. A context function without parameters
+    knows only the shipped data: refused for another model rather than emitting mixed numbers."""
+    if inspect.signature(fn).parameters:
+        return fn(models)
+    if dict(models) != shipped_models():
+        raise ValueError(f"codegen: unit {name} cannot be emitted for another model file (its context takes no models)")
+    return fn()
+
+
+def write_c(out_root: Path, model_path: str | Path | None = None) -> list[Path]:
+    """Write c/{ade_arm.h, ade_arm.c, CMakeLists.txt, Makefile} (and the EXTRA_UNITS) under ``out_root``
+    for the model file ``model_path`` (default: the shipped model data)."""
     out_dir = Path(out_root) / "c"
+    models = models_at(model_path)
     out_dir.mkdir(parents=True, exist_ok=True)
-    context = spec()
+    # The file's name only (not its folder), so the output does not depend on where it was built.
+    context = spec(models, SHIPPED_FILE if model_path is None else f"model file {Path(model_path).name}")
     context["c_sources"] = ["ade_arm.c"] + [name for name, _ in EXTRA_UNITS]
     written = []
     for name in OUTPUT_FILES:
@@ -394,6 +437,6 @@ def write_c(out_root: Path) -> list[Path]:
         written.append(path)
     for name, unit_context in EXTRA_UNITS:
         path = out_dir / name
-        path.write_text(render(name, {**context, **unit_context()}), encoding="utf-8", newline="\n")
+        path.write_text(render(name, {**context, **_unit_context(name, unit_context, models)}), encoding="utf-8", newline="\n")
         written.append(path)
     return written

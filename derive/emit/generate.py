@@ -1,15 +1,16 @@
 """Everything `derive all` writes into generated/, in one place so the staleness test can replay it.
 
-Each generator takes the output root and returns the paths it wrote. Output must be deterministic:
-sorted keys, fixed float formatting, no timestamps.
+Each generator takes the output root and the model file (None: the shipped model data) and returns
+the paths it wrote. Output must be deterministic: sorted keys, fixed float formatting, no timestamps.
 """
 
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Callable
+from typing import Callable, Optional
 
-Generator = Callable[[Path], list[Path]]
+#: gen(out_root, model_path) -> paths written.
+Generator = Callable[[Path, Optional[Path]], list[Path]]
 
 
 def generators() -> list[tuple[str, Generator]]:
@@ -21,14 +22,33 @@ def generators() -> list[tuple[str, Generator]]:
     return [("verification", verify.write_reports), ("c", codegen.write_c), ("urdf", urdf.write_urdf)]
 
 
-def generate_all(root: Path) -> dict[str, list[Path]]:
-    """Run every generator into ``root`` (normally the repository's generated/)."""
+def generate_all(root: Path, model_path: str | Path | None = None) -> dict[str, list[Path]]:
+    """Derive, verify and emit everything for one model file into ``root``.
+
+    ``root``: output folder (created if needed); normally the repository's generated/, any other
+    folder for another model. ``model_path``: a model file of the schema of docs/model-file.md
+    (default None: the shipped derive/model/data/model.toml). Writes ``root``/verification.{json,md}
+    (the document checked against this model), ``root``/c/ (C library: the model's numbers as named
+    constants, its sha256 in the headers) and ``root``/urdf/ade_{left,right}.urdf. Returns
+    {generator name: paths written}.
+
+    The model file is validated before anything is written: bad data raise
+    ``ValueError("model data: <field>: ...")``, an unreadable file OSError. This never touches the
+    README; :func:`sync_readme` is for the shipped model into the repository's generated/ only.
+    """
+    path = None if model_path is None else Path(model_path)
+    if path is not None:
+        from derive.emit.codegen import models_at
+
+        models_at(path)  # validate (and mirror) first: a bad file fails before any output exists
+    root = Path(root)
     root.mkdir(parents=True, exist_ok=True)
-    return {name: gen(root) for name, gen in generators()}
+    return {name: gen(root, path) for name, gen in generators()}
 
 
 def sync_readme(root: Path) -> bool:
-    """Rewrite the README's errata and findings blocks from ``root``/verification.json; True when changed."""
+    """Rewrite the README's errata and findings blocks from ``root``/verification.json; True when changed.
+    Only for the shipped model's report (the README describes the shipped model)."""
     import json
 
     from derive.emit.readme import findings_markdown, sync_block

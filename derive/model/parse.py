@@ -74,7 +74,7 @@ class Body:
     inertia: Mat3
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)
 class ArmModel:
     """Everything known about one arm. Angles in rad, lengths in m, masses in kg.
 
@@ -115,6 +115,9 @@ class ArmModel:
 
     def __hash__(self) -> int:
         return self._hash
+
+    def __repr__(self) -> str:
+        return f"ArmModel(arm={self.arm!r}, data sha256 {self.data_hash[:12] or '(none)'}, content hash {self._hash:#x})"
 
     def __eq__(self, other: object) -> bool:
         return self is other or (isinstance(other, ArmModel) and self._hash == other._hash and self.key == other.key)

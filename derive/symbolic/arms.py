@@ -65,14 +65,16 @@ def per_model(fn: F) -> F:
         return cached(resolve(arm), *args)
 
     call.cache_clear = cached.cache_clear  # type: ignore[attr-defined]
+    call.cache_info = cached.cache_info  # type: ignore[attr-defined]
     return call  # type: ignore[return-value]
 
 
 def mirror_map(path: str | Path | None = None) -> MirrorMap:
     """The left -> right mirror derived from the two DH tables of the model file (default: shipped data)."""
-    return _mirror_map(load_model("left", path), load_model("right", path))
+    return mirror_map_of(load_model("left", path), load_model("right", path))
 
 
 @lru_cache(maxsize=None)
-def _mirror_map(left: ArmModel, right: ArmModel) -> MirrorMap:
+def mirror_map_of(left: ArmModel, right: ArmModel) -> MirrorMap:
+    """The left -> right mirror of two arm models (cached by content)."""
     return derive_map(left, right)

@@ -22,7 +22,7 @@ Modules: common (numbers, notation, item records), compare (matrix comparison), 
 
 from __future__ import annotations
 
-from derive.verify.common import ARM, SEED, STATUSES, num
+from derive.verify.common import ARM, SEED, STATUSES, left_model, num, using_model
 from derive.verify.compare import compare_matrices
 from derive.verify.driver import EXTRA_IDS, ITEM_IDS, SPEC_IDS, check, verify_all
 from derive.verify.gravity_items import document_gravity_formula
@@ -39,5 +39,5 @@ __all__ = [
     "compare_matrices", "document_gravity_formula", "gravity_variants", "holding_torque", "ik_errors",
     "ik_tolerance", "document_jacobian", "tool_in_frames", "where_jacobian_in_tool", "finger_orientation_search",
     "pointing_error", "pointing_targets", "compact_json", "errata_markdown", "render_markdown", "summary_line",
-    "to_json", "write_reports", "document_closed_form",
+    "to_json", "write_reports", "document_closed_form", "left_model", "using_model",
 ]

@@ -1,7 +1,8 @@
 """Shared pieces of the verification: constants, report numbers, the document's notation, item records.
 
 Conventions used by every item module:
-- the document's matrices are for the LEFT arm (table 1), so every check uses ``ARM = "left"``;
+- the document's matrices are for the LEFT arm (table 1), so every check uses the left arm,
+  :func:`left_model`: the shipped model data's, or another model file's inside :func:`using_model`;
 - lengths in m, masses in kg, angles in rad, torques in N*m;
 - an item is {"id", "section", "status" (match|mismatch|approximate), "document", "derived", "detail"};
   "derived" always has "correct" (the correct expression or value, in the document's notation:
@@ -10,13 +11,16 @@ Conventions used by every item module:
 
 from __future__ import annotations
 
-from typing import Any, Mapping
+from contextlib import contextmanager
+from contextvars import ContextVar
+from typing import Any, Iterator, Mapping
 
 import numpy as np
 import sympy as sp
 
 from derive.symbolic import kinematics as kin
 from derive.symbolic.algebra import canonical, to_trig
+from derive.model.parse import ArmModel
 from derive.symbolic.arms import load_model
 from derive.symbolic.symbols import FRAME_ORIGIN, Q
 
@@ -25,6 +29,28 @@ SEED = 20120122
 STATUSES = ("match", "mismatch", "approximate")
 
 Doc = Mapping[str, Mapping[str, Any]]
+
+#: The left-arm model being verified; None: the shipped model data.
+_MODEL: ContextVar[ArmModel | None] = ContextVar("derive_verify_model", default=None)
+
+
+def left_model() -> ArmModel:
+    """The left arm under verification: the shipped model data, or the one set by :func:`using_model`."""
+    m = _MODEL.get()
+    return load_model(ARM) if m is None else m
+
+
+@contextmanager
+def using_model(model: ArmModel) -> Iterator[ArmModel]:
+    """Verify ``model`` (a left arm, e.g. ``load_model("left", path)``) inside the ``with`` block.
+    A context variable rather than a parameter threaded through every item's helpers."""
+    if model.arm != ARM:
+        raise ValueError(f"the document's equations are for the left arm; got a {model.arm!r} model")
+    token = _MODEL.set(model)
+    try:
+        yield model
+    finally:
+        _MODEL.reset(token)
 
 
 # ----------------------------------------------------------------------------- report numbers
@@ -99,7 +125,7 @@ def inverse_transform(t: sp.Matrix) -> sp.Matrix:
 def body_in_frame4(body_name: str) -> tuple[float, np.ndarray]:
     """(mass kg, COM in frame 4 m) of a body fixed to link 4 (finger frames at theta_G = 0), placed
     with the frame origin and rotation rows R_4X of model.toml."""
-    m = load_model(ARM)
+    m = left_model()
     body = m.bodies[body_name]
     com = np.array(body.com)
     if body.frame == "4":

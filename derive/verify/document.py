@@ -12,17 +12,23 @@ expression strings into SymPy with the toolkit's symbols, so the verification co
     xa, ya, za          -> derive.symbolic.pointing.TARGET (pointing target in the base frame, m)
     cos, sin, atan, atan2, acos, sqrt, pi, Eq -> the SymPy functions and constants
 Any other name (px, py, pz, l, theta2p, ...) becomes a plain real Symbol of that name.
+
+The strings are file text, so they never reach ``sympify``/``eval`` unchecked (:func:`safe_parse`).
 """
 
 from __future__ import annotations
 
 import copy
+import io
+import keyword
+import tokenize
 import tomllib
 from functools import lru_cache
 from pathlib import Path
 from typing import Any, Mapping
 
 import sympy as sp
+from sympy.parsing.sympy_parser import parse_expr, standard_transformations
 
 from derive.symbolic.pointing import TARGET
 from derive.symbolic.symbols import DISTANCES, FRAME_ORIGIN, G, Q
@@ -48,6 +54,47 @@ def _namespace() -> dict[str, Any]:
 
 _NS = _namespace()
 
+#: Operators a document expression may contain: arithmetic, powers, grouping and argument commas.
+_OPERATORS = frozenset({"+", "-", "*", "/", "**", "(", ")", ","})
+#: What SymPy's standard parse transformations emit for numbers and names; the only globals of the eval.
+_PARSER_GLOBALS = {"Integer": sp.Integer, "Float": sp.Float, "Rational": sp.Rational, "Symbol": sp.Symbol,
+                   "Function": sp.Function}
+
+
+def _check_tokens(text: str) -> None:
+    """Refuse any token but numbers, plain names and the arithmetic of _OPERATORS (ValueError).
+
+    Why a token whitelist, not only a restricted namespace: ``parse_expr`` ends in Python's eval, and
+    an empty namespace does not stop ``().__class__.__base__.__subclasses__()``-style escapes. With no
+    attribute access ('.'), no subscripts, no string literals, no keywords (lambda, ...) and no
+    dunder names, the only things the eval can reach are the SymPy objects of the local/global
+    dictionaries, called on numbers and symbols.
+    """
+    try:
+        tokens = list(tokenize.generate_tokens(io.StringIO(text).readline))
+    except (tokenize.TokenError, SyntaxError) as exc:
+        raise ValueError(f"cannot parse document expression {text!r}: {exc}") from None
+    for tok in tokens:
+        if tok.type in (tokenize.NEWLINE, tokenize.NL, tokenize.ENDMARKER):
+            continue
+        ok = (tok.type == tokenize.NUMBER and not tok.string.lower().endswith("j")) or (
+            tok.type == tokenize.NAME and not keyword.iskeyword(tok.string) and not tok.string.startswith("_")
+        ) or (tok.type == tokenize.OP and tok.string in _OPERATORS)
+        if not ok:
+            raise ValueError(f"document expression {text!r}: {tok.string!r} is not allowed "
+                             f"(numbers, names, {' '.join(sorted(_OPERATORS))} only)")
+
+
+def safe_parse(text: str, local: Mapping[str, Any]) -> sp.Expr:
+    """``text`` parsed by SymPy (the same transformations as ``sympify``) after :func:`_check_tokens`,
+    with ``local`` as the names and no builtins; ValueError if it is refused or does not parse."""
+    _check_tokens(text)
+    try:
+        return parse_expr(text, local_dict=dict(local), global_dict={"__builtins__": {}, **_PARSER_GLOBALS},
+                          transformations=standard_transformations)
+    except (sp.SympifyError, SyntaxError, TypeError, NameError) as exc:
+        raise ValueError(f"cannot parse document expression {text!r}: {exc}") from exc
+
 
 @lru_cache(maxsize=None)
 def _raw() -> dict[str, Any]:
@@ -70,10 +117,7 @@ def parse(text: str | int | float) -> sp.Expr:
     if not isinstance(text, str):
         raise ValueError(f"document expression must be a string or a number, got {type(text).__name__}")
     names = {n: sp.Symbol(n, real=True) for n in _bare_names(text) if n not in _NS}
-    try:
-        return sp.sympify(text, locals={**_NS, **names})
-    except (sp.SympifyError, SyntaxError, TypeError) as exc:
-        raise ValueError(f"cannot parse document expression {text!r}: {exc}") from exc
+    return safe_parse(text, {**_NS, **names})
 
 
 def _bare_names(text: str) -> set[str]:

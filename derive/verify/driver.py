@@ -13,7 +13,8 @@ import numpy as np
 from derive.verify import document as docmod
 from derive.verify import gravity_items, gravity_tables, ik_items, jacobian_items, kinematics_items, mass_items
 from derive.verify import pointing_items, workspace_items
-from derive.verify.common import SEED, Doc
+from derive.model.parse import ArmModel
+from derive.verify.common import SEED, Doc, using_model
 
 #: The ids of the document items, in the document's order, then the extra items.
 SPEC_IDS = (
@@ -65,7 +66,11 @@ def check(item_id: str, doc: Doc | None = None) -> dict:
     return _check_for(item_id)(item_id, doc, rng)
 
 
-def verify_all(doc: Doc | None = None) -> list[dict]:
-    """All items, in the verification ids of docs/verification.md, in order then the extras."""
+def verify_all(doc: Doc | None = None, model: ArmModel | None = None) -> list[dict]:
+    """All items, in the verification ids of docs/verification.md, in order then the extras, for the
+    left-arm ``model`` (default: the shipped model data)."""
     doc = docmod.load_document() if doc is None else doc
+    if model is not None:
+        with using_model(model):
+            return [check(i, doc) for i in ITEM_IDS]
     return [check(i, doc) for i in ITEM_IDS]

@@ -16,7 +16,7 @@ from derive.symbolic import gravity as grav
 from derive.symbolic import kinematics as kin
 from derive.symbolic.algebra import is_zero
 from derive.symbolic.symbols import COM, FRAME_ORIGIN, MASS, PAYLOAD
-from derive.verify.common import ARM, Doc, inverse_transform, make_item
+from derive.verify.common import Doc, inverse_transform, left_model, make_item
 from derive.verify.compare import verdict
 
 
@@ -53,7 +53,7 @@ def document_gravity_formula(it: Mapping[str, Any]) -> sp.Matrix:
     Elements j = 1..4 are the links of frames 1..4 (COM in frame j); element 5 is the payload at the
     tool origin, fixed to link 4 (its 'frame 5' coincides with frame 4)."""
     g0 = sp.Matrix([docmod.parse(v) for v in it["g0"]])
-    frames = [sp.eye(4), *kin.base_transforms(ARM)]
+    frames = [sp.eye(4), *kin.base_transforms(left_model())]
     frames.append(frames[4])  # element 5 (payload) is fixed to link 4
     comp = "xyz".index(str(it["torque_component"]))
     return kin.simplify_matrix(sp.Matrix([_moment(it, i, frames, g0)[comp] for i in range(1, 5)]))
@@ -63,9 +63,9 @@ def check_gravity_formula(doc: Doc, rng: np.random.Generator) -> dict:
     """match iff the printed formula equals -dV/dq (symbolically and at random points)."""
     it = docmod.item(doc, "gravity.formula")
     mine = document_gravity_formula(it)
-    minus_tau = -grav.torque_from_potential(ARM)
+    minus_tau = -grav.torque_from_potential(left_model())
     status, derived, detail = verdict([("M", mine, minus_tau)], rng)
-    same_impl = all(is_zero(a - b) for a, b in zip(mine, grav.document_moments(ARM)))
+    same_impl = all(is_zero(a - b) for a, b in zip(mine, grav.document_moments(left_model())))
     detail = ("the printed recursive formula (bounds as transcribed, payload at the tool origin as element 5) vs "
               "minus the gradient of the potential energy (document M = -tau, tau = dV/dq the holding torque): "
               + detail + f"; derive.symbolic.gravity.document_moments {'agrees' if same_impl else 'DISAGREES'}")

@@ -16,11 +16,11 @@ from typing import Any, Callable, Mapping
 import numpy as np
 import sympy as sp
 
+from derive.model.parse import ArmModel
 from derive.verify import document as docmod
 from derive.symbolic import gravity as grav
-from derive.symbolic.arms import load_model
 from derive.symbolic.symbols import COM, MASS, PAYLOAD, G, Q, model_symbols, parameter_values
-from derive.verify.common import ARM, Doc, combine_bodies, make_item, num
+from derive.verify.common import Doc, combine_bodies, left_model, make_item, num
 
 TABLE_TOLERANCE_REL = 1e-5
 LINK4_VARIANTS = {
@@ -33,16 +33,16 @@ LINK4_VARIANTS = {
 
 # ----------------------------------------------------------------------------- torques
 @lru_cache(maxsize=None)
-def _tau_function() -> tuple[Callable[..., list], tuple[sp.Symbol, ...]]:
+def _tau_function(model: ArmModel) -> tuple[Callable[..., list], tuple[sp.Symbol, ...]]:
     syms = tuple(model_symbols()) + (PAYLOAD,)
-    expr = grav.torque_from_potential(ARM)
+    expr = grav.torque_from_potential(model)
     return sp.lambdify((*Q, *syms), list(expr), modules="numpy", cse=True), syms
 
 
 def holding_torque(q: np.ndarray, overrides: Mapping[sp.Symbol, float] | None = None) -> np.ndarray:
     """tau = dV/dq (N*m), (N, 4), with the model numbers of the left arm, some replaced by ``overrides``."""
-    f, syms = _tau_function()
-    values = {**parameter_values(load_model(ARM)), PAYLOAD: 0.0, **(overrides or {})}
+    f, syms = _tau_function(left_model())
+    values = {**parameter_values(left_model()), PAYLOAD: 0.0, **(overrides or {})}
     out = f(*np.asarray(q, float).T, *(values[s] for s in syms))
     return np.column_stack([np.broadcast_to(np.asarray(v, float), (len(q),)) for v in out])
 
@@ -50,8 +50,8 @@ def holding_torque(q: np.ndarray, overrides: Mapping[sp.Symbol, float] | None = 
 def _variant_moments(angles_deg: np.ndarray, link4: str, angle_signs: str, g_sign: float) -> np.ndarray:
     """Document-convention M = -tau (N*m) for one variant of the printed parameters."""
     mass, com = combine_bodies(LINK4_VARIANTS[link4])
-    signs = np.array(load_model(ARM).position_sign) if angle_signs == "sensor" else np.ones(4)
-    over = {MASS["forearm"]: mass, **dict(zip(COM["forearm"], com)), G: g_sign * load_model(ARM).gravity_g}
+    signs = np.array(left_model().position_sign) if angle_signs == "sensor" else np.ones(4)
+    over = {MASS["forearm"]: mass, **dict(zip(COM["forearm"], com)), G: g_sign * left_model().gravity_g}
     return -holding_torque(np.radians(angles_deg) * signs, over)
 
 
@@ -170,8 +170,8 @@ def check_gravity_model_table(doc: Doc) -> dict:
 # ----------------------------------------------------------------------------- measured table
 def _factor_problems(it: Mapping[str, Any], factors: np.ndarray) -> list[str]:
     problems = []
-    if not np.allclose(factors, load_model(ARM).torque_nm_per_unit, rtol=0, atol=0):
-        problems.append(f"factors {factors.tolist()} differ from the model data {list(load_model(ARM).torque_nm_per_unit)}")
+    if not np.allclose(factors, left_model().torque_nm_per_unit, rtol=0, atol=0):
+        problems.append(f"factors {factors.tolist()} differ from the model data {list(left_model().torque_nm_per_unit)}")
     if factors[0] != float(it["conversion_axes_1_2"]) or factors[2] != float(it["conversion_axes_3_4"]):
         problems.append("per-axis factors differ from the printed axis 1-2 / 3-4 factors")
     return problems

@@ -19,10 +19,9 @@ import sympy as sp
 
 from derive.verify import document as docmod
 from derive.symbolic import pointing as pnt
-from derive.symbolic.arms import load_model
 from derive.numeric.api import compile_matrix
 from derive.symbolic.symbols import parameter_values
-from derive.verify.common import ARM, Doc, make_item
+from derive.verify.common import Doc, left_model, make_item
 from derive.verify.pointing_items import t02
 
 Branch = tuple[int, int]  # (theta2 solution, theta4 solution) of the document, 1 or 2 each
@@ -34,7 +33,7 @@ def _ik_functions(it: Mapping[str, Any]) -> dict[Branch, Callable[..., np.ndarra
     names = ("theta2p", "theta2pp", "theta4p", "l")
     t2p, t2pp, t4p, l = (sp.Symbol(n, real=True) for n in names)
     sub = {t2pp: docmod.parse(it["theta2pp"]), t4p: docmod.parse(it["theta4p"])}
-    values = parameter_values(load_model(ARM))
+    values = parameter_values(left_model())
     acos = {"acos": lambda x: np.arccos(np.clip(x, -1.0, 1.0))}
     out = {}
     for a in (1, 2):
@@ -47,7 +46,7 @@ def _ik_functions(it: Mapping[str, Any]) -> dict[Branch, Callable[..., np.ndarra
 
 def _acos_clipped(it: Mapping[str, Any], l: np.ndarray) -> np.ndarray:
     """Mask of the targets where an acos argument (either of the two printed cosines) is outside [-1, 1]."""
-    values = parameter_values(load_model(ARM))
+    values = parameter_values(left_model())
     lsym = sp.Symbol("l", real=True)
     mask = np.zeros(l.shape, dtype=bool)
     for key in ("cos_theta2pp", "cos_theta4p"):
@@ -59,7 +58,7 @@ def _acos_clipped(it: Mapping[str, Any], l: np.ndarray) -> np.ndarray:
 def ik_tolerance() -> float:
     """Bound (m) on the error of the simplified IK: each neglected offset (a3, d4, dz) moves the tool
     by at most its length, so |a3| + |d4| + |dz|."""
-    m = load_model(ARM)
+    m = left_model()
     return abs(m.distances["a3"]) + abs(m.distances["d4"]) + abs(m.frames["tool"].origin[2])
 
 
@@ -67,9 +66,9 @@ def ik_targets(rng: np.random.Generator, n: int) -> tuple[np.ndarray, int]:
     """(targets (M, 3) m = tool positions of n random in-limit q, number excluded near the z0 axis)."""
     from derive.numeric.api import point, where
 
-    m = load_model(ARM)
+    m = left_model()
     q = rng.uniform(m.q_min, m.q_max, size=(n, 4))
-    targets = where(q, ARM)[:, :3, 3]
+    targets = where(q, left_model())[:, :3, 3]
     keep = np.hypot(targets[:, 0], targets[:, 1]) > 1.001 * abs(m.distances["d2"])
     return targets[keep], int((~keep).sum())
 
@@ -79,9 +78,9 @@ def ik_errors(it: Mapping[str, Any], rng: np.random.Generator, n: int = 1000) ->
     of random in-limit q; per (theta2 solution, theta4 solution) pairing."""
     from derive.numeric.api import point, where
 
-    m = load_model(ARM)
+    m = left_model()
     targets, excluded = ik_targets(rng, n)
-    pan_tilt = point(targets, ARM, 1)
+    pan_tilt = point(targets, left_model(), 1)
     zero = 0 * pan_tilt[:, 0]
     o2 = t02()(pan_tilt[:, 0], zero, zero, zero)[:, :3, 3]  # the document: 0_2T at theta2 = 0
     o2_tilt = t02()(pan_tilt[:, 0], pan_tilt[:, 1], zero, zero)[:, :3, 3]
@@ -91,7 +90,7 @@ def ik_errors(it: Mapping[str, Any], rng: np.random.Generator, n: int = 1000) ->
     for key, f in _ik_functions(it).items():
         th2, th4 = (np.broadcast_to(np.asarray(v, float), l.shape) for v in f(pan_tilt[:, 1], l))
         qk = np.column_stack([pan_tilt[:, 0], th2, np.full_like(l, theta3), th4])
-        errs[key] = np.linalg.norm(where(qk, ARM)[:, :3, 3] - targets, axis=1)
+        errs[key] = np.linalg.norm(where(qk, left_model())[:, :3, 3] - targets, axis=1)
         inlim[key] = np.all((qk >= np.array(m.q_min) - 1e-12) & (qk <= np.array(m.q_max) + 1e-12), axis=1)
     clipped = _acos_clipped(it, l)
     return {"errors": errs, "in_limits": inlim, "targets": len(targets), "excluded_near_axis": excluded,
@@ -123,12 +122,12 @@ def derived_route_errors(targets: np.ndarray) -> dict[int, np.ndarray]:
     from derive.numeric.api import point, where
 
     out = {}
-    for solution, q_expr in pnt.simplified_ik(ARM).items():
+    for solution, q_expr in pnt.simplified_ik(left_model()).items():
         with np.errstate(invalid="ignore"):
-            q = compile_matrix(sp.Matrix(q_expr), pnt.TARGET, ARM)(*targets.T)[..., 0]
+            q = compile_matrix(sp.Matrix(q_expr), pnt.TARGET, left_model())(*targets.T)[..., 0]
         ok = np.all(np.isfinite(q), axis=1)
         err = np.full(len(targets), np.nan)
-        err[ok] = np.linalg.norm(where(q[ok], ARM)[:, :3, 3] - targets[ok], axis=1)
+        err[ok] = np.linalg.norm(where(q[ok], left_model())[:, :3, 3] - targets[ok], axis=1)
         out[solution] = err
     return out
 
@@ -137,7 +136,7 @@ def rigid_offset() -> float:
     """sqrt(a3^2 + (d4 - dz)^2) (m): the neglected a3 (along x_3) and -d4, +dz (both along the elbow axis
     z_4, perpendicular to x_3) form one vector fixed in frame 3, added to the simplified chain, so where
     the simplified arm reaches the target the full model misses it by exactly this length."""
-    m = load_model(ARM)
+    m = left_model()
     return float(np.hypot(m.distances["a3"], m.distances["d4"] - m.frames["tool"].origin[2]))
 
 

@@ -12,18 +12,23 @@ from typing import Any, Mapping
 import numpy as np
 import sympy as sp
 
+from derive.model.parse import ArmModel
 from derive.verify import document as docmod
 from derive.symbolic import kinematics as kin
-from derive.verify.common import ARM, Doc, inverse_transform, make_item
+from derive.verify.common import Doc, inverse_transform, left_model, make_item
 from derive.verify.compare import verdict
 
 
-@lru_cache(maxsize=None)
 def tool_in_frames() -> tuple[sp.Matrix, ...]:
     """i_T T for i = 1..4 (the tool frame in frame i), built from the link transforms and 4_T T
     (equal to (0_iT)^-1 0_TT, but much cheaper to simplify)."""
-    links = kin.link_transforms(ARM)
-    acc = kin.fixed_frame(ARM, "tool")
+    return _tool_in_frames(left_model())
+
+
+@lru_cache(maxsize=None)
+def _tool_in_frames(model: ArmModel) -> tuple[sp.Matrix, ...]:
+    links = kin.link_transforms(model)
+    acc = kin.fixed_frame(model, "tool")
     out = []
     for t in reversed(links[1:]):
         out.append(acc)
@@ -50,7 +55,7 @@ def document_jacobian(it: Mapping[str, Any]) -> sp.Matrix:
         t_ti = kin.simplify_matrix(inverse_transform(t_it))
         tz = kin.simplify_matrix(t_it[:3, :3].T * z)
         local = {"S": s_of, "Tp_i": t_ti[:3, 3], "TZ_i": tz}
-        parts = [sp.parse_expr(s, local_dict=local) for s in it["column"]]
+        parts = [docmod.safe_parse(s, local) for s in it["column"]]
         cols.append(sp.Matrix.vstack(*parts))
     return kin.simplify_matrix(sp.Matrix.hstack(*cols))
 
@@ -58,8 +63,8 @@ def document_jacobian(it: Mapping[str, Any]) -> sp.Matrix:
 def where_jacobian_in_tool(rows_order: list[str]) -> sp.Matrix:
     """Derivative of WHERE (kinematics.jacobian_from_where, base frame, rows v; w) rotated into the
     tool frame: omega_T = R^T omega, v_T = R^T v, rows arranged as ``rows_order`` (e.g. wx..vz)."""
-    j = kin.jacobian_from_where(ARM)
-    r = kin.where(ARM)[:3, :3]
+    j = kin.jacobian_from_where(left_model())
+    r = kin.where(left_model())[:3, :3]
     v_t, w_t = r.T * j[:3, :], r.T * j[3:, :]
     rows = {f"v{a}": v_t[k, :] for k, a in enumerate("xyz")} | {f"w{a}": w_t[k, :] for k, a in enumerate("xyz")}
     unknown = [n for n in rows_order if n not in rows]

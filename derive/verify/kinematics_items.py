@@ -12,9 +12,8 @@ import sympy as sp
 from derive.verify import document as docmod
 from derive.symbolic import kinematics as kin
 from derive.symbolic.algebra import is_zero
-from derive.symbolic.arms import load_model
 from derive.symbolic.symbols import FRAME_ORIGIN, Q
-from derive.verify.common import ARM, Doc, make_item, num
+from derive.verify.common import Doc, left_model, make_item, num
 from derive.verify.compare import verdict
 
 LINK_IDS = ("fk.T01", "fk.T12", "fk.T23", "fk.T34")
@@ -24,7 +23,7 @@ POSITION_IDS = ("where.px", "where.py", "where.pz")
 # ----------------------------------------------------------------------------- forward kinematics
 def _fk_derived(item_id: str) -> sp.Matrix:
     """Our matrix for an fk.* id: a link transform, a partial chain, or 0_4T (at q = 0 for fk.T04.zero)."""
-    links = kin.link_transforms(ARM)
+    links = kin.link_transforms(left_model())
     if item_id in LINK_IDS:
         return links[LINK_IDS.index(item_id)]
     if item_id == "fk.T24":
@@ -32,8 +31,8 @@ def _fk_derived(item_id: str) -> sp.Matrix:
     if item_id == "fk.T14":
         return kin.simplify_matrix(links[1] * links[2] * links[3])
     if item_id == "fk.T04.zero":
-        return kin.fk(ARM).subs({q: 0 for q in Q})
-    return kin.fk(ARM)
+        return kin.fk(left_model()).subs({q: 0 for q in Q})
+    return kin.fk(left_model())
 
 
 def check_fk(item_id: str, doc: Doc, rng: np.random.Generator) -> dict:
@@ -49,17 +48,17 @@ def check_fk(item_id: str, doc: Doc, rng: np.random.Generator) -> dict:
 # ----------------------------------------------------------------------------- WHERE
 def _tool_dx0() -> sp.Matrix:
     """4_T T with the tool offset dx = 0 (the document's assumption)."""
-    return kin.fixed_frame(ARM, "tool").subs(FRAME_ORIGIN["tool"][0], 0)
+    return kin.fixed_frame(left_model(), "tool").subs(FRAME_ORIGIN["tool"][0], 0)
 
 
 def check_where_t04(doc: Doc, rng: np.random.Generator) -> dict:
     """The three printed factors of WHERE: 0_4T, the tool transform (dx = 0) and the station inverse (I)."""
     it = docmod.item(doc, "where.T04")
-    parts = [("rows", docmod.matrix(it), kin.fk(ARM)),
+    parts = [("rows", docmod.matrix(it), kin.fk(left_model())),
              ("tool_rows", docmod.matrix(it, "tool_rows"), _tool_dx0()),
              ("station_inv_rows", docmod.matrix(it, "station_inv_rows"), sp.eye(4))]
     status, derived, detail = verdict(parts, rng)
-    dx = load_model(ARM).frames["tool"].origin[0]
+    dx = left_model().frames["tool"].origin[0]
     detail += f"; model tool offset dx = {num(dx)} m (document: d_x = 0 for this arm)"
     document = {k: it[k] for k in ("rows", "tool_rows", "station_inv_rows")}
     return make_item("where.T04", it, status, document, derived, detail)
@@ -68,7 +67,7 @@ def check_where_t04(doc: Doc, rng: np.random.Generator) -> dict:
 def check_where_rotation(doc: Doc, rng: np.random.Generator) -> dict:
     """The printed rotation of 0_T T (and the printed result matrix with the printed px, py, pz)."""
     it = docmod.item(doc, "where.rotation")
-    t = kin.where(ARM)
+    t = kin.where(left_model())
     parts = [("rows", docmod.matrix(it), t[:3, :3])]
     if "result_rows" in it:
         p = sp.Matrix([docmod.parse(v) for v in ("px", "py", "pz")])
@@ -98,7 +97,7 @@ def check_where_position(item_id: str, doc: Doc, rng: np.random.Generator) -> di
     """The printed px / py / pz of the tool origin (base frame, m, dx = 0) vs ours."""
     it = docmod.item(doc, item_id)
     k = POSITION_IDS.index(item_id)
-    ours = kin.where(ARM)[k, 3].subs(FRAME_ORIGIN["tool"][0], 0)
+    ours = kin.where(left_model())[k, 3].subs(FRAME_ORIGIN["tool"][0], 0)
     d = docmod.parse(it["expr"])
     status, derived, detail = verdict([("expr", sp.Matrix([[d]]), sp.Matrix([[ours]]))], rng)
     if status == "mismatch":
@@ -108,7 +107,7 @@ def check_where_position(item_id: str, doc: Doc, rng: np.random.Generator) -> di
 
 def _offset_free_part(d: sp.Expr, ours: sp.Expr, k: int) -> str:
     """Which entry of 0_4T the document's offset-free part equals (the correct one is row k+1, col 4)."""
-    t04 = kin.fk(ARM)
+    t04 = kin.fk(left_model())
     rest = d - (ours - t04[k, 3])  # the document's expression minus our offset terms
     for r in range(3):
         for c in range(4):

@@ -22,8 +22,7 @@ from typing import Any, Mapping
 import numpy as np
 
 from derive.verify import document as docmod
-from derive.symbolic.arms import load_model
-from derive.verify.common import ARM, Doc, combine_bodies, make_item
+from derive.verify.common import Doc, combine_bodies, left_model, make_item
 
 MASS_TOLERANCE_KG = 1e-8
 COM_TOLERANCE_M = 1e-3
@@ -45,31 +44,31 @@ def com_status(distance_m: float) -> str:
 
 def _block(it: Mapping[str, Any]) -> tuple[float, np.ndarray, np.ndarray]:
     """(mass kg, COM in the tool frame m, COM in frame 4 m) of the printed block."""
-    tool = load_model(ARM).frames["tool"]
+    tool = left_model().frames["tool"]
     com_t = np.array([float(v) for v in it["com"]])
     return float(it["mass"]), com_t, np.array(tool.rotation) @ com_t + np.array(tool.origin)
 
 
 def _forearm_plus(mass: float, com4: np.ndarray) -> np.ndarray:
     """Combined COM (frame 4, m) of the forearm block and a body of ``mass`` at ``com4``."""
-    b = load_model(ARM).bodies["forearm"]
+    b = left_model().bodies["forearm"]
     return (b.mass * np.array(b.com) + mass * com4) / (b.mass + mass)
 
 
 def forearm_implied_com4(mass: float) -> np.ndarray:
     """The COM (frame 4, m) a body of ``mass`` must have for forearm + it to have forearm_with_gripper's COM:
     (m_fwg c_fwg - m_forearm c_forearm) / mass."""
-    b = load_model(ARM).bodies
+    b = left_model().bodies
     fwg, fa = b["forearm_with_gripper"], b["forearm"]
     return (fwg.mass * np.array(fwg.com) - fa.mass * np.array(fa.com)) / mass
 
 
 # ----------------------------------------------------------------------------- mass.gripper_block
 def _gripper_figures(mass: float, com4: np.ndarray) -> dict[str, Any]:
-    b = load_model(ARM).bodies
+    b = left_model().bodies
     combined = _forearm_plus(mass, com4)
     implied = forearm_implied_com4(mass)
-    tool = load_model(ARM).frames["tool"]
+    tool = left_model().frames["tool"]
     sum_fingers = b["finger_upper"].mass + b["finger_lower"].mass
     diff_forearm = b["forearm_with_gripper"].mass - b["forearm"].mass
     return {"sum_fingers_kg": sum_fingers, "forearm_difference_kg": diff_forearm,
@@ -102,7 +101,7 @@ def check_gripper_block(doc: Doc) -> dict:
     mass, com_t, com4 = _block(it)
     f = _gripper_figures(mass, com4)
     status = "mismatch" if not f["mass_ok"] else com_status(f["distance_forearm_m"])
-    gb = load_model(ARM).bodies["gripper_block"]
+    gb = left_model().bodies["gripper_block"]
     model_copy = gb.mass == mass and tuple(gb.com) == tuple(com_t)
     implied_t = ", ".join(f"{v:.8f}" for v in f["forearm_implied_com_tool_frame_m"])
     correct = ("both fingers together, in the tool frame" if status != "mismatch" else
@@ -130,7 +129,7 @@ def _proper_signed_permutations() -> list[np.ndarray]:
 
 def _finger_parts() -> list[tuple[float, np.ndarray, np.ndarray]]:
     """(mass kg, COM in the finger frame m, finger frame origin in frame 4 m) of the two fingers."""
-    m = load_model(ARM)
+    m = left_model()
     parts = []
     for name in FINGERS:
         body, frame = m.bodies[name], m.frames[name]
@@ -171,7 +170,7 @@ def _dz_shift_test(residual4: np.ndarray, fingers_com4: np.ndarray, block: tuple
     frac, off = inch_fraction(-residual4[2])
     shift = float(frac) * INCH_M
     shifted = fingers_com4 + np.array([0.0, 0.0, shift])
-    dz = load_model(ARM).frames["finger_upper"].origin[2]
+    dz = left_model().frames["finger_upper"].origin[2]
     return {"z_residual_inch": float(residual4[2] / INCH_M), "nearest_sixteenth_inch": str(frac),
             "off_by_m": off, "shift_m": shift, "printed_finger_dz_m": dz, "shifted_finger_dz_m": dz + shift,
             "distance_with_shifted_dz_m": float(np.linalg.norm(shifted - block_com4)),
@@ -182,7 +181,7 @@ def _dz_shift_test(residual4: np.ndarray, fingers_com4: np.ndarray, block: tuple
 def _block_shift_instead(mass: float, block_com4: np.ndarray, shift: float) -> float:
     """Distance (m) of forearm + block from forearm_with_gripper's COM if the BLOCK were moved by -shift
     along z_4 instead (to meet the fingers): tells whether the block or the fingers carry the offset."""
-    b = load_model(ARM).bodies
+    b = left_model().bodies
     combined = _forearm_plus(mass, block_com4 - np.array([0.0, 0.0, shift]))
     return float(np.linalg.norm(combined - np.array(b["forearm_with_gripper"].com)))
 
@@ -233,7 +232,7 @@ def check_finger_frames(doc: Doc) -> dict:
     mass, _, com4 = _block(it)
     f = _finger_figures(mass, com4)
     status = com_status(f["distance_m"])
-    m = load_model(ARM)
+    m = left_model()
     fingers = {n: {"mass": m.bodies[n].mass, "com": list(m.bodies[n].com), "origin": list(m.frames[n].origin),
                    "rotation_rows_assumed": [list(r) for r in m.frames[n].rotation]} for n in FINGERS}
     document = {"block_com_tool_frame": it["com"], "block_mass": float(it["mass"]), "fingers_from_model_toml": fingers}

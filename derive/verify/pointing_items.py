@@ -13,13 +13,13 @@ from typing import Any, Callable, Mapping
 import numpy as np
 import sympy as sp
 
+from derive.model.parse import ArmModel
 from derive.verify import document as docmod
 from derive.symbolic import kinematics as kin
 from derive.symbolic import pointing as pnt
-from derive.symbolic.arms import load_model
 from derive.numeric.api import compile_matrix
 from derive.symbolic.symbols import Q
-from derive.verify.common import ARM, Doc, make_item
+from derive.verify.common import Doc, left_model, make_item
 
 QUADRANTS = {"x>0,y>0": (1, 1), "x<0,y>0": (-1, 1), "x<0,y<0": (-1, -1), "x>0,y<0": (1, -1)}
 POINTING_TOLERANCE_RAD = 1e-6
@@ -29,7 +29,7 @@ PanTilt = Callable[[np.ndarray], np.ndarray]  # targets (N, 3) m -> (N, 2) rad
 
 def pointing_targets(rng: np.random.Generator, per_quadrant: int = 200) -> dict[str, np.ndarray]:
     """Random targets (m, base frame) per quadrant of (x, y), with d2 < rho < 0.7 m, |z| < 0.6 m."""
-    d2 = abs(load_model(ARM).distances["d2"])
+    d2 = abs(left_model().distances["d2"])
     out = {}
     for name, (sx, sy) in QUADRANTS.items():
         rho = rng.uniform(1.05 * d2, 0.7, per_quadrant)
@@ -39,10 +39,14 @@ def pointing_targets(rng: np.random.Generator, per_quadrant: int = 200) -> dict[
     return out
 
 
-@lru_cache(maxsize=None)
 def t02() -> Callable[..., np.ndarray]:
     """Compiled 0_2T(q) of the left arm, (N, 4, 4) for q columns theta1..theta4 (rad)."""
-    return compile_matrix(kin.base_transforms(ARM)[1], Q, ARM)
+    return _t02(left_model())
+
+
+@lru_cache(maxsize=None)
+def _t02(model: ArmModel) -> Callable[..., np.ndarray]:
+    return compile_matrix(kin.base_transforms(model)[1], Q, model)
 
 
 def pointing_error(pan_tilt: np.ndarray, targets: np.ndarray) -> np.ndarray:
@@ -55,7 +59,7 @@ def pointing_error(pan_tilt: np.ndarray, targets: np.ndarray) -> np.ndarray:
 
 
 def _pan_tilt_function(pan: sp.Expr, tilt: sp.Expr) -> PanTilt:
-    f = compile_matrix(sp.Matrix([pan, tilt]), pnt.TARGET, ARM)
+    f = compile_matrix(sp.Matrix([pan, tilt]), pnt.TARGET, left_model())
     return lambda tg: f(*tg.T)[..., 0]
 
 
@@ -136,7 +140,7 @@ def check_pointing(item_id: str, doc: Doc, rng: np.random.Generator) -> dict:
     tol = POINTING_TOLERANCE_RAD
     targets = pointing_targets(rng)
     theirs = _pointing_stats(_pan_tilt_function(docmod.parse(it["pan"]), docmod.parse(it["tilt"])), targets, tol)
-    ref = pnt.pointing(ARM)[solution]
+    ref = pnt.pointing(left_model())[solution]
     ours = _pointing_stats(_pan_tilt_function(*ref), targets, tol)
     status = "match" if theirs["fraction_ok"] == 1.0 else "mismatch"
     hyp = _hypotheses(it, targets, tol)

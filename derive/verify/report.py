@@ -10,6 +10,7 @@ import json
 from pathlib import Path
 from typing import Any, Mapping
 
+from derive.symbolic.arms import load_model
 from derive.verify.common import STATUSES, clean
 from derive.verify.driver import verify_all
 
@@ -97,11 +98,13 @@ def render_markdown(items: list[dict]) -> str:
                                                           tables=tables)
 
 
-def write_reports(out_root: Path) -> list[Path]:
-    """Write verification.json and verification.md into ``out_root`` (deterministic); return the paths."""
+def write_reports(out_root: Path, model_path: str | Path | None = None) -> list[Path]:
+    """Write verification.json and verification.md into ``out_root`` (deterministic) for the model file
+    ``model_path`` (default: the shipped model data); return the paths."""
     out_root = Path(out_root)
+    model = load_model("left", model_path) if model_path is not None else None
     out_root.mkdir(parents=True, exist_ok=True)
-    items = clean(verify_all())
+    items = clean(verify_all(model=model))
     j, m = out_root / "verification.json", out_root / "verification.md"
     j.write_text(to_json(items), encoding="utf-8")
     m.write_text(render_markdown(items), encoding="utf-8")

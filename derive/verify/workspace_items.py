@@ -14,25 +14,25 @@ from typing import Any, Mapping
 import numpy as np
 import sympy as sp
 
+from derive.model.parse import ArmModel
 from derive.verify import document as docmod
 from derive.ik import workspace as ws
-from derive.symbolic.arms import load_model
 from derive.symbolic.symbols import parameter_values
-from derive.verify.common import ARM, Doc, make_item, num
+from derive.verify.common import Doc, left_model, make_item, num
 
 WORKSPACE_TOLERANCE_M = 0.005
 ROUNDING_M = 0.0005
 
 
 @lru_cache(maxsize=None)
-def _workspace() -> dict[str, Any]:
-    return ws.workspace_bounds(ARM)
+def _workspace(model: ArmModel) -> dict[str, Any]:
+    return ws.workspace_bounds(model)
 
 
 def document_closed_form(it: Mapping[str, Any]) -> float:
     """The printed x(theta) evaluated with the printed numbers: d2 -> the item's d2_effective, d5 =
     |tool origin| in frame 4 (m), theta from theta_expr (alpha1 from the printed alpha1)."""
-    m = load_model(ARM)
+    m = left_model()
     values = parameter_values(m)
     d2_eff = docmod.parse(it["d2_effective"]).xreplace(values)
     d5 = float(np.linalg.norm(m.frames["tool"].origin))
@@ -73,7 +73,7 @@ def check_workspace(item_id: str, doc: Doc) -> dict:
     """The printed value vs the exact optimum (and the printed closed form evaluated, for the record)."""
     it = docmod.item(doc, item_id)
     which = "min" if item_id.endswith("xmin") else "max"
-    w = _workspace()
+    w = _workspace(left_model())
     opt, grid = w["optimum"][which], w["grid"][which]
     printed = float(it["value"])
     closed = document_closed_form(it)

@@ -37,7 +37,7 @@ from derive.symbolic import kinematics as kin
 from derive.numeric import api as numeric
 from derive.symbolic import pointing as pnt
 from derive.model.parse import ARMS, ArmModel
-from derive.symbolic.arms import load_model, mirror_map_of, per_model, resolve
+from derive.symbolic.arms import load_model, mirror_map_of, per_structure, resolve
 from derive.symbolic.symbols import COM, DISTANCES, FRAME_ORIGIN, G, LINK_NAMES, MASS, PAYLOAD, Q, model_symbols, parameter_values
 
 #: Bump when the generated C changes for a reason other than the model data.
@@ -192,7 +192,7 @@ def _matrix_body(arm: str, m: sp.Matrix, out: str, extra: tuple[tuple[sp.Symbol,
     return make_body(arm, list(m), names, inputs)
 
 
-@per_model
+@per_structure
 def ik_structure(arm: ArmModel) -> dict[str, sp.Expr]:
     """The closed-form IK building blocks of ``arm`` (see the module docstring), with checks.
 
@@ -360,7 +360,7 @@ def _tool_body(arm: ArmModel, origin_only: bool = False) -> Body:
     return make_body(arm.arm, exprs, names, [(s, f"A[{i}]") for i, s in enumerate(a)])
 
 
-@per_model
+@per_structure
 def arm_spec(model: ArmModel) -> dict[str, object]:
     """Everything the templates need for the arm whose expressions are emitted (the left one; the
     right arm is computed through the sagittal mirror, see :func:`mirror_spec`)."""

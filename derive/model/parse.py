@@ -110,6 +110,14 @@ class ArmModel:
         return tuple((f, freeze(getattr(self, f))) for f in self.__dataclass_fields__)
 
     @cached_property
+    def structure(self) -> tuple:
+        """What the symbolic derivation depends on: the arm, the DH rows (angles and length formulas),
+        the fixed frames' rotations and the gravity direction. Not the numbers (lengths, masses,
+        COMs, g), which stay symbols in the expressions (derive.symbolic.symbols)."""
+        rotations = tuple(sorted((n, f.rotation) for n, f in self.frames.items()))
+        return (self.arm, self.dh, rotations, self.gravity_direction)
+
+    @cached_property
     def _hash(self) -> int:
         return hash(self.key)
 

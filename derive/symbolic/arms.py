@@ -6,11 +6,13 @@ This is the one place an arm name becomes a model; every later stage takes the m
 
 from __future__ import annotations
 
+from dataclasses import replace
 from functools import lru_cache, wraps
 from pathlib import Path
+from types import MappingProxyType
 from typing import Any, Callable, TypeVar
 
-from derive.model.parse import ARMS, DATA_FILE, ArmModel, arm_model, check_arm, parse_blob
+from derive.model.parse import ARMS, DATA_FILE, ArmModel, FixedFrame, arm_model, check_arm, parse_blob
 from derive.symbolic.mirror import MirrorMap, derive_map, mirror_model
 
 F = TypeVar("F", bound=Callable[..., Any])
@@ -66,6 +68,40 @@ def per_model(fn: F) -> F:
 
     call.cache_clear = cached.cache_clear  # type: ignore[attr-defined]
     call.cache_info = cached.cache_info  # type: ignore[attr-defined]
+    return call  # type: ignore[return-value]
+
+
+def structural_twin(model: ArmModel) -> ArmModel:
+    """``model`` with every number that is a symbol in the derivation set to NaN: what a
+    :func:`per_structure` function is given, so that reading a number there shows up as NaN."""
+    nan = float("nan")
+    return replace(
+        model,
+        distances=MappingProxyType({k: nan for k in model.distances}),
+        q_min=(nan,) * 4, q_max=(nan,) * 4, gripper_min=(nan,) * 2, gripper_max=(nan,) * 2,
+        frames=MappingProxyType({n: FixedFrame((nan, nan, nan), f.rotation) for n, f in model.frames.items()}),
+        bodies=MappingProxyType({n: replace(b, mass=nan, com=(nan, nan, nan), inertia=((nan,) * 3,) * 3)
+                                 for n, b in model.bodies.items()}),
+        gravity_g=nan, position_sign=(nan,) * 4, torque_nm_per_unit=(nan,) * 4, data_hash="",
+    )
+
+
+def per_structure(fn: F) -> F:
+    """Cache ``fn(model, *args)`` per the model's *structure* (ArmModel.structure), for a symbolic
+    derivation whose expressions keep every model number as a symbol: a recalibrated model (other
+    numbers, same DH layout and frame rotations) reuses the derivation instead of repeating it.
+    ``fn`` gets the :func:`structural_twin` (numbers NaN), never the caller's numbers."""
+    cache: dict[tuple, Any] = {}
+
+    @wraps(fn)
+    def call(arm: str | ArmModel, *args: Any) -> Any:
+        model = resolve(arm)
+        key = (model.structure, args)
+        if key not in cache:
+            cache[key] = fn(structural_twin(model), *args)
+        return cache[key]
+
+    call.cache_clear = cache.clear  # type: ignore[attr-defined]
     return call  # type: ignore[return-value]
 
 

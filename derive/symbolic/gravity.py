@@ -11,7 +11,7 @@ from __future__ import annotations
 import sympy as sp
 
 from derive.symbolic.kinematics import simplify_matrix, base_transforms, where
-from derive.symbolic.arms import per_model, resolve
+from derive.symbolic.arms import per_structure, resolve
 from derive.symbolic.symbols import COM, G, LINK_NAMES, MASS, PAYLOAD, Q
 
 
@@ -35,21 +35,21 @@ def _in_base(arm: str, frame: int, p: sp.Matrix) -> sp.Matrix:
     return t[:3, :3] * p + t[:3, 3]
 
 
-@per_model
+@per_structure
 def potential_energy(arm: str) -> sp.Expr:
     """V(q) = -sum m_j 0g . 0p_j (J), zero at the base origin."""
     g0 = gravity_vector(arm)
     return sp.expand(-sum((m * g0.dot(_in_base(arm, f, p)) for f, m, p in _point_masses(arm)), sp.Integer(0)))
 
 
-@per_model
+@per_structure
 def torque_from_potential(arm: str) -> sp.Matrix:
     """Holding torque tau = dV/dq (4x1, N*m)."""
     v = potential_energy(arm)
     return simplify_matrix(sp.Matrix([v.diff(qi) for qi in Q]))
 
 
-@per_model
+@per_structure
 def document_moments(arm: str) -> sp.Matrix:
     """The document's recursive formula: M_i = [sum_{j>=i} iG_j x m_j ig]_z (4x1, N*m), with iG_j the
     COM of link j (or the payload) in frame i and ig = 0_iR^T 0g. This is the torque gravity applies."""
@@ -70,7 +70,7 @@ def document_moments(arm: str) -> sp.Matrix:
     return simplify_matrix(sp.Matrix(moments))
 
 
-@per_model
+@per_structure
 def gravity_torque(arm: str) -> sp.Matrix:
     """Holding torque tau(q, m_payload) (4x1, N*m) used downstream: minus the document's M."""
     return -document_moments(arm)

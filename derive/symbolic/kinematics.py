@@ -10,7 +10,7 @@ from __future__ import annotations
 import sympy as sp
 
 from derive.symbolic.algebra import canonical, to_trig
-from derive.symbolic.arms import per_model, resolve
+from derive.symbolic.arms import per_structure, resolve
 from derive.symbolic.dh import dh_chain, exact_angle, link_transform  # noqa: F401  (re-exported)
 from derive.symbolic.symbols import FRAME_ORIGIN, Q, QG
 
@@ -30,13 +30,13 @@ def simplify_matrix(m: sp.Matrix) -> sp.Matrix:
     return m.applyfunc(lambda e: to_trig(canonical(e)) if e.free_symbols else e)
 
 
-@per_model
+@per_structure
 def link_transforms(arm: str) -> tuple[sp.Matrix, ...]:
     """[0_1T, 1_2T, 2_3T, 3_4T] of ``arm``, functions of q = theta1..theta4."""
     return tuple(dh_chain(resolve(arm).dh))
 
 
-@per_model
+@per_structure
 def base_transforms(arm: str) -> tuple[sp.Matrix, ...]:
     """[0_1T, 0_2T, 0_3T, 0_4T]: each DH frame in the base frame."""
     out, acc = [], sp.eye(4)
@@ -51,7 +51,7 @@ def fk(arm: str) -> sp.Matrix:
     return base_transforms(arm)[3]
 
 
-@per_model
+@per_structure
 def fixed_frame(arm: str, name: str) -> sp.Matrix:
     """4_XT for a frame fixed to link 4 ("tool", "finger_upper", "finger_lower"), origin symbolic."""
     frame = resolve(arm).frames[name]
@@ -59,7 +59,7 @@ def fixed_frame(arm: str, name: str) -> sp.Matrix:
     return homogeneous(rotation, sp.Matrix(FRAME_ORIGIN[name]))
 
 
-@per_model
+@per_structure
 def where(arm: str) -> sp.Matrix:
     """Craig's WHERE with the station at the base: 0_TT(q) = 0_4T(q) 4_TT, the tool in the base frame."""
     return simplify_matrix(fk(arm) * fixed_frame(arm, "tool"))
@@ -73,7 +73,7 @@ def where_in_station(arm: str, station: sp.Matrix, tool: sp.Matrix | None = None
     return inverse * fk(arm) * tool
 
 
-@per_model
+@per_structure
 def finger_frames(arm: str) -> dict[str, sp.Matrix]:
     """0_GUT(q, theta_GU) and 0_GDT(q, theta_GD): the finger frames, each turning about its own z."""
     t04 = fk(arm)
@@ -87,7 +87,7 @@ def _skew(p: sp.Matrix) -> sp.Matrix:
     return sp.Matrix([[0, -p[2], p[1]], [p[2], 0, -p[0]], [-p[1], p[0], 0]])
 
 
-@per_model
+@per_structure
 def jacobian_base(arm: str) -> sp.Matrix:
     """6x4 geometric Jacobian, rows (vx, vy, vz, wx, wy, wz): tool-origin linear velocity (m/s per rad/s)
     and angular velocity (rad/s per rad/s), both in the base frame. Column i = [z_i x (p_T - o_i); z_i]."""
@@ -99,7 +99,7 @@ def jacobian_base(arm: str) -> sp.Matrix:
     return simplify_matrix(sp.Matrix.hstack(*cols))
 
 
-@per_model
+@per_structure
 def jacobian_tool(arm: str) -> sp.Matrix:
     """The document's Jacobian (Springer Handbook table 1.11): column i = [T_Z_i ; S(T_p_i) T_Z_i],
     rows (wx, wy, wz, vx, vy, vz): spatial velocity of the tool origin in the tool frame."""
@@ -117,7 +117,7 @@ def _inverse(t: sp.Matrix) -> sp.Matrix:
     return homogeneous(r.T, -r.T * p)
 
 
-@per_model
+@per_structure
 def jacobian_from_where(arm: str) -> sp.Matrix:
     """6x4 Jacobian in the base form, by differentiating WHERE: v = d p_T/dq, and the angular part
     from the skew matrix dR/dq_i R^T. An independent route to :func:`jacobian_base`."""

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import sympy as sp
 
-from derive.symbolic.arms import per_model
+from derive.symbolic.arms import per_structure
 from derive.symbolic.kinematics import base_transforms
 from derive.symbolic.symbols import FRAME_ORIGIN, Q
 
@@ -38,7 +38,7 @@ def _wrap(angle: sp.Expr) -> sp.Expr:
     return sp.atan2(sp.sin(angle), sp.cos(angle))
 
 
-@per_model
+@per_structure
 def pointing(arm: str) -> dict[int, tuple[sp.Expr, sp.Expr]]:
     """{solution: (pan, tilt)} as functions of the target (x_a, y_a, z_a) in the base frame (m -> rad)."""
     xa, ya, za = TARGET
@@ -53,7 +53,7 @@ def pointing(arm: str) -> dict[int, tuple[sp.Expr, sp.Expr]]:
     return out
 
 
-@per_model
+@per_structure
 def simplified_ik(arm: str) -> dict[int, tuple[sp.Expr, sp.Expr, sp.Expr, sp.Expr]]:
     """{solution: (theta1..theta4)} of the document's simplified IK, functions of the target (m -> rad)."""
     xa, ya, za = TARGET

@@ -10,13 +10,13 @@ measured table's N*m cells are checked against raw * factor and compared with ou
 from __future__ import annotations
 
 import json
-from functools import lru_cache
 from typing import Any, Callable, Mapping
 
 import numpy as np
 import sympy as sp
 
 from derive.model.parse import ArmModel
+from derive.symbolic.arms import per_structure
 from derive.verify import document as docmod
 from derive.symbolic import gravity as grav
 from derive.symbolic.symbols import COM, MASS, PAYLOAD, G, Q, model_symbols, parameter_values
@@ -32,7 +32,7 @@ LINK4_VARIANTS = {
 
 
 # ----------------------------------------------------------------------------- torques
-@lru_cache(maxsize=None)
+@per_structure
 def _tau_function(model: ArmModel) -> tuple[Callable[..., list], tuple[sp.Symbol, ...]]:
     syms = tuple(model_symbols()) + (PAYLOAD,)
     expr = grav.torque_from_potential(model)

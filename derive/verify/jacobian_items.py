@@ -6,13 +6,13 @@ vx, vy, vz), v in m/s per rad/s, omega in rad/s per rad/s.
 
 from __future__ import annotations
 
-from functools import lru_cache
 from typing import Any, Mapping
 
 import numpy as np
 import sympy as sp
 
 from derive.model.parse import ArmModel
+from derive.symbolic.arms import per_structure
 from derive.verify import document as docmod
 from derive.symbolic import kinematics as kin
 from derive.verify.common import Doc, inverse_transform, left_model, make_item
@@ -25,7 +25,7 @@ def tool_in_frames() -> tuple[sp.Matrix, ...]:
     return _tool_in_frames(left_model())
 
 
-@lru_cache(maxsize=None)
+@per_structure
 def _tool_in_frames(model: ArmModel) -> tuple[sp.Matrix, ...]:
     links = kin.link_transforms(model)
     acc = kin.fixed_frame(model, "tool")

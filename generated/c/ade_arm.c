@@ -3,7 +3,7 @@
  *
  * GENERATED FILE -- do not edit. Regenerate with `derive all` (templates/c/ade_arm.c.j2).
  * Generator: derive 0.1.0 / codegen c-2
- * Model data (derive/data/model.toml) sha256: 5698df9be5deee80f86650bbbdbeda2c1abaa6e1f38cd0ba87c7489ac3ecf778
+ * Model data (derive/model/data/model.toml) sha256: 1456c28af47ea4e53c9011c0e16da318d524f7c506799af10ccfbfb069beecd6
  *
  * Expression bodies: the SymPy expressions of derive.symbolic.kinematics, derive.symbolic.gravity and derive.symbolic.pointing
  * after common-subexpression elimination (sympy.cse); t<n> are the shared subexpressions.
@@ -83,7 +83,7 @@
 #define ADE_IK_LAMBDA_MIN ADE_R(1e-18)
 #endif
 
-/* ==== Model constants, left arm (SI units; source: derive/data/model.toml) ==== */
+/* ==== Model constants, left arm (SI units; source: derive/model/data/model.toml) ==== */
 #define ADE_LEFT_D2 (ADE_R(0.09471141)) /* m, 'Distance entre le repere 1 et le repere 2' (p. 32-34) */
 #define ADE_LEFT_D3 (ADE_R(0.31623)) /* m, 'Distance entre le repere 2 et le repere 3' (p. 32-34) */
 #define ADE_LEFT_A3 (ADE_R(0.0127)) /* m, 'Distance entre le repere 3 et le repere 4' (p. 32-34) */
@@ -123,7 +123,7 @@
 #define ADE_LEFT_Q4_MIN (ADE_R(-0.7504915783575616)) /* rad, joint 4 min limit, 'Limitations des axes' (p. 5) */
 #define ADE_LEFT_Q4_MAX (ADE_R(1.3962634015954636)) /* rad, joint 4 max limit, 'Limitations des axes' (p. 5) */
 
-/* ==== Model constants, right arm (SI units; source: derive/data/model.toml) ==== */
+/* ==== Model constants, right arm (SI units; source: derive/model/data/model.toml) ==== */
 #define ADE_RIGHT_D2 (ADE_R(0.09471141)) /* m, 'Distance entre le repere 1 et le repere 2' (p. 32-34) */
 #define ADE_RIGHT_D3 (ADE_R(0.31623)) /* m, 'Distance entre le repere 2 et le repere 3' (p. 32-34) */
 #define ADE_RIGHT_A3 (ADE_R(0.0127)) /* m, 'Distance entre le repere 3 et le repere 4' (p. 32-34) */

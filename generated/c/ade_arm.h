@@ -3,7 +3,7 @@
  *
  * GENERATED FILE -- do not edit. Regenerate with `derive all` (templates/c/ade_arm.h.j2).
  * Generator: derive 0.1.0 / codegen c-2
- * Model data (derive/data/model.toml) sha256: 5698df9be5deee80f86650bbbdbeda2c1abaa6e1f38cd0ba87c7489ac3ecf778
+ * Model data (derive/model/data/model.toml) sha256: 1456c28af47ea4e53c9011c0e16da318d524f7c506799af10ccfbfb069beecd6
  *
  * C99; needs only <math.h> (libm). No heap, no I/O, no global mutable state, re-entrant,
  * bounded loops, no recursion.

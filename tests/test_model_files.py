@@ -390,3 +390,21 @@ def test_generate_all_refuses_a_bad_file_before_writing(tmp_path):
     with pytest.raises(ValueError, match=r"^model data: distances\.d3: "):
         generate_all(tmp_path / "out", model_path=path)
     assert not (tmp_path / "out").exists()
+
+
+def test_symbolic_derivations_are_shared_by_structure_not_numbers(tmp_path):
+    """Other numbers, same structure: the same SymPy expression object (derived once). Another length
+    formula: another expression. The derivation never sees the caller's numbers (NaN twin)."""
+    from derive.symbolic import kinematics as kin
+    from derive.symbolic.arms import structural_twin
+
+    shipped = derive.load_model("left")
+    calibrated = derive.load_model("left", _write(tmp_path, SHIPPED.replace("d3 = 0.31623 ", "d3 = 0.31723 "), "a.toml"))
+    assert calibrated != shipped and calibrated.structure == shipped.structure
+    assert kin.where(calibrated) is kin.where(shipped)
+    other = derive.load_model("left", _write(tmp_path, SHIPPED.replace('d = "-d3",', 'd = "-d3 - d4",', 1), "b.toml"))
+    assert other.structure != shipped.structure
+    assert sp.simplify(kin.fk(other)[2, 3] - kin.fk(shipped)[2, 3]) != 0
+    twin = structural_twin(calibrated)
+    assert all(math.isnan(v) for v in twin.distances.values()) and math.isnan(twin.bodies["roll"].mass)
+    assert twin.structure == calibrated.structure

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import difflib
 import math
-from typing import Any, Collection, Mapping
+from typing import Any, Callable, Collection, Mapping
 
 #: Largest length anywhere in the file (distances, DH a/d, frame origins, COMs), m.
 MAX_LENGTH_M = 10.0
@@ -95,7 +95,7 @@ def gravity_g(value: Any, field: str) -> float:
     return bounded(value, field, 0.0, MAX_G, "m/s^2", open_lo=True)
 
 
-def vector(value: Any, n: int, field: str, item=real) -> tuple[float, ...]:  # type: ignore[no-untyped-def]
+def vector(value: Any, n: int, field: str, item: Callable[[Any, str], float] = real) -> tuple[float, ...]:
     """A list of ``n`` numbers, each checked by ``item(value, field)``."""
     if not isinstance(value, list) or len(value) != n:
         raise fail(field, f"expected a list of {n} numbers, got {value!r}")

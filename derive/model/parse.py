@@ -138,8 +138,8 @@ def _length_expr(text: Any, distances: Mapping[str, float], field: str) -> Lengt
     return expr
 
 
-def _limits(table: Any, n: int, field: str, extra: tuple[str, ...] = ()) -> tuple[tuple[float, ...], tuple[float, ...]]:
-    t = ck.table(table, field, ("q_min", "q_max") + extra)
+def _limits(t: Mapping[str, Any], n: int, field: str) -> tuple[tuple[float, ...], tuple[float, ...]]:
+    """(q_min, q_max) of an already key-checked table ``t`` (rad), checked by derive.model.checks.limits."""
     lo = ck.vector(t["q_min"], n, f"{field}.q_min")
     hi = ck.vector(t["q_max"], n, f"{field}.q_max")
     ck.limits(lo, hi, field)
@@ -185,8 +185,9 @@ def _parse_arms(raw: Mapping[str, Any], distances: Mapping[str, float]) -> dict[
     per_arm = {}
     for arm in ARMS:
         field = f"arms.{arm}"
-        lo, hi = _limits(arms[arm], 4, field, extra=("dh",))
-        per_arm[arm] = (_dh(arms[arm]["dh"], distances, f"{field}.dh"), lo, hi)
+        table = ck.table(arms[arm], field, ("dh", "q_min", "q_max"))
+        lo, hi = _limits(table, 4, field)
+        per_arm[arm] = (_dh(table["dh"], distances, f"{field}.dh"), lo, hi)
     return per_arm
 
 
@@ -263,7 +264,7 @@ def parse_model_data(raw: Mapping[str, Any], data_hash: str = "") -> dict[str, A
     return {
         "distances": distances,
         "per_arm": _parse_arms(raw, distances),
-        "gripper": _limits(raw["gripper"], 2, "gripper"),
+        "gripper": _limits(ck.table(raw["gripper"], "gripper", ("q_min", "q_max")), 2, "gripper"),
         "frames": _parse_frames(raw),
         "bodies": bodies,
         "g": g,
@@ -294,6 +295,8 @@ def parsed_file(path: Path = DATA_FILE) -> dict[str, Any]:
 
 
 def arm_model(arm: str, p: Mapping[str, Any], frames: Mapping[str, FixedFrame], bodies: Mapping[str, Body]) -> ArmModel:
+    """The ArmModel of ``arm`` from the validated pieces ``p`` (parse_model_data), with the given
+    link-4 frames and bodies (the file's for the left arm; the mirror supplies the right arm's)."""
     dh, lo, hi = p["per_arm"][arm]
     return ArmModel(
         arm=arm,

@@ -408,3 +408,10 @@ def test_symbolic_derivations_are_shared_by_structure_not_numbers(tmp_path):
     twin = structural_twin(calibrated)
     assert all(math.isnan(v) for v in twin.distances.values()) and math.isnan(twin.bodies["roll"].mass)
     assert twin.structure == calibrated.structure
+
+
+def test_right_arm_that_is_no_mirror_names_the_table(tmp_path):
+    path = _write(tmp_path, SHIPPED.replace('d = "-d2"', 'd = "-d2 - a3"', 1))
+    assert derive.load_model("left", path).distances["d2"] == D["d2"]
+    with pytest.raises(ValueError, match=r"arms\.right\.dh"):
+        derive.load_model("right", path)

@@ -38,9 +38,11 @@ def generate_all(root: Path, model_path: str | Path | None = None) -> dict[str, 
     """
     path = None if model_path is None else Path(model_path)
     if path is not None:
-        from derive.emit.codegen import models_at
+        from derive.emit.codegen import mirror_spec, models_at
 
-        models_at(path)  # validate (and mirror) first: a bad file fails before any output exists
+        # Validate, mirror and check the C mirror relations first (all cached for the generators
+        # below): a bad file fails before any output exists.
+        mirror_spec(models_at(path))
     root = Path(root)
     root.mkdir(parents=True, exist_ok=True)
     return {name: gen(root, path) for name, gen in generators()}

@@ -89,7 +89,8 @@ def derive_map(left: ArmModel, right: ArmModel) -> MirrorMap:
         if _numeric_residual(dh_left, dh_right, signs, m, qs) < 1e-12:
             found.append((axis, signs))
     if len(found) != 1:
-        raise ValueError(f"mirror: expected exactly one reflection/joint-sign map, found {len(found)}")
+        raise ValueError(f"mirror: expected exactly one reflection/joint-sign map, found {len(found)}: "
+                         "the right arm's DH table (arms.right.dh) must be the sagittal mirror image of the left's")
     axis, signs = found[0]
     lt, rt = _chains(left, right, signs)
     m_sym = sp.eye(3)

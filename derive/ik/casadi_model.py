@@ -22,10 +22,9 @@ from typing import Callable, Iterable, Sequence
 import casadi as ca
 import sympy as sp
 
+from derive.symbolic.arms import resolve
 from derive.symbolic import gravity as grav
 from derive.symbolic import kinematics as kin
-from derive.model.parse import check_arm
-from derive.symbolic.arms import load_model
 from derive.symbolic.symbols import PAYLOAD, Q, parameter_values
 
 _UNARY: dict[type, Callable[[ca.SX], ca.SX]] = {
@@ -116,12 +115,12 @@ def matrix_function(name: str, expr: sp.Matrix, symbols: Sequence[sp.Symbol], ar
     model numbers of ``arm`` substituted."""
     x = ca.SX.sym("x", len(symbols))
     out = to_casadi(numeric_expr(expr, arm), symbols, [x[i] for i in range(len(symbols))])
-    return ca.Function(f"{name}_{arm}", [x], [out])
+    return ca.Function(f"{name}_{resolve(arm).arm}", [x], [out])
 
 
 def numeric_expr(expr: sp.Matrix, arm: str) -> sp.Matrix:
     """``expr`` with the model numbers of ``arm`` substituted (only joint/payload symbols remain)."""
-    return expr.xreplace(parameter_values(load_model(arm)))
+    return expr.xreplace(parameter_values(resolve(arm)))
 
 
 def _q_sx() -> ca.SX:
@@ -140,20 +139,20 @@ def _function(name: str, expr: sp.Matrix, arm: str, with_payload: bool = False) 
         inputs.append(m)
     out = to_casadi(numeric_expr(expr, arm), symbols, scalars)
     names = ["q", "payload_kg"][: len(inputs)]
-    return ca.Function(f"{name}_{arm}", inputs, [out], names, [name])
+    return ca.Function(f"{name}_{resolve(arm).arm}", inputs, [out], names, [name])
 
 
 @lru_cache(maxsize=None)
 def where_function(arm: str = "left") -> ca.Function:
     """Craig's WHERE (station = base): q (rad) -> 0_TT, the tool frame in the base frame (4x4, m)."""
-    check_arm(arm)
+    resolve(arm)
     return _function("where", kin.where(arm), arm)
 
 
 @lru_cache(maxsize=None)
 def fk_function(arm: str = "left") -> ca.Function:
     """q (rad) -> 0_4T, frame 4 in the base frame (4x4, m)."""
-    check_arm(arm)
+    resolve(arm)
     return _function("fk", kin.fk(arm), arm)
 
 
@@ -161,7 +160,7 @@ def fk_function(arm: str = "left") -> ca.Function:
 def jacobian_function(arm: str = "left", frame: str = "base") -> ca.Function:
     """q (rad) -> 6x4 Jacobian. frame="base": rows (vx, vy, vz, wx, wy, wz), base frame;
     frame="tool": the document's form, rows (wx, wy, wz, vx, vy, vz), tool frame."""
-    check_arm(arm)
+    resolve(arm)
     if frame not in ("base", "tool"):
         raise ValueError(f"frame must be 'base' or 'tool', got {frame!r}")
     expr = kin.jacobian_base(arm) if frame == "base" else kin.jacobian_tool(arm)
@@ -172,5 +171,5 @@ def jacobian_function(arm: str = "left", frame: str = "base") -> ca.Function:
 def gravity_function(arm: str = "left") -> ca.Function:
     """(q rad, payload_kg) -> holding torque tau = dV/dq (4x1, N*m); payload is a point mass at the
     tool origin. The document's M_i is -tau."""
-    check_arm(arm)
+    resolve(arm)
     return _function("gravity", grav.gravity_torque(arm), arm, with_payload=True)

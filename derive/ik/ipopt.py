@@ -11,7 +11,7 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from derive.symbolic.arms import load_model
+from derive.symbolic.arms import resolve
 from derive.numeric.api import as_joint_array
 
 #: IPOPT options shared by every problem: silent, tight tolerances (the problems are small and smooth).
@@ -28,7 +28,7 @@ OPTIONS = {
 
 def limits(arm: str) -> tuple[np.ndarray, np.ndarray]:
     """(q_min, q_max) of ``arm`` as float arrays (4,), rad, document DH joint convention."""
-    m = load_model(arm)
+    m = resolve(arm)
     return np.array(m.q_min, dtype=float), np.array(m.q_max, dtype=float)
 
 

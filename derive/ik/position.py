@@ -27,15 +27,16 @@ from __future__ import annotations
 import time
 from dataclasses import asdict, dataclass, field
 from functools import lru_cache
-from typing import Any
+from typing import Any, Iterator
 
 import casadi as ca
 import numpy as np
 import sympy as sp
 
+from derive.symbolic.arms import resolve
+from derive.numeric import inputs
 from derive.ik.ipopt import OPTIONS, check_q0, jsonable, limits, run
 from derive.ik.casadi_model import matrix_function, where_function
-from derive.model.parse import check_arm
 from derive.numeric.api import as_joint_array, as_target_array
 from derive.symbolic.pointing import TARGET, frame2_offset, pointing, simplified_ik
 
@@ -44,6 +45,14 @@ from derive.symbolic.pointing import TARGET, frame2_offset, pointing, simplified
 REST_POSTURE = (0.0, 0.0, 0.0, 0.0)
 #: A result counts as reaching its target when the tool origin is within this distance (m).
 POSITION_TOL = 1e-8
+#: Accepted range of ``tol`` (m): below MIN_TOL round-off (~1e-15 m) could fail a reached target;
+#: above MAX_TOL "reached" would mean nothing for an arm of 0.6 m reach.
+MIN_TOL, MAX_TOL = 1e-12, 0.1
+
+
+def check_tol(tol: object) -> float:
+    """``tol`` (m) as a float in [MIN_TOL, MAX_TOL]; ValueError naming tol otherwise (also NaN, text)."""
+    return inputs.real_scalar(tol, "tol", MIN_TOL, MAX_TOL)
 
 
 @dataclass
@@ -99,16 +108,16 @@ def _problems(arm: str) -> _Problems:
     """Build (once per arm) the equality problem min 1/2 |q - q_ref|^2 s.t. p_T(q) = p* (parameters
     p* (m, base frame) then q_ref (rad)), the closest-point problem min 1/2 |p_T(q) - p*|^2 (parameter
     p*), p_T(q) (3x1, m) and dp_T/dq (3x4, m/rad), with the joint limits (rad)."""
-    check_arm(arm)
+    resolve(arm)
     q = ca.SX.sym("q", 4)
     target = ca.SX.sym("target", 3)
     q_ref = ca.SX.sym("q_ref", 4)
     pos = where_function(arm)(q)[:3, 3]
     params = ca.vertcat(target, q_ref)
     exact = ca.nlpsol(
-        f"ik_exact_{arm}", "ipopt", {"x": q, "p": params, "f": 0.5 * ca.sumsqr(q - q_ref), "g": pos - target}, OPTIONS
+        f"ik_exact_{resolve(arm).arm}", "ipopt", {"x": q, "p": params, "f": 0.5 * ca.sumsqr(q - q_ref), "g": pos - target}, OPTIONS
     )
-    closest = ca.nlpsol(f"ik_closest_{arm}", "ipopt", {"x": q, "p": target, "f": 0.5 * ca.sumsqr(pos - target)}, OPTIONS)
+    closest = ca.nlpsol(f"ik_closest_{resolve(arm).arm}", "ipopt", {"x": q, "p": target, "f": 0.5 * ca.sumsqr(pos - target)}, OPTIONS)
     lb, ub = limits(arm)
     return _Problems(
         exact,
@@ -216,10 +225,15 @@ def solve_ik(
     target_xyz (3,) -> IKResult; (N, 3) -> list of IKResult (q0 then (4,) or (N, 4)).
     q0: preferred posture (rad), used as warm start and as q_ref of the secondary objective
     1/2 ||q - q_ref||^2; default q_ref = REST_POSTURE. tol: success threshold on the position
-    error (m). Raises ValueError for a non-finite or wrongly shaped target or q0, or an unknown arm.
+    error (m), within [MIN_TOL, MAX_TOL]: the solver meets the equality to ~1e-15 m, so a target
+    that is reached is never reported as failed. Raises ValueError for a non-finite, non-real or
+    wrongly shaped target or q0, a coordinate beyond inputs.MAX_TARGET_M (1 km, refused before
+    IPOPT runs), a bad tol, or an unknown arm.
     """
-    check_arm(arm)
+    resolve(arm)
     targets, single = as_target_array(target_xyz)
+    tol = check_tol(tol)
+    inputs.bounded_targets(targets, "target_xyz")
     if not single:
         return solve_ik_batch(targets, arm, q0=q0, tol=tol, progress=progress)
     return _solve_one(targets[0], arm, check_q0(q0), tol)
@@ -230,20 +244,28 @@ def solve_ik_batch(
 ) -> list[IKResult]:
     """:func:`solve_ik` for each row of ``targets`` (N, 3), base frame, m; q0 (rad) None, (4,) or (N, 4);
     tol in m. progress=True shows a tqdm progress bar (on stderr). Raises ValueError for bad input."""
-    check_arm(arm)
+    results = iter_solve_ik(targets, arm, q0=q0, tol=tol)
+    if progress:
+        from tqdm import tqdm
+
+        results = tqdm(results, total=len(as_target_array(targets, "targets")[0]), desc=f"ik {resolve(arm).arm}", unit="target")
+    return list(results)
+
+
+def iter_solve_ik(targets: object, arm: str = "left", q0: object = None, tol: float = POSITION_TOL) -> Iterator[IKResult]:
+    """Like :func:`solve_ik_batch`, but yields each IKResult as soon as it is solved (for streaming
+    output). Every input is validated before the first target is solved (ValueError)."""
+    resolve(arm)
     pts, _ = as_target_array(targets, "targets")
+    inputs.bounded_targets(pts, "targets")
+    tol = check_tol(tol)
     seeds: list[np.ndarray | None] = [None] * len(pts)
     if q0 is not None:
         a, one = as_joint_array(q0, "q0")
         if not one and len(a) != len(pts):
             raise ValueError(f"q0 must have shape (4,) or ({len(pts)}, 4), got {a.shape}")
         seeds = [a[0] if one else a[i] for i in range(len(pts))]
-    rows = range(len(pts))
-    if progress:
-        from tqdm import tqdm
-
-        rows = tqdm(rows, desc=f"ik {arm}", unit="target")
-    return [_solve_one(pts[i], arm, seeds[i], tol) for i in rows]
+    return (_solve_one(pts[i], arm, seeds[i], tol) for i in range(len(pts)))
 
 
 def _solve_one(target: np.ndarray, arm: str, q0: np.ndarray | None, tol: float) -> IKResult:
@@ -267,7 +289,7 @@ def _solve_one(target: np.ndarray, arm: str, q0: np.ndarray | None, tol: float) 
         solve_time_s=time.perf_counter() - start_time,
         start=name,
         target=target.copy(),
-        arm=arm,
+        arm=resolve(arm).arm,
         objective=obj,
         q_ref=np.array(q_ref, dtype=float),
         starts_tried=n_starts,

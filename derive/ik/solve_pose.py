@@ -25,10 +25,11 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
+from derive.symbolic.arms import resolve
+from derive.numeric import inputs
 from derive.ik.ipopt import OPTIONS, check_q0, jsonable, limits, run
 from derive.ik.casadi_model import where_function
 from derive.ik.position import REST_POSTURE, analytic_starts
-from derive.model.parse import check_arm
 
 #: Default SOLVE weights (w_p in m^-2, w_R dimensionless) and attainability tolerances (m, rad).
 SOLVE_WEIGHTS = (1.0, 0.01)
@@ -72,28 +73,17 @@ def _solve_problem(arm: str) -> tuple[ca.Function, ca.Function]:
     dp = t[:3, 3] - goal[9:]
     dr = t[:3, :3] - r_star
     cost = w[0] * ca.sumsqr(dp) + w[1] * 0.5 * ca.sumsqr(dr)
-    solver = ca.nlpsol(f"solve_{arm}", "ipopt", {"x": q, "p": ca.vertcat(goal, w), "f": cost}, OPTIONS)
+    solver = ca.nlpsol(f"solve_{resolve(arm).arm}", "ipopt", {"x": q, "p": ca.vertcat(goal, w), "f": cost}, OPTIONS)
     resid = ca.vertcat(ca.sqrt(w[0]) * dp, ca.sqrt(w[1] / 2) * ca.reshape(dr, 9, 1))
-    gn = ca.Function(f"solve_resid_{arm}", [q, goal, w], [resid, ca.jacobian(resid, q)])
+    gn = ca.Function(f"solve_resid_{resolve(arm).arm}", [q, goal, w], [resid, ca.jacobian(resid, q)])
     return solver, gn
 
 
 def _check_pose(t_goal: object) -> np.ndarray:
-    """``t_goal`` as a float (4, 4) homogeneous transform (base frame, m); 16 numbers are read row-major.
-    Raises ValueError for a wrong shape, non-finite values, a non-rotation (or reflection) R or a last
-    row other than (0, 0, 0, 1)."""
-    t = np.asarray(t_goal, dtype=float)
-    if t.shape == (16,):
-        t = t.reshape(4, 4)
-    if t.shape != (4, 4):
-        raise ValueError(f"T_goal must be a (4, 4) homogeneous transform (or 16 numbers), got shape {t.shape}")
-    if not np.all(np.isfinite(t)):
-        raise ValueError("T_goal contains non-finite values (NaN or inf)")
-    r = t[:3, :3]
-    if not np.allclose(r.T @ r, np.eye(3), atol=1e-6) or np.linalg.det(r) < 0:
-        raise ValueError("T_goal rotation part is not a rotation matrix (R^T R != I or det(R) < 0)")
-    if not np.allclose(t[3], [0, 0, 0, 1]):
-        raise ValueError("T_goal last row must be (0, 0, 0, 1)")
+    """``t_goal`` as a float (4, 4) rigid transform (base frame, m; 16 numbers are read row-major) whose
+    translation is within MAX_TARGET_M. Raises ValueError (naming T_goal) otherwise."""
+    t = inputs.rigid_transform(t_goal, "T_goal")
+    inputs.bounded_targets(t[None, :3, 3], "T_goal translation")
     return t
 
 
@@ -122,13 +112,12 @@ def solve(
     orientation residual (angle of R*^T R) <= tol[1] (rad). weights = (w_p in m^-2, w_R), both > 0.
     Raises ValueError for a non-finite or non-rigid T_goal (also accepted: 16 numbers, row-major).
     """
-    check_arm(arm)
+    resolve(arm)
     _solve_problem(arm)  # built once per arm, outside the timing
     start_time = time.perf_counter()
     t = _check_pose(T_goal)
-    w = (float(weights[0]), float(weights[1]))
-    if not all(np.isfinite(w)) or w[0] <= 0 or w[1] <= 0:
-        raise ValueError(f"weights must be two finite positive numbers (w_p, w_R), got {weights!r}")
+    w = _pair(weights, "weights", inputs.positive_scalar)
+    tol = _pair(tol, "tol", inputs.positive_scalar)
     q_init = check_q0(q0)
     solver, gn = _solve_problem(arm)
     goal = np.concatenate([t[:3, :3].ravel(), t[:3, 3]])
@@ -145,7 +134,14 @@ def solve(
         if best[3] <= tol[0] and best[4] <= tol[1]:
             break
     q, cost, name, pe, oe = best
-    return SolveResult(q, bool(pe <= tol[0] and oe <= tol[1]), pe, oe, cost, w, total, time.perf_counter() - start_time, name, arm, t)
+    return SolveResult(q, bool(pe <= tol[0] and oe <= tol[1]), pe, oe, cost, w, total, time.perf_counter() - start_time, name, resolve(arm).arm, t)
+
+
+def _pair(v: object, name: str, check) -> tuple[float, float]:  # type: ignore[no-untyped-def]
+    """Two numbers (a tuple or list), each checked by ``check(x, name)``; ValueError naming ``name``."""
+    if isinstance(v, (str, bytes)) or not hasattr(v, "__len__") or len(v) != 2:  # type: ignore[arg-type]
+        raise ValueError(f"{name} must be two numbers, got {v!r}")
+    return check(v[0], f"{name}[0]"), check(v[1], f"{name}[1]")  # type: ignore[index]
 
 
 def _solve_starts(p_star: np.ndarray, arm: str, q0: np.ndarray | None) -> list[tuple[str, np.ndarray]]:

@@ -22,9 +22,10 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
+from derive.symbolic.arms import resolve
+from derive.numeric import inputs
 from derive.ik.ipopt import OPTIONS, jsonable, limits, run
 from derive.ik.casadi_model import where_function
-from derive.model.parse import check_arm
 from derive.numeric.api import as_joint_array, as_target_array, point
 
 #: Tool pointing counts as achieved when the angle between x_T and the target ray is below this (rad).
@@ -70,11 +71,11 @@ def _pointing_problems(arm: str) -> tuple[ca.Function, ca.Function, ca.Function]
     axes = t[:3, :3]
     g = ca.vertcat(ca.dot(axes[:, 1], u), ca.dot(axes[:, 2], u), ca.dot(axes[:, 0], u))
     exact = ca.nlpsol(
-        f"point_exact_{arm}", "ipopt", {"x": x, "p": par, "f": 0.5 * ca.sumsqr(x - par[5:7]), "g": g}, OPTIONS
+        f"point_exact_{resolve(arm).arm}", "ipopt", {"x": x, "p": par, "f": 0.5 * ca.sumsqr(x - par[5:7]), "g": g}, OPTIONS
     )
     misalign = 1.0 - ca.dot(axes[:, 0], u) / ca.norm_2(u)
-    closest = ca.nlpsol(f"point_closest_{arm}", "ipopt", {"x": x, "p": par, "f": misalign}, OPTIONS)
-    geom = ca.Function(f"point_geom_{arm}", [x, par], [axes[:, 0], u])
+    closest = ca.nlpsol(f"point_closest_{resolve(arm).arm}", "ipopt", {"x": x, "p": par, "f": misalign}, OPTIONS)
+    geom = ca.Function(f"point_geom_{resolve(arm).arm}", [x, par], [axes[:, 0], u])
     return exact, closest, geom
 
 
@@ -116,19 +117,17 @@ def point_tool(
     minimised within the limits instead (closest pointing). success: angular error <= POINTING_TOL.
     A target within |d2| of the pan axis (no document solution) is started from a pan/tilt grid, and
     document_error_rad is then NaN. Raises ValueError for bad input."""
-    check_arm(arm)
+    resolve(arm)
     _pointing_problems(arm)  # built once per arm, outside the timing
     start_time = time.perf_counter()
     tgt, single = as_target_array(target_xyz)
     if not single:
         raise ValueError(f"target_xyz must have shape (3,), got {np.shape(target_xyz)}")
-    if solution not in (None, 1, 2):
-        raise ValueError(f"solution must be None, 1 or 2, got {solution!r}")
+    inputs.bounded_targets(tgt, "target_xyz")
+    if solution is not None:
+        solution = inputs.choice(solution, "solution", (1, 2))
     lb, ub = limits(arm)
-    for name, v, i in (("roll", roll, 2), ("elbow", elbow, 3)):
-        if not np.isfinite(v) or not lb[i] <= v <= ub[i]:
-            raise ValueError(f"{name} must be finite and within [{lb[i]}, {ub[i]}] rad, got {v!r}")
-    fixed = np.array([roll, elbow], dtype=float)
+    fixed = np.array([inputs.real_scalar(v, name, lb[i], ub[i]) for name, v, i in (("roll", roll, 2), ("elbow", elbow, 3))])
     warms = _pointing_warm_starts(tgt[0], arm, solution)
     exact, closest, _ = _pointing_problems(arm)
     best, iters = None, 0
@@ -145,4 +144,4 @@ def point_tool(
         if best[1] <= POINTING_TOL:
             break
     q, err, doc_err, start = best
-    return PointResult(q, bool(err <= POINTING_TOL), err, doc_err, iters, time.perf_counter() - start_time, start, arm, tgt[0].copy())
+    return PointResult(q, bool(err <= POINTING_TOL), err, doc_err, iters, time.perf_counter() - start_time, start, resolve(arm).arm, tgt[0].copy())

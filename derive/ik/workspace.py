@@ -20,9 +20,8 @@ import casadi as ca
 import numpy as np
 import sympy as sp
 
+from derive.symbolic.arms import resolve
 from derive.symbolic import kinematics as kin
-from derive.model.parse import check_arm
-from derive.symbolic.arms import load_model
 from derive.symbolic.symbols import Q, parameter_values
 
 #: Default grid steps (rad) for theta2, theta3, theta4 in :func:`grid_bounds`.
@@ -40,15 +39,15 @@ class Extremum:
 @lru_cache(maxsize=None)
 def squared_distance_expr(arm: str = "left") -> sp.Expr:
     """r^2(q) = |0p_T|^2 (m^2), model numbers substituted."""
-    check_arm(arm)
-    p = kin.where(arm)[:3, 3].xreplace(parameter_values(load_model(arm)))
+    resolve(arm)
+    p = kin.where(arm)[:3, 3].xreplace(parameter_values(resolve(arm)))
     return sp.expand(sum((c**2 for c in p), sp.Integer(0)))
 
 
 @lru_cache(maxsize=None)
 def distance_function(arm: str = "left") -> Callable[..., np.ndarray]:
     """NumPy r(theta1, theta2, theta3, theta4) (m), broadcasting over array arguments."""
-    p = kin.where(arm)[:3, 3].xreplace(parameter_values(load_model(arm)))
+    p = kin.where(arm)[:3, 3].xreplace(parameter_values(resolve(arm)))
     f = sp.lambdify(Q, list(p), modules="numpy", cse=True)
 
     def r(*q: np.ndarray) -> np.ndarray:
@@ -61,7 +60,7 @@ def distance_function(arm: str = "left") -> Callable[..., np.ndarray]:
 def invariance(arm: str = "left", n: int = 200, seed: int = 0) -> dict[str, float]:
     """Largest change of r (m) when theta1 alone, or theta2 alone, is redrawn within its limits,
     over ``n`` random in-limit joint vectors: {"theta1": ..., "theta2": ...}."""
-    m = load_model(arm)
+    m = resolve(arm)
     rng = np.random.default_rng(seed)
     lo, hi = np.array(m.q_min), np.array(m.q_max)
     q = rng.uniform(lo, hi, size=(n, 4))
@@ -87,7 +86,7 @@ def _solvers(arm: str) -> tuple[ca.Function, ca.Function]:
 
 
 def _starts(arm: str, n: int, seed: int) -> np.ndarray:
-    m = load_model(arm)
+    m = resolve(arm)
     lo, hi = np.array(m.q_min), np.array(m.q_max)
     rng = np.random.default_rng(seed)
     return np.vstack([(lo + hi) / 2, rng.uniform(lo, hi, size=(n - 1, 4))])
@@ -95,7 +94,7 @@ def _starts(arm: str, n: int, seed: int) -> np.ndarray:
 
 def optimize_bounds(arm: str = "left", starts: int = 6, seed: int = 1) -> dict[str, Extremum]:
     """{"min", "max"}: IPOPT optima of r over the joint box, best over ``starts`` starting points."""
-    m = load_model(arm)
+    m = resolve(arm)
     solvers = dict(zip(("min", "max"), _solvers(arm)))
     out = {}
     for name, solver in solvers.items():
@@ -113,7 +112,7 @@ def optimize_bounds(arm: str = "left", starts: int = 6, seed: int = 1) -> dict[s
 
 def grid_axes(arm: str = "left", steps: tuple[float, float, float] = GRID_STEPS) -> list[np.ndarray]:
     """Regular grids (rad) over theta2, theta3, theta4, each including both limits."""
-    m = load_model(arm)
+    m = resolve(arm)
     axes = []
     for k, h in zip((1, 2, 3), steps):
         n = int(np.ceil((m.q_max[k] - m.q_min[k]) / h)) + 1
@@ -137,7 +136,7 @@ def grid_tolerance(arm: str = "left", steps: tuple[float, float, float] = GRID_S
     """How far (m) a grid extremum can be from the true one: r is Lipschitz in each joint with a
     constant at most the reach L = d2 + d3 + |a3| + |d4| + |tool origin| (a joint turning by h moves
     the tool by at most L h), and every point is within half a step of a grid node per axis."""
-    m = load_model(arm)
+    m = resolve(arm)
     reach = sum(abs(m.distances[k]) for k in ("d2", "d3", "a3", "d4")) + float(np.linalg.norm(m.frames["tool"].origin))
     return float(reach * sum(h / 2 for h in steps))
 
@@ -158,7 +157,7 @@ def save_plot(path: Path, arm: str = "left", n: int = 20000, seed: int = 0) -> P
 
     from derive.numeric.api import where
 
-    m = load_model(arm)
+    m = resolve(arm)
     q = np.random.default_rng(seed).uniform(m.q_min, m.q_max, (n, 4))
     p = where(q, arm)[:, :3, 3]
     opt = optimize_bounds(arm)
@@ -166,7 +165,7 @@ def save_plot(path: Path, arm: str = "left", n: int = 20000, seed: int = 0) -> P
     for a, (i, j), title in zip(ax[:2], ((0, 1), (0, 2)), ("top view (x0, y0)", "side view (x0, z0)")):
         a.scatter(p[:, i], p[:, j], s=0.3, alpha=0.3)
         a.set_aspect("equal")
-        a.set_title(f"{arm} arm, {title}")
+        a.set_title(f"{resolve(arm).arm} arm, {title}")
         a.set_xlabel("xyz"[i] + "0 (m)")
         a.set_ylabel("xyz"[j] + "0 (m)")
     ax[2].hist(np.linalg.norm(p, axis=1), bins=80)

@@ -2,7 +2,8 @@
 
 Each function is compiled once per arm from the SymPy expressions (common subexpressions
 eliminated) with the model numbers substituted; nothing here re-types the model.
-q: shape (4,) or (N, 4), radians, document DH convention. Bad shapes or non-finite input: ValueError.
+q: shape (4,) or (N, 4), radians, document DH convention. Bad input (wrong shape, non-finite, complex,
+text, ...): ValueError, checked by :mod:`derive.numeric.inputs`.
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ from derive.symbolic import gravity as grav
 from derive.symbolic import kinematics as kin
 from derive.symbolic import pointing as pnt
 from derive.model.parse import ArmModel
+from derive.numeric import inputs
 from derive.symbolic.arms import per_model, resolve
 from derive.symbolic.symbols import PAYLOAD, Q, parameter_values
 
@@ -52,23 +54,9 @@ def _compiled(arm: ArmModel, name: str) -> ArrayFn:
     return compile_matrix(_SOURCES[name](arm), args, arm)
 
 
-def _as_batch(x: object, width: int, name: str) -> tuple[np.ndarray, bool]:
-    """Validate ``x`` as shape (width,) or (N, width) of finite floats; returns ((N, width), single)."""
-    a = np.asarray(x, dtype=float)
-    if a.ndim == 1 and a.shape[0] == width:
-        single, a = True, a[None, :]
-    elif a.ndim == 2 and a.shape[1] == width:
-        single = False
-    else:
-        raise ValueError(f"{name} must have shape ({width},) or (N, {width}), got {a.shape}")
-    if not np.all(np.isfinite(a)):
-        raise ValueError(f"{name} contains non-finite values (NaN or inf)")
-    return a, single
-
-
 def as_joint_array(q: object, name: str = "q") -> tuple[np.ndarray, bool]:
     """Validate q: returns (array of shape (N, 4), whether the input was a single (4,) vector)."""
-    return _as_batch(q, 4, name)
+    return inputs.batch(q, 4, name)
 
 
 def _evaluate(name: str, q: object, arm: str | ArmModel, *extra: float) -> np.ndarray:
@@ -84,13 +72,12 @@ def fk(q: object, arm: str = "left") -> np.ndarray:
 
 
 def where(q: object, arm: str = "left", station: np.ndarray | None = None) -> np.ndarray:
-    """Craig's WHERE: the tool frame in the station frame (default: station = base), (4, 4) or (N, 4, 4)."""
+    """Craig's WHERE: the tool frame in the station frame (default: station = base), (4, 4) or (N, 4, 4).
+    station: the station frame in the base frame, a rigid (4, 4) transform (m), else ValueError."""
     t = _evaluate("where", q, arm)
     if station is None:
         return t
-    s = np.asarray(station, dtype=float)
-    if s.shape != (4, 4) or not np.all(np.isfinite(s)):
-        raise ValueError(f"station must be a finite (4, 4) transform, got shape {s.shape}")
+    s = inputs.rigid_transform(station, "station")
     inv = np.eye(4)
     inv[:3, :3] = s[:3, :3].T
     inv[:3, 3] = -s[:3, :3].T @ s[:3, 3]
@@ -106,11 +93,9 @@ def jacobian(q: object, arm: str = "left", frame: str = "base") -> np.ndarray:
 
 
 def gravity_torque(q: object, arm: str = "left", payload_kg: float = 0.0) -> np.ndarray:
-    """Holding torque tau = dV/dq (N*m), (4,) or (N, 4), with a point payload (kg) at the tool origin.
-    The document's M_i (torque applied by gravity) is -tau."""
-    p = float(payload_kg)
-    if not np.isfinite(p) or p < 0:
-        raise ValueError(f"payload_kg must be finite and >= 0, got {payload_kg!r}")
+    """Holding torque tau = dV/dq (N*m), (4,) or (N, 4), with a point payload (kg) at the tool origin,
+    0 <= payload_kg <= inputs.MAX_PAYLOAD_KG. The document's M_i (torque applied by gravity) is -tau."""
+    p = inputs.payload(payload_kg)
     return _evaluate("gravity", q, arm, p)[..., 0]
 
 
@@ -121,15 +106,14 @@ def _compiled_pointing(arm: ArmModel, solution: int) -> ArrayFn:
 
 def as_target_array(target: object, name: str = "target_xyz") -> tuple[np.ndarray, bool]:
     """Validate a target: returns (array (N, 3), whether the input was a single (3,) point)."""
-    return _as_batch(target, 3, name)
+    return inputs.batch(target, 3, name)
 
 
 def point(target_xyz: object, arm: str = "left", solution: int = 1) -> np.ndarray:
     """(pan, tilt) in rad that aim the frame-2 y axis at the target (base frame, m). Shape (2,) or (N, 2).
     Raises ValueError for a target within |d2| of the pan axis (no pointing solution exists)."""
     arm = resolve(arm)
-    if solution not in (1, 2):
-        raise ValueError(f"solution must be 1 or 2, got {solution!r}")
+    solution = inputs.choice(solution, "solution", (1, 2))
     a, single = as_target_array(target_xyz)
     delta = abs(arm.distances["d2"])
     rho = np.hypot(a[:, 0], a[:, 1])

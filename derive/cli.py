@@ -1,212 +1,505 @@
-"""Command-line interface: `derive all` (derive, verify, regenerate generated/) and tool subcommands."""
+"""Command-line interface: `derive all` (derive, verify, regenerate generated/) and the tool subcommands.
+
+This module parses and dispatches; each command is a short function built on the shared helpers
+below (reading targets/poses with file:line messages, angle units, output). Exit codes and the
+one-line error format are documented in the parser epilog and in docs/cli.md.
+"""
 
 from __future__ import annotations
 
 import argparse
+import json
+import os
 import sys
 import time
 from pathlib import Path
+from typing import Any, Iterable, NoReturn
+
+from derive.version import __version__
 
 REPO_GENERATED = Path(__file__).resolve().parent.parent / "generated"
 
+EXIT_OK, EXIT_NEGATIVE, EXIT_USAGE, EXIT_INTERNAL = 0, 1, 2, 3
+#: Exit status when stdout is closed early (`derive ik --file t.txt | head`): 128 + SIGPIPE, the
+#: status a shell reports for a program ended by SIGPIPE.
+EXIT_PIPE = 141
+
+EPILOG = """\
+exit status:
+  0  answered (reached, attainable, pointed, or a plain evaluation)
+  1  the answer is negative: a target unreachable, a pose not attainable, a pointing not achieved
+     (the closest configuration is still printed)
+  2  usage or input error, printed as one line "derive: error: ..." on stderr (no traceback)
+  3  internal error (a bug: please report the traceback)
+angles are in radians unless --deg is given (then in degrees, in and out); lengths in m, masses in kg.
+see docs/cli.md for every command and option."""
+
+
+class InputError(ValueError):
+    """A usage or input error the CLI reports on one line (exit 2)."""
+
+
+# ---- shared helpers: models, angles, files ---------------------------------------------------------
+
+def _model(args: argparse.Namespace):  # type: ignore[no-untyped-def]
+    """The arm for this command: ``--arm`` of the shipped model, or of ``--model FILE``."""
+    if getattr(args, "model", None) is None:
+        return args.arm
+    from derive.symbolic.arms import load_model
+
+    path = Path(args.model)
+    if not path.is_file():
+        raise InputError(f"{args.model}: no such model file" if not path.exists() else f"{args.model}: not a file")
+    return load_model(args.arm, path=path)
+
+
+def _angles_in(values: Iterable[float] | None, args: argparse.Namespace):  # type: ignore[no-untyped-def]
+    """Angles given on the command line as a float array in rad (they are in deg with --deg)."""
+    import numpy as np
+
+    if values is None:
+        return None
+    a = np.asarray(list(values), dtype=float)
+    return np.radians(a) if args.deg else a
+
+
+def _angles_out(q: object, args: argparse.Namespace) -> list[float]:
+    """Angles (rad) in the output unit: deg with --deg, else rad."""
+    import numpy as np
+
+    a = np.ravel(np.asarray(q, dtype=float))
+    return (np.degrees(a) if args.deg else a).tolist()
+
+
+def _unit(args: argparse.Namespace) -> str:
+    return "deg" if args.deg else "rad"
+
+
+def _fmt(v: object, digits: int = 9) -> str:
+    import numpy as np
+
+    return "[" + ", ".join(f"{x: .{digits}f}" for x in np.ravel(np.asarray(v, dtype=float))) + "]"
+
+
+def _fmt_angles(q: object, args: argparse.Namespace) -> str:
+    """``q`` (rad) as "[...] rad" or, with --deg, "[...] deg"."""
+    return f"{_fmt(_angles_out(q, args), 4 if args.deg else 9)} {_unit(args)}"
+
+
+def _print_json(obj: object, indent: int | None = 2) -> None:
+    print(json.dumps(obj, indent=indent, sort_keys=True))
+
+
+def _with_angles(d: dict[str, Any], keys: tuple[str, ...], args: argparse.Namespace) -> dict[str, Any]:
+    """A result dict with the joint-angle fields ``keys`` in the output unit and "angle_unit" added."""
+    out = dict(d, angle_unit=_unit(args))
+    for k in keys:
+        out[k] = _angles_out(d[k], args)
+    return out
+
+
+def _read_text(name: str) -> str:
+    """The text of the input file ``name``; a missing file or a directory is an input error."""
+    path = Path(name)
+    if path.is_dir():
+        raise InputError(f"{name}: is a directory, expected a text file")
+    try:
+        return path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise InputError(f"{name}: no such file") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise InputError(f"{name}: cannot read it ({getattr(exc, 'strerror', None) or exc})") from None
+
+
+def parse_rows(text: str, name: str, width: int, delimiter: str | None = None) -> list[list[float]]:
+    """Rows of ``width`` numbers, one per line of ``text`` (blank lines and '#' comments skipped).
+    Errors name the file and the 1-based line: "targets.txt:3: expected 3 numbers, got 2"."""
+    rows = []
+    for lineno, line in enumerate(text.splitlines(), start=1):
+        line = line.split("#", 1)[0].strip()
+        if not line:
+            continue
+        fields = [f.strip() for f in line.split(delimiter)] if delimiter else line.split()
+        if len(fields) != width:
+            raise InputError(f"{name}:{lineno}: expected {width} numbers, got {len(fields)}")
+        rows.append([_number(f, name, lineno) for f in fields])
+    if not rows:
+        raise InputError(f"{name}: no data (the file is empty or only comments)")
+    return rows
+
+
+def _number(field: str, name: str, lineno: int) -> float:
+    """One finite number of line ``lineno`` of file ``name``."""
+    import math
+
+    try:
+        v = float(field)
+    except ValueError:
+        raise InputError(f"{name}:{lineno}: not a number: {field!r}") from None
+    if not math.isfinite(v):
+        raise InputError(f"{name}:{lineno}: not a finite number: {field!r}")
+    return v
+
+
+def read_pose_file(name: str) -> list[list[float]]:
+    """A 4x4 pose from a JSON file (a 4x4 list, or {"T": 4x4}) or a whitespace text file of 4 rows."""
+    text = _read_text(name)
+    if text.lstrip()[:1] not in ("{", "["):
+        rows = parse_rows(text, name, 4)
+        if len(rows) != 4:
+            raise InputError(f"{name}: expected 4 rows of 4 numbers, got {len(rows)} rows")
+        return rows
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise InputError(f"{name}: invalid JSON at line {exc.lineno} column {exc.colno}: {exc.msg}") from None
+    if isinstance(data, dict):
+        if set(data) != {"T"}:
+            raise InputError(f"{name}: expected a 4x4 list or {{\"T\": 4x4}}, got an object with keys {sorted(data)}")
+        data = data["T"]
+    return data
+
+
+def check_output_file(name: str) -> Path:
+    """An output file path whose folder exists and is writable (checked before any computing)."""
+    path = Path(name)
+    folder = path.parent if str(path.parent) else Path(".")
+    if path.is_dir():
+        raise InputError(f"{name}: is a directory, expected a file name")
+    if not folder.is_dir():
+        raise InputError(f"{name}: folder {folder} does not exist")
+    if not os.access(folder, os.W_OK):
+        raise InputError(f"{name}: folder {folder} is not writable")
+    return path
+
+
+def check_output_dir(name: str) -> Path:
+    """An output folder, created if needed, that is writable (checked before any computing)."""
+    path = Path(name)
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise InputError(f"{name}: cannot create the output folder ({exc.strerror or exc})") from None
+    if not os.access(path, os.W_OK):
+        raise InputError(f"{name}: the output folder is not writable")
+    return path
+
+
+def _warn(message: str) -> None:
+    print(f"derive: warning: {message}", file=sys.stderr)
+
+
+def _limit_warnings(pan_tilt: object, model: object, label: str) -> None:
+    """Warn (stderr) for a pan or tilt (rad) beyond its joint limit."""
+    import numpy as np
+
+    from derive.symbolic.arms import resolve
+
+    m = resolve(model)
+    for i, (name, v) in enumerate(zip(("pan", "tilt"), np.ravel(pan_tilt))):
+        if not m.q_min[i] <= v <= m.q_max[i]:
+            _warn(f"{label}: {name} = {np.degrees(v):.1f} deg is beyond the joint limit "
+                  f"[{np.degrees(m.q_min[i]):.0f}, {np.degrees(m.q_max[i]):.0f}] deg")
+
+
+# ---- commands ---------------------------------------------------------------------------------------
 
 def _cmd_all(args: argparse.Namespace) -> int:
-    from derive.emit.generate import generate_all
-
-    start = time.perf_counter()
-    written = generate_all(Path(args.out))
-    for name, paths in written.items():
-        print(f"{name:>14}: {len(paths)} file(s)")
+    from derive.emit.generate import generate_all, sync_readme
     from derive.verify import summary_line
 
-    print(summary_line(Path(args.out)))
-    if Path(args.out).resolve() == REPO_GENERATED:
-        from derive.emit.generate import sync_readme
-
-        if sync_readme(REPO_GENERATED):
-            print("        README: errata table updated")
+    out = check_output_dir(args.out)
+    if args.model is not None:
+        _model(args)  # the file exists and parses, before anything is written
+    start = time.perf_counter()
+    written = generate_all(out, model_path=None if args.model is None else Path(args.model))
+    for name, paths in written.items():
+        print(f"{name:>14}: {len(paths)} file(s)")
+    print(summary_line(out))
+    if args.model is None and out.resolve() == REPO_GENERATED and sync_readme(REPO_GENERATED):
+        print("        README: errata table updated")
     print(f"derive all: done in {time.perf_counter() - start:.1f} s")
-    return 0
+    return EXIT_OK
 
 
-def _cmd_workspace(args: argparse.Namespace) -> int:
-    from derive.ik.workspace import grid_bounds, grid_tolerance, invariance, optimize_bounds, save_plot
+def _cmd_matrix(args: argparse.Namespace) -> int:
+    """fk / where / jacobian / gravity at one joint vector."""
+    from derive.numeric import api
 
-    bounds, grid = optimize_bounds(args.arm), grid_bounds(args.arm)
-    lo, hi = bounds["min"], bounds["max"]
-    if args.json:
-        _print_json({"arm": args.arm, "thickness_m": hi.distance - lo.distance,
-                     **{k: {"distance_m": e.distance, "q_rad": list(e.q), "grid_distance_m": grid[k].distance}
-                        for k, e in bounds.items()}})
+    model, q = _model(args), _angles_in((args.q1, args.q2, args.q3, args.q4), args)
+    if args.command == "gravity":
+        value, label = api.gravity_torque(q, model, payload_kg=args.payload), "holding torque tau = dV/dq, N*m"
+    elif args.command == "jacobian":
+        value, label = api.jacobian(q, model, frame=args.frame), f"6x4 Jacobian ({args.frame} frame), per rad/s"
     else:
-        for name, e in bounds.items():
-            print(f"{name}: |tool origin| = {e.distance:.6f} m at q = {_deg(e.q)} deg "
-                  f"(dense grid: {grid[name].distance:.6f} m, grid bound {grid_tolerance(args.arm):.1e} m)")
-        print(f"thickness (max - min): {hi.distance - lo.distance:.4f} m (the document: 0.406 m / 0.603 m)")
-        for joint, change in invariance(args.arm).items():
-            print(f"largest change of the distance when {joint} alone moves: {change:.1e} m")
-    if args.plot:
-        print(f"plot: {save_plot(Path(args.plot), args.arm, n=args.samples)}")
-    return 0
+        value, label = getattr(api, args.command)(q, model), f"{args.command}: 4x4 transform, base frame, m"
+    if args.json:
+        _print_json({"command": args.command, "arm": args.arm, "q": _angles_out(q, args),
+                     "angle_unit": _unit(args), "value": value.tolist()})
+        return EXIT_OK
+    print(f"{label} at q = {_fmt_angles(q, args)} ({args.arm} arm)")
+    for row in (value[None, :] if value.ndim == 1 else value):
+        print("  " + _fmt(row))
+    return EXIT_OK
 
 
-def _fmt(v: object) -> str:
-    import numpy as np
-
-    return "[" + ", ".join(f"{x: .9f}" for x in np.ravel(v)) + "]"
-
-
-def _deg(q: object) -> str:
-    import numpy as np
-
-    return "[" + ", ".join(f"{x: .4f}" for x in np.degrees(np.ravel(q))) + "]"
+def _ik_targets(args: argparse.Namespace) -> list[list[float]]:
+    if args.file and args.xyz:
+        raise InputError("give the target as X Y Z or --file, not both")
+    if args.file:
+        return parse_rows(_read_text(args.file), args.file, 3, args.delimiter)
+    if len(args.xyz) != 3:
+        raise InputError(f"give the target as X Y Z (m) or --file with one X Y Z per line, got {len(args.xyz)} number(s)")
+    return [args.xyz]
 
 
-def _print_json(obj: object) -> None:
-    import json
-
-    print(json.dumps(obj, indent=2, sort_keys=True))
-
-
-def _ik_line(r) -> str:  # type: ignore[no-untyped-def]
+def _ik_line(r, args: argparse.Namespace) -> str:  # type: ignore[no-untyped-def]
+    """One line per result: target, state, q, error."""
     state = "reached" if r.success else "UNREACHABLE (closest configuration)"
-    return (f"{state}: q = {_fmt(r.q)} rad = {_deg(r.q)} deg\n"
-            f"  position error {r.position_error_m:.3e} m, start {r.start}, {r.iterations} iterations, "
-            f"{r.solve_time_s * 1e3:.1f} ms")
+    return (f"target {_fmt(r.target, 6)} m: {state}: q = {_fmt_angles(r.q, args)}, position error "
+            f"{r.position_error_m:.3e} m, start {r.start}, {r.iterations} iterations, {r.solve_time_s * 1e3:.1f} ms")
 
 
 def _cmd_ik(args: argparse.Namespace) -> int:
-    import numpy as np
+    from derive.ik.position import iter_solve_ik
 
-    from derive.ik.position import solve_ik, solve_ik_batch
+    targets, model = _ik_targets(args), _model(args)
+    ok = True
+    for r in iter_solve_ik(targets, model, q0=_angles_in(args.q0, args)):  # validated before the first solve
+        ok &= r.success
+        if args.json:
+            _print_json(_with_angles(r.to_dict(), ("q", "q_ref"), args), indent=None if args.file else 2)
+        else:
+            print(_ik_line(r, args))
+        sys.stdout.flush()  # one line per target as soon as it is solved
+    return EXIT_OK if ok else EXIT_NEGATIVE
 
+
+def _read_pose(args: argparse.Namespace) -> object:
+    if args.file and args.pose:
+        raise InputError("give the pose as 16 numbers or --file, not both")
     if args.file:
-        targets = np.loadtxt(args.file, delimiter=args.delimiter, ndmin=2)
-        results = solve_ik_batch(targets, args.arm, q0=args.q0, progress=not args.json)
-    else:
-        if args.xyz is None or len(args.xyz) != 3:
-            raise ValueError("give the target as X Y Z (m) or --file with one X Y Z per line")
-        results = [solve_ik(args.xyz, args.arm, q0=args.q0)]
-    if args.json:
-        out = [r.to_dict() for r in results]
-        _print_json(out[0] if not args.file else out)
-    else:
-        for r in results:
-            print(f"target {_fmt(r.target)} m ({r.arm} arm)")
-            print(_ik_line(r))
-    return 0 if all(r.success for r in results) else 1
-
-
-def _read_pose(args: argparse.Namespace):  # type: ignore[no-untyped-def]
-    import json
-
-    import numpy as np
-
-    if args.file:
-        text = Path(args.file).read_text(encoding="utf-8")
-        try:
-            data = json.loads(text)
-        except json.JSONDecodeError:
-            data = np.loadtxt(args.file).tolist()
-        data = data.get("T", data) if isinstance(data, dict) else data
-        return np.asarray(data, dtype=float)
-    if args.pose is None or len(args.pose) != 16:
-        raise ValueError("give the pose as 16 numbers (row-major 4x4) or --file (JSON 4x4, or {\"T\": 4x4})")
-    return np.asarray(args.pose, dtype=float).reshape(4, 4)
+        return read_pose_file(args.file)
+    if len(args.pose) != 16:
+        raise InputError(f"give the pose as 16 numbers (row-major 4x4) or --file (JSON 4x4, or {{\"T\": 4x4}}), "
+                         f"got {len(args.pose)} number(s)")
+    return args.pose
 
 
 def _cmd_solve(args: argparse.Namespace) -> int:
     from derive.ik.solve_pose import solve
 
-    r = solve(_read_pose(args), args.arm, weights=(args.w_position, args.w_orientation), q0=args.q0)
+    pose = _read_pose(args)
+    r = solve(pose, _model(args), weights=(args.w_position, args.w_orientation), q0=_angles_in(args.q0, args))
     if args.json:
-        _print_json(r.to_dict())
+        _print_json(_with_angles(r.to_dict(), ("q",), args))
     else:
         print(f"SOLVE ({r.arm} arm): {'attainable' if r.attainable else 'NOT attainable: best compromise'}")
-        print(f"  q = {_fmt(r.q)} rad = {_deg(r.q)} deg")
+        print(f"  q = {_fmt_angles(r.q, args)}")
         print(f"  position residual {r.position_error_m:.3e} m, orientation residual {r.orientation_error_rad:.3e} rad, "
               f"cost {r.cost:.3e} (w_p = {r.weights[0]}, w_R = {r.weights[1]})")
-    return 0 if r.attainable else 1
+    return EXIT_OK if r.attainable else EXIT_NEGATIVE
+
+
+def _check_off_pan_axis(xyz: list[float], model: object) -> None:
+    import math
+
+    from derive.symbolic.arms import resolve
+
+    delta = abs(resolve(model).distances["d2"])
+    if math.hypot(xyz[0], xyz[1]) <= delta:
+        raise InputError(f"target {xyz} is within |d2| = {delta} m of the pan axis z0: "
+                         "pan/tilt pointing is undefined on the pan axis")
 
 
 def _cmd_point(args: argparse.Namespace) -> int:
+    args.xyz = [args.x, args.y, args.z]
+    model = _model(args)
+    _check_off_pan_axis(args.xyz, model)
+    return _point_tool(args, model) if args.tool else _point_document(args, model)
+
+
+def _point_document(args: argparse.Namespace, model: object) -> int:
+    from derive.numeric.api import point
+
+    pt = {s: point(args.xyz, model, s) for s in (1, 2)}
+    for s, v in pt.items():
+        _limit_warnings(v, model, f"solution {s}")
+    if args.json:
+        _print_json({"arm": args.arm, "axis": "y_2", "form": "atan2 (corrected)", "target": list(args.xyz),
+                     "angle_unit": _unit(args), "solutions": {str(s): _angles_out(v, args) for s, v in pt.items()}})
+        return EXIT_OK
+    print("document's pointing of the y_2 axis, in its corrected atan2 form (docs/conventions.md):")
+    for s, v in pt.items():
+        print(f"  solution {s}: pan, tilt = {_fmt_angles(v, args)}")
+    return EXIT_OK
+
+
+def _point_tool(args: argparse.Namespace, model: object) -> int:
     import numpy as np
 
-    from derive.numeric.api import point
     from derive.ik.tool_pointing import point_tool
 
-    if not args.tool:
-        pt = {s: point(args.xyz, args.arm, s) for s in (1, 2)}
-        if args.json:
-            _print_json({"arm": args.arm, "axis": "y_2", "target": list(args.xyz),
-                         "solutions": {str(s): v.tolist() for s, v in pt.items()}})
-        else:
-            for s, v in pt.items():
-                print(f"document pointing (y_2 axis) solution {s}: pan, tilt = {_fmt(v)} rad = {_deg(v)} deg")
-        return 0
-    r = point_tool(args.xyz, args.arm, roll=np.radians(args.roll_deg), elbow=np.radians(args.elbow_deg))
+    roll = np.radians(args.roll_deg) if args.roll is None else _angles_in([args.roll], args)[0]
+    elbow = np.radians(args.elbow_deg) if args.elbow is None else _angles_in([args.elbow], args)[0]
+    r = point_tool(args.xyz, model, roll=roll, elbow=elbow)
     if args.json:
-        _print_json(r.to_dict())
+        _print_json(_with_angles(r.to_dict(), ("q",), args))
     else:
         print(f"tool pointing (x_T axis, {r.arm} arm): {'pointed' if r.success else 'NOT pointed: closest'}")
-        print(f"  q = {_fmt(r.q)} rad = {_deg(r.q)} deg (start {r.start})")
+        print(f"  q = {_fmt_angles(r.q, args)} (start {r.start})")
         print(f"  angular error {r.angular_error_rad:.3e} rad (document pan/tilt on the full model: "
               f"{r.document_error_rad:.3e} rad)")
-    return 0 if r.success else 1
+    return EXIT_OK if r.success else EXIT_NEGATIVE
+
+
+def _cmd_workspace(args: argparse.Namespace) -> int:
+    from derive.ik.workspace import grid_bounds, grid_tolerance, invariance, optimize_bounds, save_plot
+
+    plot = check_output_file(args.plot) if args.plot else None  # before the computation
+    model = _model(args)
+    bounds, grid = optimize_bounds(model), grid_bounds(model)
+    lo, hi = bounds["min"], bounds["max"]
+    if args.json:
+        _print_json({"arm": args.arm, "thickness_m": hi.distance - lo.distance, "angle_unit": _unit(args),
+                     **{k: {"distance_m": e.distance, "q": _angles_out(e.q, args), "grid_distance_m": grid[k].distance}
+                        for k, e in bounds.items()}})
+    else:
+        for name, e in bounds.items():
+            print(f"{name}: |tool origin| = {e.distance:.6f} m at q = {_fmt_angles(e.q, args)} "
+                  f"(dense grid: {grid[name].distance:.6f} m, grid bound {grid_tolerance(model):.1e} m)")
+        print(f"thickness (max - min): {hi.distance - lo.distance:.4f} m (the document: 0.406 m / 0.603 m)")
+        for joint, change in invariance(model).items():
+            print(f"largest change of the distance when {joint} alone moves: {change:.1e} m")
+    if plot is not None:
+        print(f"plot: {save_plot(plot, model, n=args.samples)}")
+    return EXIT_OK
+
+
+# ---- parser -----------------------------------------------------------------------------------------
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with the one-line error format of every other input error."""
+
+    def error(self, message: str) -> NoReturn:
+        where = "" if self.prog == "derive" else f"{self.prog.removeprefix('derive ')}: "
+        self.exit(EXIT_USAGE, f"derive: error: {where}{message} (see {self.prog} --help)\n")
+
+
+def _positive_int(text: str) -> int:
+    v = int(text)
+    if v <= 0:
+        raise argparse.ArgumentTypeError(f"must be a positive integer, got {v}")
+    return v
+
+
+def _common(p: argparse.ArgumentParser, angles: bool = True) -> None:
+    """--arm, --model, --json (and --deg) shared by every command that uses the model."""
+    p.add_argument("--arm", choices=("left", "right"), default="left", help="arm (default: left)")
+    p.add_argument("--model", metavar="FILE", help="model file (TOML, like derive/model/data/model.toml) instead of the shipped one")
+    p.add_argument("--json", action="store_true", help="JSON output")
+    if angles:
+        p.add_argument("--deg", action="store_true", help="angles in degrees, in and out (default: radians)")
+
+
+def _positionals(p: argparse.ArgumentParser, names: tuple[str, ...], text: str) -> None:
+    """One float positional per name (argparse cannot name the items of nargs=N positionals)."""
+    for i, name in enumerate(names, start=1):
+        p.add_argument(name, type=float, metavar=name.upper(), help=text.format(i if name[0] == "q" else name))
+
+
+def _add_eval_commands(sub: argparse._SubParsersAction) -> None:
+    helps = {"fk": "0_4T: frame 4 in the base frame at joint angles Q1..Q4",
+             "where": "Craig's WHERE: the tool frame in the base frame at Q1..Q4",
+             "jacobian": "6x4 Jacobian of the tool origin at Q1..Q4",
+             "gravity": "holding torque tau = dV/dq (N*m) at Q1..Q4, with a payload at the tool origin"}
+    for name, text in helps.items():
+        p = sub.add_parser(name, help=text, description=text, epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
+        _positionals(p, ("q1", "q2", "q3", "q4"), "joint angle theta{} (rad, or deg with --deg)")
+        _common(p)
+        if name == "gravity":
+            p.add_argument("--payload", type=float, default=0.0, metavar="KG", help="point payload at the tool origin, kg (default 0)")
+        if name == "jacobian":
+            p.add_argument("--frame", choices=("base", "tool"), default="base",
+                           help="base: rows (v, w) in the base frame; tool: the document's rows (w, v) in the tool frame")
+        p.set_defaults(func=_cmd_matrix)
+
+
+def _sub(sub: argparse._SubParsersAction, name: str, text: str) -> argparse.ArgumentParser:
+    return sub.add_parser(name, help=text, description=text, epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
 
 
 def _add_tool_commands(sub: argparse._SubParsersAction) -> None:
-    arm = {"choices": ("left", "right"), "default": "left", "help": "arm (default: left)"}
-    p = sub.add_parser("ik", help="position IK of the tool origin (IPOPT): derive ik X Y Z [--arm right] [--q0 ...]")
-    p.add_argument("xyz", nargs="*", type=float, metavar="X Y Z", help="target, base frame, m")
-    p.add_argument("--arm", **arm)
-    p.add_argument("--q0", nargs=4, type=float, metavar="Q", help="preferred posture / warm start, rad")
-    p.add_argument("--file", help="batch: text file of targets, one X Y Z (m) per line (progress bar)")
+    p = _sub(sub, "ik", "position IK of the tool origin (IPOPT): derive ik X Y Z, or --file with one X Y Z per line")
+    p.add_argument("xyz", nargs="*", type=float, metavar="X Y Z", help="target X Y Z, base frame, m (or --file)")
+    _common(p)
+    p.add_argument("--q0", nargs=4, type=float, metavar=("Q1", "Q2", "Q3", "Q4"), help="preferred posture / warm start")
+    p.add_argument("--file", help="batch: text file of targets, one X Y Z (m) per line; one output line per target, as solved")
     p.add_argument("--delimiter", default=None, help="column delimiter of --file (default: whitespace)")
-    p.add_argument("--json", action="store_true", help="JSON output")
     p.set_defaults(func=_cmd_ik)
-    p = sub.add_parser("solve", help="Craig's SOLVE: joints best matching a 4x4 tool pose (16 numbers or --file)")
-    p.add_argument("pose", nargs="*", type=float, help="16 numbers: the 4x4 tool pose, row-major, base frame, m")
+    p = _sub(sub, "solve", "Craig's SOLVE: joints best matching a 4x4 tool pose (16 numbers or --file)")
+    p.add_argument("pose", nargs="*", type=float, metavar="T", help="16 numbers: the 4x4 tool pose, row-major, base frame, m")
     p.add_argument("--file", help="JSON file holding a 4x4 list (or {\"T\": ...}), or a whitespace 4x4 text file")
-    p.add_argument("--arm", **arm)
-    p.add_argument("--q0", nargs=4, type=float, metavar="Q", help="extra warm start, rad")
+    _common(p)
+    p.add_argument("--q0", nargs=4, type=float, metavar=("Q1", "Q2", "Q3", "Q4"), help="extra warm start")
     p.add_argument("--w-position", type=float, default=1.0, help="w_p, 1/m^2 (default 1)")
     p.add_argument("--w-orientation", type=float, default=0.01, help="w_R (default 0.01)")
-    p.add_argument("--json", action="store_true", help="JSON output")
     p.set_defaults(func=_cmd_solve)
-    p = sub.add_parser("point", help="pan/tilt aiming at X Y Z: the document's y_2 pointing, or --tool (x_T axis)")
-    p.add_argument("xyz", nargs=3, type=float, metavar="X Y Z", help="target, base frame, m")
-    p.add_argument("--arm", **arm)
+    p = _sub(sub, "point", "pan/tilt aiming at X Y Z: the document's y_2 pointing (corrected atan2 form), or --tool (x_T axis)")
+    _positionals(p, ("x", "y", "z"), "target coordinate {}, base frame, m")
+    _common(p)
     p.add_argument("--tool", action="store_true", help="point the tool's x_T axis on the full model (IPOPT)")
-    p.add_argument("--roll-deg", type=float, default=0.0, help="theta3 held fixed with --tool, deg (default 0)")
-    p.add_argument("--elbow-deg", type=float, default=0.0, help="theta4 held fixed with --tool, deg (default 0)")
-    p.add_argument("--json", action="store_true", help="JSON output")
+    p.add_argument("--roll", type=float, help="theta3 held fixed with --tool (rad, or deg with --deg; default 0)")
+    p.add_argument("--elbow", type=float, help="theta4 held fixed with --tool (rad, or deg with --deg; default 0)")
+    p.add_argument("--roll-deg", type=float, default=0.0, help=argparse.SUPPRESS)  # kept for old scripts
+    p.add_argument("--elbow-deg", type=float, default=0.0, help=argparse.SUPPRESS)
     p.set_defaults(func=_cmd_point)
-    p = sub.add_parser("workspace", help="exact min/max distance of the tool origin from the base origin (+ a plot)")
-    p.add_argument("--arm", **arm)
+    p = _sub(sub, "workspace", "exact min/max distance of the tool origin from the base origin (+ a plot)")
+    _common(p)
     p.add_argument("--plot", default="workspace.png", help="PNG to write (default workspace.png; '' for none)")
-    p.add_argument("--samples", type=int, default=20000, help="points in the plotted cloud")
-    p.add_argument("--json", action="store_true", help="JSON output")
+    p.add_argument("--samples", type=_positive_int, default=20000, help="points in the plotted cloud (> 0)")
     p.set_defaults(func=_cmd_workspace)
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="derive", description=__doc__)
-    sub = parser.add_subparsers(dest="command", required=True)
-    p_all = sub.add_parser("all", help="derive the model, verify it against the document, regenerate generated/")
-    p_all.add_argument("--out", default=str(REPO_GENERATED), help="output folder (default: the repository's generated/)")
-    p_all.set_defaults(func=_cmd_all)
+    parser = _Parser(prog="derive", description=__doc__.splitlines()[0], epilog=EPILOG,
+                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--version", action="version", version=f"derive {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    p = _sub(sub, "all", "derive the model, verify it against the document, regenerate generated/")
+    p.add_argument("--out", default=str(REPO_GENERATED), help="output folder (default: the repository's generated/)")
+    p.add_argument("--model", metavar="FILE", help="model file instead of the shipped one (use with --out)")
+    p.set_defaults(func=_cmd_all, arm="left")
+    _add_eval_commands(sub)
     _add_tool_commands(sub)
     return parser
 
 
+def _fail(message: str) -> int:
+    print(f"derive: error: {message}", file=sys.stderr)
+    return EXIT_USAGE
+
+
 def main(argv: list[str] | None = None) -> int:
+    """Run one command; returns the exit status (EPILOG)."""
     args = build_parser().parse_args(argv)
     try:
-        return int(args.func(args))
-    except ValueError as exc:
-        print(f"derive: error: {exc}", file=sys.stderr)
-        return 2
+        status = int(args.func(args))
+        sys.stdout.flush()  # a closed pipe shows here, inside the handler, not at interpreter exit
+        return status
+    except BrokenPipeError:
+        # Python's recommended SIGPIPE handling: point stdout at devnull so the flush at exit is quiet.
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return EXIT_PIPE
+    except ValueError as exc:  # InputError and every validation of the library
+        return _fail(str(exc))
+    except OSError as exc:  # an unreadable or unwritable path met while working
+        return _fail(f"{exc.filename or ''}: {exc.strerror or exc}".lstrip(": "))
+    except Exception:  # a bug, not an input error: keep the traceback, but not exit 1 ("negative")
+        import traceback
+
+        traceback.print_exc()
+        return EXIT_INTERNAL
 
 
 if __name__ == "__main__":

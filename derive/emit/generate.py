@@ -21,8 +21,11 @@ def generators() -> list[tuple[str, Generator]]:
     return [("verification", verify.write_reports), ("c", codegen.write_c), ("urdf", urdf.write_urdf)]
 
 
-def generate_all(root: Path) -> dict[str, list[Path]]:
-    """Run every generator into ``root`` (normally the repository's generated/)."""
+def generate_all(root: Path, model_path: Path | None = None) -> dict[str, list[Path]]:
+    """Run every generator into ``root`` (normally the repository's generated/), for the shipped model
+    or the model file ``model_path``."""
+    if model_path is not None:  # placeholder until the generators take a model (issue 8, section 2)
+        raise NotImplementedError("derive all --model: the generators do not take a model file yet")
     root.mkdir(parents=True, exist_ok=True)
     return {name: gen(root) for name, gen in generators()}
 

@@ -145,14 +145,14 @@ def _function(name: str, expr: sp.Matrix, arm: str, with_payload: bool = False) 
 @lru_cache(maxsize=None)
 def where_function(arm: str = "left") -> ca.Function:
     """Craig's WHERE (station = base): q (rad) -> 0_TT, the tool frame in the base frame (4x4, m)."""
-    resolve(arm)
+    arm = resolve(arm)
     return _function("where", kin.where(arm), arm)
 
 
 @lru_cache(maxsize=None)
 def fk_function(arm: str = "left") -> ca.Function:
     """q (rad) -> 0_4T, frame 4 in the base frame (4x4, m)."""
-    resolve(arm)
+    arm = resolve(arm)
     return _function("fk", kin.fk(arm), arm)
 
 
@@ -160,7 +160,7 @@ def fk_function(arm: str = "left") -> ca.Function:
 def jacobian_function(arm: str = "left", frame: str = "base") -> ca.Function:
     """q (rad) -> 6x4 Jacobian. frame="base": rows (vx, vy, vz, wx, wy, wz), base frame;
     frame="tool": the document's form, rows (wx, wy, wz, vx, vy, vz), tool frame."""
-    resolve(arm)
+    arm = resolve(arm)
     if frame not in ("base", "tool"):
         raise ValueError(f"frame must be 'base' or 'tool', got {frame!r}")
     expr = kin.jacobian_base(arm) if frame == "base" else kin.jacobian_tool(arm)
@@ -171,5 +171,5 @@ def jacobian_function(arm: str = "left", frame: str = "base") -> ca.Function:
 def gravity_function(arm: str = "left") -> ca.Function:
     """(q rad, payload_kg) -> holding torque tau = dV/dq (4x1, N*m); payload is a point mass at the
     tool origin. The document's M_i is -tau."""
-    resolve(arm)
+    arm = resolve(arm)
     return _function("gravity", grav.gravity_torque(arm), arm, with_payload=True)

@@ -108,7 +108,7 @@ def _problems(arm: str) -> _Problems:
     """Build (once per arm) the equality problem min 1/2 |q - q_ref|^2 s.t. p_T(q) = p* (parameters
     p* (m, base frame) then q_ref (rad)), the closest-point problem min 1/2 |p_T(q) - p*|^2 (parameter
     p*), p_T(q) (3x1, m) and dp_T/dq (3x4, m/rad), with the joint limits (rad)."""
-    resolve(arm)
+    arm = resolve(arm)
     q = ca.SX.sym("q", 4)
     target = ca.SX.sym("target", 3)
     q_ref = ca.SX.sym("q_ref", 4)
@@ -230,7 +230,7 @@ def solve_ik(
     wrongly shaped target or q0, a coordinate beyond inputs.MAX_TARGET_M (1 km, refused before
     IPOPT runs), a bad tol, or an unknown arm.
     """
-    resolve(arm)
+    arm = resolve(arm)
     targets, single = as_target_array(target_xyz)
     tol = check_tol(tol)
     inputs.bounded_targets(targets, "target_xyz")
@@ -255,7 +255,7 @@ def solve_ik_batch(
 def iter_solve_ik(targets: object, arm: str = "left", q0: object = None, tol: float = POSITION_TOL) -> Iterator[IKResult]:
     """Like :func:`solve_ik_batch`, but yields each IKResult as soon as it is solved (for streaming
     output). Every input is validated before the first target is solved (ValueError)."""
-    resolve(arm)
+    arm = resolve(arm)
     pts, _ = as_target_array(targets, "targets")
     inputs.bounded_targets(pts, "targets")
     tol = check_tol(tol)

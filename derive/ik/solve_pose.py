@@ -112,7 +112,7 @@ def solve(
     orientation residual (angle of R*^T R) <= tol[1] (rad). weights = (w_p in m^-2, w_R), both > 0.
     Raises ValueError for a non-finite or non-rigid T_goal (also accepted: 16 numbers, row-major).
     """
-    resolve(arm)
+    arm = resolve(arm)
     _solve_problem(arm)  # built once per arm, outside the timing
     start_time = time.perf_counter()
     t = _check_pose(T_goal)

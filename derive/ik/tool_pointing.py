@@ -117,7 +117,7 @@ def point_tool(
     minimised within the limits instead (closest pointing). success: angular error <= POINTING_TOL.
     A target within |d2| of the pan axis (no document solution) is started from a pan/tilt grid, and
     document_error_rad is then NaN. Raises ValueError for bad input."""
-    resolve(arm)
+    arm = resolve(arm)
     _pointing_problems(arm)  # built once per arm, outside the timing
     start_time = time.perf_counter()
     tgt, single = as_target_array(target_xyz)

@@ -39,7 +39,7 @@ class Extremum:
 @lru_cache(maxsize=None)
 def squared_distance_expr(arm: str = "left") -> sp.Expr:
     """r^2(q) = |0p_T|^2 (m^2), model numbers substituted."""
-    resolve(arm)
+    arm = resolve(arm)
     p = kin.where(arm)[:3, 3].xreplace(parameter_values(resolve(arm)))
     return sp.expand(sum((c**2 for c in p), sp.Integer(0)))
 

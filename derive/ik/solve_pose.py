@@ -113,12 +113,12 @@ def solve(
     Raises ValueError for a non-finite or non-rigid T_goal (also accepted: 16 numbers, row-major).
     """
     arm = resolve(arm)
-    _solve_problem(arm)  # built once per arm, outside the timing
-    start_time = time.perf_counter()
-    t = _check_pose(T_goal)
+    t = _check_pose(T_goal)  # every input is checked before the problem is built
     w = _pair(weights, "weights", inputs.positive_scalar)
     tol = _pair(tol, "tol", inputs.positive_scalar)
     q_init = check_q0(q0)
+    _solve_problem(arm)  # built once per arm, outside the timing
+    start_time = time.perf_counter()
     solver, gn = _solve_problem(arm)
     goal = np.concatenate([t[:3, :3].ravel(), t[:3, 3]])
     p = np.concatenate([goal, w])

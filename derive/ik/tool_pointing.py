@@ -103,6 +103,20 @@ def pointing_error(q: object, target_xyz: object, arm: str = "left") -> float:
     return float(np.arctan2(np.linalg.norm(np.cross(x, u)), x @ u))
 
 
+def _check_inputs(target_xyz: object, arm: object, roll: object, elbow: object, solution: object) -> tuple:  # type: ignore[type-arg]
+    """Validated (target (1, 3) m, (roll, elbow) rad within their limits, solution None/1/2) of
+    :func:`point_tool`; ValueError naming the argument otherwise."""
+    tgt, single = as_target_array(target_xyz)
+    if not single:
+        raise ValueError(f"target_xyz must have shape (3,), got {np.shape(target_xyz)}")
+    inputs.bounded_targets(tgt, "target_xyz")
+    if solution is not None:
+        solution = inputs.choice(solution, "solution", (1, 2))
+    lb, ub = limits(arm)
+    fixed = np.array([inputs.real_scalar(v, name, lb[i], ub[i]) for name, v, i in (("roll", roll, 2), ("elbow", elbow, 3))])
+    return tgt, fixed, solution
+
+
 def point_tool(
     target_xyz: object, arm: str = "left", roll: float = 0.0, elbow: float = 0.0, solution: int | None = None
 ) -> PointResult:
@@ -118,16 +132,10 @@ def point_tool(
     A target within |d2| of the pan axis (no document solution) is started from a pan/tilt grid, and
     document_error_rad is then NaN. Raises ValueError for bad input."""
     arm = resolve(arm)
+    tgt, fixed, solution = _check_inputs(target_xyz, arm, roll, elbow, solution)
     _pointing_problems(arm)  # built once per arm, outside the timing
     start_time = time.perf_counter()
-    tgt, single = as_target_array(target_xyz)
-    if not single:
-        raise ValueError(f"target_xyz must have shape (3,), got {np.shape(target_xyz)}")
-    inputs.bounded_targets(tgt, "target_xyz")
-    if solution is not None:
-        solution = inputs.choice(solution, "solution", (1, 2))
     lb, ub = limits(arm)
-    fixed = np.array([inputs.real_scalar(v, name, lb[i], ub[i]) for name, v, i in (("roll", roll, 2), ("elbow", elbow, 3))])
     warms = _pointing_warm_starts(tgt[0], arm, solution)
     exact, closest, _ = _pointing_problems(arm)
     best, iters = None, 0

@@ -1,9 +1,12 @@
-"""The generated C builds cleanly (gcc and clang, SPEC §7 warnings as errors, both precisions),
-runs clean under AddressSanitizer/UBSan, links nothing beyond libm, and its CMakeLists.txt and
-Makefile build it."""
+"""The generated C builds cleanly (gcc and clang, the flags of derive.native.cbridge.WARNINGS as errors, both
+precisions), runs clean under AddressSanitizer/UBSan (skipped, naming the package, where the
+compiler's sanitizer runtime is not installed; a failure with CI=true), links nothing beyond libm,
+and its CMakeLists.txt and Makefile build it."""
 
 from __future__ import annotations
 
+import os
+import re
 import shutil
 import subprocess
 from pathlib import Path
@@ -68,13 +71,57 @@ def test_compiles_warning_free(cc: str, precision: str, tmp_path: Path) -> None:
         assert not undefined & {"sin", "cos", "sincos", "atan2", "acos", "sqrt", "fabs"}, "double math in the float build"
 
 
+SANITIZE = ["-fsanitize=address,undefined"]
+
+
+def sanitizer_runtime_missing(cc: str, tmp_path: Path) -> str | None:
+    """None when ``cc`` links a trivial -fsanitize=address,undefined program; else the apt package
+    that provides the missing runtime (clang's ships separately from clang itself)."""
+    src = tmp_path / "probe.c"
+    src.write_text("int main(void) { return 0; }\n")
+    proc = subprocess.run([cc, *SANITIZE, str(src), "-o", str(tmp_path / "probe")], capture_output=True, text=True)
+    if proc.returncode == 0:
+        return None
+    if not re.search(r"libclang_rt|-lasan|-lubsan|cannot find", proc.stderr):
+        return None  # another failure: let the test run and report it
+    major = subprocess.run([cc, "-dumpversion"], capture_output=True, text=True).stdout.split(".")[0] or "N"
+    return f"libclang-rt-{major}-dev" if "clang" in Path(cc).name else f"libgcc-{major}-dev"  # the latter pulls libasan, libubsan
+
+
+def require_sanitizer_runtime(cc: str, tmp_path: Path) -> None:
+    """Skip (or, with CI=true, fail) when ``cc``'s sanitizer runtime is not installed, naming the package."""
+    package = sanitizer_runtime_missing(cc, tmp_path)
+    if package is None:
+        return
+    message = f"{cc} cannot link -fsanitize=address,undefined: its runtime is not installed (apt-get install {package})"
+    if os.environ.get("CI", "").strip().lower() == "true":
+        pytest.fail("CI=true: " + message, pytrace=False)
+    pytest.skip(message)
+
+
+def test_missing_sanitizer_runtime_skips_locally_and_fails_in_ci(monkeypatch, tmp_path: Path) -> None:
+    """clang without libclang_rt: a skip naming the Debian package on a laptop, a failure when CI=true."""
+    fake = tmp_path / "clang"  # a clang that reports the linker error of a missing runtime
+    fake.write_text("#!/bin/sh\nif [ \"$1\" = -dumpversion ]; then echo 14.0.6; exit 0; fi\n"
+                    "echo '/usr/bin/ld: cannot find /usr/lib/llvm-14/lib/clang/14.0.6/lib/linux/"
+                    "libclang_rt.asan_static-x86_64.a: No such file or directory' >&2; exit 1\n")
+    fake.chmod(0o755)
+    monkeypatch.delenv("CI", raising=False)
+    with pytest.raises(pytest.skip.Exception, match="apt-get install libclang-rt-14-dev"):
+        require_sanitizer_runtime(str(fake), tmp_path)
+    monkeypatch.setenv("CI", "true")
+    with pytest.raises(pytest.fail.Exception, match="CI=true"):
+        require_sanitizer_runtime(str(fake), tmp_path)
+
+
 @pytest.mark.parametrize("precision", ["double", "float"])
 @pytest.mark.parametrize("cc", COMPILERS)
 def test_sanitizers(cc: str, precision: str, tmp_path: Path) -> None:
+    require_sanitizer_runtime(cc, tmp_path)
     src = tmp_path / "prog.c"
     src.write_text(PROGRAM)
     exe = tmp_path / "prog"
-    _cc([cc, "-O1", "-g", "-std=c99", "-fsanitize=address,undefined", "-fno-sanitize-recover=all",
+    _cc([cc, "-O1", "-g", "-std=c99", *SANITIZE, "-fno-sanitize-recover=all",
          *PRECISION_FLAGS[precision], "-I", str(GENERATED_C), str(src), str(GENERATED_C / "ade_arm.c"), "-o", str(exe), "-lm"])
     out = _cc([str(exe)])
     assert "fails=0" in out.stdout and "runtime error" not in out.stderr

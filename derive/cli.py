@@ -329,7 +329,8 @@ def _point_document(args: argparse.Namespace, model: object) -> int:
         _print_json({"arm": args.arm, "axis": "y_2", "form": "atan2 (corrected)", "target": list(args.xyz),
                      "angle_unit": _unit(args), "solutions": {str(s): _angles_out(v, args) for s, v in pt.items()}})
         return EXIT_OK
-    print("document's pointing of the y_2 axis, in its corrected atan2 form (docs/conventions.md):")
+    print("document's pointing of the y_2 axis, in its corrected atan2 form (the printed atan form "
+          "misses in two quadrants: erratum pointing.solution1/2, generated/verification.md):")
     for s, v in pt.items():
         print(f"  solution {s}: pan, tilt = {_fmt_angles(v, args)}")
     return EXIT_OK

@@ -264,14 +264,18 @@ def _cmd_ik(args: argparse.Namespace) -> int:
     from derive.ik.position import iter_solve_ik
 
     targets, model = _ik_targets(args), _model(args)
-    ok = True
-    for r in iter_solve_ik(targets, model, q0=_angles_in(args.q0, args)):  # validated before the first solve
+    ok, batch = True, args.file is not None
+    for i, r in enumerate(iter_solve_ik(targets, model, q0=_angles_in(args.q0, args))):  # inputs checked first
         ok &= r.success
         if args.json:
-            _print_json(_with_angles(r.to_dict(), ("q", "q_ref"), args), indent=None if args.file else 2)
+            d = _with_angles(r.to_dict(), ("q", "q_ref"), args)
+            # a batch is one JSON list written one target per line: "[{...}", ",{...}", ..., "]"
+            print(("," if i else "[") + json.dumps(d, sort_keys=True) if batch else json.dumps(d, indent=2, sort_keys=True))
         else:
             print(_ik_line(r, args))
-        sys.stdout.flush()  # one line per target as soon as it is solved
+        sys.stdout.flush()  # each line as soon as its target is solved
+    if args.json and batch:
+        print("]")
     return EXIT_OK if ok else EXIT_NEGATIVE
 
 

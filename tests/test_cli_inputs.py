@@ -223,8 +223,11 @@ def test_ik_file_streams_one_line_per_target(monkeypatch, capsys, tmp_path):
     f.write_text("0.3 0.2 -0.2\n0.3 0.2 -0.1\n")
     code, out, _ = run(["ik", "--file", f, "--json"], capsys)
     assert code == 0
-    assert seen_before_second[0].count("\n") == 1 and json.loads(seen_before_second[0])["success"]
-    assert json.loads(out)["success"] and out.count("\n") == 1
+    first = seen_before_second[0]
+    assert first.count("\n") == 1 and first.startswith("[") and json.loads(first[1:])["success"]
+    assert out.startswith(",") and out.count("\n") == 2  # the second target, then the closing "]"
+    rows = json.loads(first + out)  # the whole output is one JSON list
+    assert len(rows) == 2 and all(r["success"] for r in rows)
 
 
 def test_broken_pipe_exits_quietly():

@@ -31,6 +31,7 @@ exit status:
      (the closest configuration is still printed)
   2  usage or input error, printed as one line "derive: error: ..." on stderr (no traceback)
   3  internal error (a bug: please report the traceback)
+  141  stdout closed early (e.g. piped to head): stopped quietly, as on SIGPIPE
 angles are in radians unless --deg is given (then in degrees, in and out); lengths in m, masses in kg.
 see docs/cli.md for every command and option."""
 

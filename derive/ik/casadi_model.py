@@ -22,6 +22,7 @@ from typing import Callable, Iterable, Sequence
 import casadi as ca
 import sympy as sp
 
+from derive.model.parse import ArmModel
 from derive.symbolic.arms import resolve
 from derive.symbolic import gravity as grav
 from derive.symbolic import kinematics as kin
@@ -143,21 +144,21 @@ def _function(name: str, expr: sp.Matrix, arm: str, with_payload: bool = False) 
 
 
 @lru_cache(maxsize=None)
-def where_function(arm: str = "left") -> ca.Function:
+def where_function(arm: str | ArmModel = "left") -> ca.Function:
     """Craig's WHERE (station = base): q (rad) -> 0_TT, the tool frame in the base frame (4x4, m)."""
     arm = resolve(arm)
     return _function("where", kin.where(arm), arm)
 
 
 @lru_cache(maxsize=None)
-def fk_function(arm: str = "left") -> ca.Function:
+def fk_function(arm: str | ArmModel = "left") -> ca.Function:
     """q (rad) -> 0_4T, frame 4 in the base frame (4x4, m)."""
     arm = resolve(arm)
     return _function("fk", kin.fk(arm), arm)
 
 
 @lru_cache(maxsize=None)
-def jacobian_function(arm: str = "left", frame: str = "base") -> ca.Function:
+def jacobian_function(arm: str | ArmModel = "left", frame: str = "base") -> ca.Function:
     """q (rad) -> 6x4 Jacobian. frame="base": rows (vx, vy, vz, wx, wy, wz), base frame;
     frame="tool": the document's form, rows (wx, wy, wz, vx, vy, vz), tool frame."""
     arm = resolve(arm)
@@ -168,7 +169,7 @@ def jacobian_function(arm: str = "left", frame: str = "base") -> ca.Function:
 
 
 @lru_cache(maxsize=None)
-def gravity_function(arm: str = "left") -> ca.Function:
+def gravity_function(arm: str | ArmModel = "left") -> ca.Function:
     """(q rad, payload_kg) -> holding torque tau = dV/dq (4x1, N*m); payload is a point mass at the
     tool origin. The document's M_i is -tau."""
     arm = resolve(arm)

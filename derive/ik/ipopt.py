@@ -11,6 +11,7 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
+from derive.model.parse import ArmModel
 from derive.symbolic.arms import resolve
 from derive.numeric.api import as_joint_array
 
@@ -26,7 +27,7 @@ OPTIONS = {
 }
 
 
-def limits(arm: str) -> tuple[np.ndarray, np.ndarray]:
+def limits(arm: str | ArmModel) -> tuple[np.ndarray, np.ndarray]:
     """(q_min, q_max) of ``arm`` as float arrays (4,), rad, document DH joint convention."""
     m = resolve(arm)
     return np.array(m.q_min, dtype=float), np.array(m.q_max, dtype=float)

@@ -33,6 +33,7 @@ import casadi as ca
 import numpy as np
 import sympy as sp
 
+from derive.model.parse import ArmModel
 from derive.symbolic.arms import resolve
 from derive.numeric import inputs
 from derive.ik.ipopt import OPTIONS, check_q0, jsonable, limits, run
@@ -115,9 +116,9 @@ def _problems(arm: str) -> _Problems:
     pos = where_function(arm)(q)[:3, 3]
     params = ca.vertcat(target, q_ref)
     exact = ca.nlpsol(
-        f"ik_exact_{resolve(arm).arm}", "ipopt", {"x": q, "p": params, "f": 0.5 * ca.sumsqr(q - q_ref), "g": pos - target}, OPTIONS
+        f"ik_exact_{arm.arm}", "ipopt", {"x": q, "p": params, "f": 0.5 * ca.sumsqr(q - q_ref), "g": pos - target}, OPTIONS
     )
-    closest = ca.nlpsol(f"ik_closest_{resolve(arm).arm}", "ipopt", {"x": q, "p": target, "f": 0.5 * ca.sumsqr(pos - target)}, OPTIONS)
+    closest = ca.nlpsol(f"ik_closest_{arm.arm}", "ipopt", {"x": q, "p": target, "f": 0.5 * ca.sumsqr(pos - target)}, OPTIONS)
     lb, ub = limits(arm)
     return _Problems(
         exact,
@@ -215,7 +216,7 @@ def _err(pb: _Problems, q: np.ndarray, target: np.ndarray) -> float:
 
 def solve_ik(
     target_xyz: object,
-    arm: str = "left",
+    arm: str | ArmModel = "left",
     q0: object = None,
     tol: float = POSITION_TOL,
     progress: bool = False,
@@ -240,7 +241,7 @@ def solve_ik(
 
 
 def solve_ik_batch(
-    targets: object, arm: str = "left", q0: object = None, tol: float = POSITION_TOL, progress: bool = False
+    targets: object, arm: str | ArmModel = "left", q0: object = None, tol: float = POSITION_TOL, progress: bool = False
 ) -> list[IKResult]:
     """:func:`solve_ik` for each row of ``targets`` (N, 3), base frame, m; q0 (rad) None, (4,) or (N, 4);
     tol in m. progress=True shows a tqdm progress bar (on stderr). Raises ValueError for bad input."""
@@ -252,7 +253,7 @@ def solve_ik_batch(
     return list(results)
 
 
-def iter_solve_ik(targets: object, arm: str = "left", q0: object = None, tol: float = POSITION_TOL) -> Iterator[IKResult]:
+def iter_solve_ik(targets: object, arm: str | ArmModel = "left", q0: object = None, tol: float = POSITION_TOL) -> Iterator[IKResult]:
     """Like :func:`solve_ik_batch`, but yields each IKResult as soon as it is solved (for streaming
     output). Every input is validated before the first target is solved (ValueError)."""
     arm = resolve(arm)

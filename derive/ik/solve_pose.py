@@ -25,6 +25,7 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
+from derive.model.parse import ArmModel
 from derive.symbolic.arms import resolve
 from derive.numeric import inputs
 from derive.ik.ipopt import OPTIONS, check_q0, jsonable, limits, run
@@ -98,7 +99,7 @@ def rotation_angle(r_a: np.ndarray, r_b: np.ndarray) -> float:
 
 def solve(
     T_goal: object,
-    arm: str = "left",
+    arm: str | ArmModel = "left",
     weights: tuple[float, float] = SOLVE_WEIGHTS,
     q0: object = None,
     tol: tuple[float, float] = SOLVE_TOL,
@@ -134,7 +135,7 @@ def solve(
         if best[3] <= tol[0] and best[4] <= tol[1]:
             break
     q, cost, name, pe, oe = best
-    return SolveResult(q, bool(pe <= tol[0] and oe <= tol[1]), pe, oe, cost, w, total, time.perf_counter() - start_time, name, resolve(arm).arm, t)
+    return SolveResult(q, bool(pe <= tol[0] and oe <= tol[1]), pe, oe, cost, w, total, time.perf_counter() - start_time, name, arm.arm, t)
 
 
 def _pair(v: object, name: str, check) -> tuple[float, float]:  # type: ignore[no-untyped-def]

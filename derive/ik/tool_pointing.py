@@ -22,6 +22,7 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
+from derive.model.parse import ArmModel
 from derive.symbolic.arms import resolve
 from derive.numeric import inputs
 from derive.ik.ipopt import OPTIONS, jsonable, limits, run
@@ -92,7 +93,7 @@ def _pointing_warm_starts(target: np.ndarray, arm: str, solution: int | None) ->
         return [(f"grid{k}", np.array([p, t])) for k, (p, t) in enumerate((p, t) for p in pans for t in tilts)]
 
 
-def pointing_error(q: object, target_xyz: object, arm: str = "left") -> float:
+def pointing_error(q: object, target_xyz: object, arm: str | ArmModel = "left") -> float:
     """Angle (rad, unsigned, in [0, pi]) between the tool's x_T axis and the ray from the tool origin to
     ``target_xyz`` (3,) (base frame, m) at joint angles ``q`` (4,) (rad): 0 when x_T points at it."""
     a, _ = as_joint_array(q)
@@ -118,7 +119,7 @@ def _check_inputs(target_xyz: object, arm: object, roll: object, elbow: object, 
 
 
 def point_tool(
-    target_xyz: object, arm: str = "left", roll: float = 0.0, elbow: float = 0.0, solution: int | None = None
+    target_xyz: object, arm: str | ArmModel = "left", roll: float = 0.0, elbow: float = 0.0, solution: int | None = None
 ) -> PointResult:
     """Pan and tilt (rad) that point the tool's approach axis x_T (= y_4, along the forearm toward
     the fingertips) at ``target_xyz`` (base frame, m), roll = theta3 and elbow = theta4 held fixed
@@ -152,4 +153,4 @@ def point_tool(
         if best[1] <= POINTING_TOL:
             break
     q, err, doc_err, start = best
-    return PointResult(q, bool(err <= POINTING_TOL), err, doc_err, iters, time.perf_counter() - start_time, start, resolve(arm).arm, tgt[0].copy())
+    return PointResult(q, bool(err <= POINTING_TOL), err, doc_err, iters, time.perf_counter() - start_time, start, arm.arm, tgt[0].copy())

@@ -20,6 +20,7 @@ import casadi as ca
 import numpy as np
 import sympy as sp
 
+from derive.model.parse import ArmModel
 from derive.symbolic.arms import resolve
 from derive.symbolic import kinematics as kin
 from derive.symbolic.symbols import Q, parameter_values
@@ -37,7 +38,7 @@ class Extremum:
 
 
 @lru_cache(maxsize=None)
-def squared_distance_expr(arm: str = "left") -> sp.Expr:
+def squared_distance_expr(arm: str | ArmModel = "left") -> sp.Expr:
     """r^2(q) = |0p_T|^2 (m^2), model numbers substituted."""
     arm = resolve(arm)
     p = kin.where(arm)[:3, 3].xreplace(parameter_values(resolve(arm)))
@@ -45,7 +46,7 @@ def squared_distance_expr(arm: str = "left") -> sp.Expr:
 
 
 @lru_cache(maxsize=None)
-def distance_function(arm: str = "left") -> Callable[..., np.ndarray]:
+def distance_function(arm: str | ArmModel = "left") -> Callable[..., np.ndarray]:
     """NumPy r(theta1, theta2, theta3, theta4) (m), broadcasting over array arguments."""
     p = kin.where(arm)[:3, 3].xreplace(parameter_values(resolve(arm)))
     f = sp.lambdify(Q, list(p), modules="numpy", cse=True)
@@ -57,7 +58,7 @@ def distance_function(arm: str = "left") -> Callable[..., np.ndarray]:
     return r
 
 
-def invariance(arm: str = "left", n: int = 200, seed: int = 0) -> dict[str, float]:
+def invariance(arm: str | ArmModel = "left", n: int = 200, seed: int = 0) -> dict[str, float]:
     """Largest change of r (m) when theta1 alone, or theta2 alone, is redrawn within its limits,
     over ``n`` random in-limit joint vectors: {"theta1": ..., "theta2": ...}."""
     m = resolve(arm)
@@ -92,7 +93,7 @@ def _starts(arm: str, n: int, seed: int) -> np.ndarray:
     return np.vstack([(lo + hi) / 2, rng.uniform(lo, hi, size=(n - 1, 4))])
 
 
-def optimize_bounds(arm: str = "left", starts: int = 6, seed: int = 1) -> dict[str, Extremum]:
+def optimize_bounds(arm: str | ArmModel = "left", starts: int = 6, seed: int = 1) -> dict[str, Extremum]:
     """{"min", "max"}: IPOPT optima of r over the joint box, best over ``starts`` starting points."""
     m = resolve(arm)
     solvers = dict(zip(("min", "max"), _solvers(arm)))
@@ -110,7 +111,7 @@ def optimize_bounds(arm: str = "left", starts: int = 6, seed: int = 1) -> dict[s
     return out
 
 
-def grid_axes(arm: str = "left", steps: tuple[float, float, float] = GRID_STEPS) -> list[np.ndarray]:
+def grid_axes(arm: str | ArmModel = "left", steps: tuple[float, float, float] = GRID_STEPS) -> list[np.ndarray]:
     """Regular grids (rad) over theta2, theta3, theta4, each including both limits."""
     m = resolve(arm)
     axes = []
@@ -120,7 +121,7 @@ def grid_axes(arm: str = "left", steps: tuple[float, float, float] = GRID_STEPS)
     return axes
 
 
-def grid_bounds(arm: str = "left", steps: tuple[float, float, float] = GRID_STEPS) -> dict[str, Extremum]:
+def grid_bounds(arm: str | ArmModel = "left", steps: tuple[float, float, float] = GRID_STEPS) -> dict[str, Extremum]:
     """{"min", "max"}: extrema of r over the grid of :func:`grid_axes` (theta1 = 0)."""
     a2, a3, a4 = grid_axes(arm, steps)
     t2, t3, t4 = np.meshgrid(a2, a3, a4, indexing="ij")
@@ -132,7 +133,7 @@ def grid_bounds(arm: str = "left", steps: tuple[float, float, float] = GRID_STEP
     return out
 
 
-def grid_tolerance(arm: str = "left", steps: tuple[float, float, float] = GRID_STEPS) -> float:
+def grid_tolerance(arm: str | ArmModel = "left", steps: tuple[float, float, float] = GRID_STEPS) -> float:
     """How far (m) a grid extremum can be from the true one: r is Lipschitz in each joint with a
     constant at most the reach L = d2 + d3 + |a3| + |d4| + |tool origin| (a joint turning by h moves
     the tool by at most L h), and every point is within half a step of a grid node per axis."""
@@ -141,13 +142,13 @@ def grid_tolerance(arm: str = "left", steps: tuple[float, float, float] = GRID_S
     return float(reach * sum(h / 2 for h in steps))
 
 
-def workspace_bounds(arm: str = "left") -> dict[str, object]:
+def workspace_bounds(arm: str | ArmModel = "left") -> dict[str, object]:
     """Exact bounds (IPOPT) with the grid cross-check and the invariance test, as plain data."""
     opt, grid = optimize_bounds(arm), grid_bounds(arm)
     return {"optimum": opt, "grid": grid, "grid_tolerance": grid_tolerance(arm), "invariance": invariance(arm)}
 
 
-def save_plot(path: Path, arm: str = "left", n: int = 20000, seed: int = 0) -> Path:
+def save_plot(path: Path, arm: str | ArmModel = "left", n: int = 20000, seed: int = 0) -> Path:
     """Save a PNG of the tool-origin point cloud over the joint limits (cf. the document's figure 4:
     top and side views, base frame, m) and the distance histogram with the exact bounds marked."""
     import matplotlib

@@ -499,6 +499,8 @@ def main(argv: list[str] | None = None) -> int:
         return EXIT_PIPE
     except ValueError as exc:  # InputError and every validation of the library
         return _fail(str(exc))
+    except NotImplementedError as exc:  # an option this build does not support yet
+        return _fail(f"not supported: {exc}")
     except OSError as exc:  # an unreadable or unwritable path met while working
         return _fail(f"{exc.filename or ''}: {exc.strerror or exc}".lstrip(": "))
     except Exception:  # a bug, not an input error: keep the traceback, but not exit 1 ("negative")

@@ -7,23 +7,25 @@ import sys
 import time
 from pathlib import Path
 
-REPO_GENERATED = Path(__file__).resolve().parent.parent / "generated"
-
 
 def _cmd_all(args: argparse.Namespace) -> int:
     from derive.emit.generate import generate_all
 
+    from derive.native.resources import default_out, repo_root
+
     start = time.perf_counter()
-    written = generate_all(Path(args.out))
+    out = Path(args.out) if args.out else default_out()
+    written = generate_all(out)
     for name, paths in written.items():
         print(f"{name:>14}: {len(paths)} file(s)")
     from derive.verify import summary_line
 
-    print(summary_line(Path(args.out)))
-    if Path(args.out).resolve() == REPO_GENERATED:
+    print(summary_line(out))
+    root = repo_root()
+    if root is not None and out.resolve() == (root / "generated").resolve():
         from derive.emit.generate import sync_readme
 
-        if sync_readme(REPO_GENERATED):
+        if sync_readme(root / "generated"):
             print("        README: errata table updated")
     print(f"derive all: done in {time.perf_counter() - start:.1f} s")
     return 0
@@ -194,7 +196,8 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="derive", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
     p_all = sub.add_parser("all", help="derive the model, verify it against the document, regenerate generated/")
-    p_all.add_argument("--out", default=str(REPO_GENERATED), help="output folder (default: the repository's generated/)")
+    p_all.add_argument("--out", default=None, help="output folder (default: generated/ of the source checkout "
+                       "when run from one, else ./generated of the current directory)")
     p_all.set_defaults(func=_cmd_all)
     _add_tool_commands(sub)
     return parser

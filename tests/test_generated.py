@@ -3,6 +3,7 @@
 from pathlib import Path
 
 from derive.emit.generate import generate_all
+from derive.native.resources import is_build_product
 
 REPO = Path(__file__).resolve().parent.parent
 
@@ -10,7 +11,8 @@ REPO = Path(__file__).resolve().parent.parent
 def test_generated_is_fresh(tmp_path):
     generate_all(tmp_path)
     fresh = {p.relative_to(tmp_path) for p in tmp_path.rglob("*") if p.is_file()}
-    committed = {p.relative_to(REPO / "generated") for p in (REPO / "generated").rglob("*") if p.is_file()}
+    committed = {p.relative_to(REPO / "generated") for p in (REPO / "generated").rglob("*")
+                 if p.is_file() and not is_build_product(p, REPO / "generated")}  # e.g. make -C generated/c
     assert fresh == committed, f"missing: {sorted(fresh - committed)}, extra: {sorted(committed - fresh)}"
     stale = [str(p) for p in sorted(fresh) if (tmp_path / p).read_bytes() != (REPO / "generated" / p).read_bytes()]
     assert not stale, f"generated/ is stale (run `make all`): {stale}"

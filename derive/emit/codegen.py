@@ -37,13 +37,16 @@ from derive.numeric import api as numeric
 from derive.symbolic import pointing as pnt
 from derive.symbolic.arms import mirror_map
 from derive.model.parse import ARMS
+from derive.native.resources import templates_dir
 from derive.symbolic.arms import load_model
 from derive.symbolic.symbols import COM, DISTANCES, FRAME_ORIGIN, G, LINK_NAMES, MASS, PAYLOAD, Q, model_symbols, parameter_values
 
 #: Bump when the generated C changes for a reason other than the model data.
 GENERATOR_VERSION = f"derive {__version__} / codegen c-2"
-TEMPLATE_DIR = Path(__file__).resolve().parents[2] / "templates" / "c"
-OUTPUT_FILES = ("ade_arm.h", "ade_arm.c", "CMakeLists.txt", "Makefile")
+TEMPLATE_DIR = templates_dir() / "c"
+#: Rendered from templates/c/<name>.j2: the library, its build files, and the CMake package and
+#: pkg-config files that CMakeLists.txt configures at install time.
+OUTPUT_FILES = ("ade_arm.h", "ade_arm.c", "CMakeLists.txt", "Makefile", "ade_armConfig.cmake.in", "ade_arm.pc.in")
 #: Further translation units of the same library, each rendered from templates/c/<name>.j2 with the
 #: context its function returns (merged over the main spec), and declared in ade_arm.h through a
 #: header fragment templates/c/<stem>.h.j2. Separate units keep the firmware budget of ade_arm.o
@@ -382,11 +385,12 @@ def render(name: str, context: dict[str, object]) -> str:
 
 
 def write_c(out_root: Path) -> list[Path]:
-    """Write generated/c/{ade_arm.h, ade_arm.c, CMakeLists.txt, Makefile} under ``out_root``."""
+    """Write generated/c/ (OUTPUT_FILES and the EXTRA_UNITS) under ``out_root``."""
     out_dir = Path(out_root) / "c"
     out_dir.mkdir(parents=True, exist_ok=True)
     context = spec()
     context["c_sources"] = ["ade_arm.c"] + [name for name, _ in EXTRA_UNITS]
+    context["package_version"] = __version__  # CMake project() and pkg-config: numbers only
     written = []
     for name in OUTPUT_FILES:
         path = out_dir / name

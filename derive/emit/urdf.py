@@ -15,9 +15,10 @@ import sympy as sp
 
 from derive.model.parse import ArmModel, Body
 
+from derive.native.resources import templates_dir
 from derive.symbolic.arms import load_model
 
-TEMPLATES = Path(__file__).resolve().parents[2] / "templates"
+TEMPLATES = templates_dir()
 GENERATOR_VERSION = "derive-urdf 1"
 # Effort/velocity are not in the document; URDF requires them. Placeholder bounds, stated here.
 EFFORT_NM = 30.0

@@ -10,10 +10,11 @@ import json
 from pathlib import Path
 from typing import Any, Mapping
 
+from derive.native.resources import templates_dir
 from derive.verify.common import STATUSES, clean
 from derive.verify.driver import verify_all
 
-TEMPLATES = Path(__file__).resolve().parents[2] / "templates"
+TEMPLATES = templates_dir()
 
 
 def to_json(items: list[dict]) -> str:

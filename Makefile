@@ -4,8 +4,12 @@ PYTHON ?= python3
 VENV   ?= .venv
 PY      = $(VENV)/bin/python
 STAMP   = $(VENV)/.installed-stamp
+# The editable install compiles the generated C into the package (derive.native.compiled, setup.py):
+# a checksum of those sources, rewritten only when it changes, makes a change of them reinstall.
+C_STAMP = $(VENV)/.c-sources-stamp
+C_SOURCES = generated/c/ade_*.c generated/c/ade_*.h derive/native/*.c
 
-.PHONY: all test install bench clean
+.PHONY: all test install wheel-check bench clean FORCE
 
 all: $(STAMP)
 	$(VENV)/bin/derive all
@@ -15,11 +19,20 @@ test: $(STAMP)
 
 install: $(STAMP)
 
-$(STAMP): pyproject.toml
+$(STAMP): pyproject.toml setup.py $(C_STAMP)
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install -q --upgrade pip
+	$(PY) -m pip uninstall -q -y derive 2>/dev/null || true  # this project's distribution name before derive-ade
 	$(PY) -m pip install -q -e '.[test]'
 	touch $@
+
+$(C_STAMP): FORCE
+	@mkdir -p $(VENV)
+	@sum=$$(cat $(C_SOURCES) | cksum); [ "$$(cat $@ 2>/dev/null)" = "$$sum" ] || echo "$$sum" > $@
+
+# The package as a user installs it: wheel, fresh venv outside the checkout, CLI and API tests (CI runs it).
+wheel-check:
+	.ci/wheel_check $(PYTHON)
 
 bench: $(STAMP)
 	$(PY) -m pip install -q -e '.[bench]'
@@ -27,4 +40,4 @@ bench: $(STAMP)
 	$(PY) bench/bench_c.py
 
 clean:
-	rm -rf $(VENV) build *.egg-info
+	rm -rf $(VENV) build dist *.egg-info derive/native/_ade_*.so

@@ -16,6 +16,7 @@ import shutil
 from pathlib import Path
 
 from setuptools import Extension, setup
+from setuptools.command.build_ext import build_ext
 from setuptools.command.build_py import build_py
 
 HERE = Path(__file__).resolve().parent
@@ -57,6 +58,23 @@ def _extensions() -> list[Extension]:
     return out
 
 
+class BuildExtPerModule(build_ext):
+    """build_ext with a temporary folder per module: both modules compile the same source files with
+    different macros, and a shared folder would let one module's objects stand in for the other's."""
+
+    def finalize_options(self) -> None:
+        super().finalize_options()
+        self.parallel = None  # build_temp is switched per module below: one module at a time
+
+    def build_extension(self, ext: Extension) -> None:
+        base = self.build_temp
+        self.build_temp = os.path.join(base, ext.name)
+        try:
+            super().build_extension(ext)
+        finally:
+            self.build_temp = base
+
+
 class BuildPyWithResources(build_py):
     """build_py that also copies templates/ and generated/ (minus build products) into
     derive/_resources/ of the build. Editable installs skip it: they read the checkout."""
@@ -73,6 +91,6 @@ class BuildPyWithResources(build_py):
 
 setup(
     ext_modules=_extensions(),
-    cmdclass={"build_py": BuildPyWithResources},
+    cmdclass={"build_py": BuildPyWithResources, "build_ext": BuildExtPerModule},
     options={"bdist_wheel": {"py_limited_api": STABLE_ABI}},
 )

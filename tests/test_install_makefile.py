@@ -54,9 +54,10 @@ def test_cross_compile_after_host_build(work: Path) -> None:
     assert _machine(work / "ade_arm.o") in (EM_X86_64, EM_AARCH64)
     out = _make(work, f"CC={CROSS}", "AR=arm-none-eabi-ar", "SINGLE=1", "CFLAGS=-O2 -mcpu=cortex-m4 -mthumb")
     assert CROSS in out, "the cross-compile after a host build did not recompile"
-    assert _machine(work / "ade_arm.o") == EM_ARM
+    objects = sorted(p.with_suffix(".o").name for p in work.glob("ade_*.c"))  # every unit of the library
+    assert {name: _machine(work / name) for name in objects} == {name: EM_ARM for name in objects}
     members = subprocess.run(["arm-none-eabi-ar", "t", str(work / "libade_arm.a")], capture_output=True, text=True)
-    assert members.stdout.split() == ["ade_arm.o"], members.stdout
+    assert sorted(members.stdout.split()) == objects, members.stdout
 
 
 def _git(*args: str) -> subprocess.CompletedProcess:

@@ -17,8 +17,6 @@ from typing import Any, Iterable, NoReturn
 
 from derive.version import __version__
 
-REPO_GENERATED = Path(__file__).resolve().parent.parent / "generated"
-
 EXIT_OK, EXIT_NEGATIVE, EXIT_USAGE, EXIT_INTERNAL = 0, 1, 2, 3
 #: Exit status when stdout is closed early (`derive ik --file t.txt | head`): 128 + SIGPIPE, the
 #: status a shell reports for a program ended by SIGPIPE.
@@ -207,9 +205,10 @@ def _limit_warnings(pan_tilt: object, model: object, label: str) -> None:
 
 def _cmd_all(args: argparse.Namespace) -> int:
     from derive.emit.generate import generate_all, sync_readme
+    from derive.native.resources import default_out, repo_root
     from derive.verify import summary_line
 
-    out = check_output_dir(args.out)
+    out = check_output_dir(args.out if args.out else str(default_out()))
     if args.model is not None:
         _model(args)  # the file exists and parses, before anything is written
     start = time.perf_counter()
@@ -217,7 +216,9 @@ def _cmd_all(args: argparse.Namespace) -> int:
     for name, paths in written.items():
         print(f"{name:>14}: {len(paths)} file(s)")
     print(summary_line(out))
-    if args.model is None and out.resolve() == REPO_GENERATED and sync_readme(REPO_GENERATED):
+    root = repo_root()
+    in_repo = root is not None and out.resolve() == (root / "generated").resolve()
+    if args.model is None and in_repo and sync_readme(root / "generated"):
         print("        README: errata table updated")
     print(f"derive all: done in {time.perf_counter() - start:.1f} s")
     return EXIT_OK
@@ -473,7 +474,8 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"derive {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     p = _sub(sub, "all", "derive the model, verify it against the document, regenerate generated/")
-    p.add_argument("--out", default=str(REPO_GENERATED), help="output folder (default: the repository's generated/)")
+    p.add_argument("--out", default=None, help="output folder (default: generated/ of the source checkout "
+                   "when run from one, else ./generated of the current directory)")
     p.add_argument("--model", metavar="FILE", help="model file instead of the shipped one (use with --out)")
     p.set_defaults(func=_cmd_all, arm="left")
     _add_eval_commands(sub)

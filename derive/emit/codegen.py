@@ -38,14 +38,17 @@ from derive.numeric import api as numeric
 from derive.symbolic import pointing as pnt
 from derive.model.parse import ARMS, ArmModel
 from derive.symbolic.arms import load_model, mirror_map_of, per_structure, resolve
+from derive.native.resources import templates_dir
 from derive.symbolic.symbols import COM, DISTANCES, FRAME_ORIGIN, G, LINK_NAMES, MASS, PAYLOAD, Q, model_symbols, parameter_values
 
 #: Bump when the generated C changes for a reason other than the model data.
 GENERATOR_VERSION = f"derive {__version__} / codegen c-2"
-TEMPLATE_DIR = Path(__file__).resolve().parents[2] / "templates" / "c"
+TEMPLATE_DIR = templates_dir() / "c"
 #: How generated files name the shipped model data.
 SHIPPED_FILE = "derive/model/data/model.toml"
-OUTPUT_FILES = ("ade_arm.h", "ade_arm.c", "CMakeLists.txt", "Makefile")
+#: Rendered from templates/c/<name>.j2: the library, its build files, and the CMake package and
+#: pkg-config files that CMakeLists.txt configures at install time.
+OUTPUT_FILES = ("ade_arm.h", "ade_arm.c", "CMakeLists.txt", "Makefile", "ade_armConfig.cmake.in", "ade_arm.pc.in")
 #: Further translation units of the same library, each rendered from templates/c/<name>.j2 with the
 #: context its function returns (merged over the main spec), and declared in ade_arm.h through a
 #: header fragment templates/c/<stem>.h.j2. Separate units keep the firmware budget of ade_arm.o
@@ -422,7 +425,7 @@ def _unit_context(name: str, fn: UnitContext, models: Models) -> dict[str, objec
 
 
 def write_c(out_root: Path, model_path: str | Path | None = None) -> list[Path]:
-    """Write c/{ade_arm.h, ade_arm.c, CMakeLists.txt, Makefile} (and the EXTRA_UNITS) under ``out_root``
+    """Write c/ (OUTPUT_FILES and the EXTRA_UNITS) under ``out_root``
     for the model file ``model_path`` (default: the shipped model data)."""
     out_dir = Path(out_root) / "c"
     models = models_at(model_path)
@@ -430,6 +433,7 @@ def write_c(out_root: Path, model_path: str | Path | None = None) -> list[Path]:
     # The file's name only (not its folder), so the output does not depend on where it was built.
     context = spec(models, SHIPPED_FILE if model_path is None else f"model file {Path(model_path).name}")
     context["c_sources"] = ["ade_arm.c"] + [name for name, _ in EXTRA_UNITS]
+    context["package_version"] = __version__  # CMake project() and pkg-config: numbers only
     written = []
     for name in OUTPUT_FILES:
         path = out_dir / name

@@ -14,8 +14,9 @@ import numpy as np
 
 from derive.model.parse import ARMS, ArmModel, Body
 from derive.symbolic.arms import load_model, resolve
+from derive.native.resources import templates_dir
 
-TEMPLATES = Path(__file__).resolve().parents[2] / "templates"
+TEMPLATES = templates_dir()
 GENERATOR_VERSION = "derive-urdf 1"
 # Effort/velocity are not in the document; URDF requires them. Placeholder bounds, stated here.
 EFFORT_NM = 30.0

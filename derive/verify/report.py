@@ -11,10 +11,11 @@ from pathlib import Path
 from typing import Any, Mapping
 
 from derive.symbolic.arms import load_model
+from derive.native.resources import templates_dir
 from derive.verify.common import STATUSES, clean
 from derive.verify.driver import verify_all
 
-TEMPLATES = Path(__file__).resolve().parents[2] / "templates"
+TEMPLATES = templates_dir()
 
 
 def to_json(items: list[dict]) -> str:

@@ -83,6 +83,11 @@ class ArmModel:
     position_sign: tuple[float, float, float, float]
     torque_nm_per_unit: tuple[float, float, float, float]
     data_hash: str
+    #: q = position_sign * sensor + position_offset (rad); 0 unless a calibration identified it.
+    position_offset: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
+    #: holding torque tau = torque_sign * torque_nm_per_unit * (raw - torque_offset_units) (N*m).
+    torque_sign: tuple[float, float, float, float] = (1.0, 1.0, 1.0, 1.0)
+    torque_offset_units: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
 
     @cached_property
     def key(self) -> tuple:
@@ -231,6 +236,40 @@ def _parse_gravity(raw: Mapping[str, Any], bodies: Mapping[str, Body]) -> tuple[
     return _real(_get(grav, "g", "gravity"), "gravity.g"), direction, links
 
 
+def _signs(value: Any, field: str) -> tuple[float, ...]:
+    v = _vector(value, 4, field)
+    for i, x in enumerate(v):
+        if x not in (1.0, -1.0):
+            raise _fail(f"{field}[{i}]", f"a sign must be 1 or -1, got {x}")
+    return v
+
+
+def _per_arm(table: Mapping[str, Any], key: str, field: str, check: Any, default: tuple | None = None) -> dict:
+    """``key.left`` / ``key.right`` of the sensors table, each a 4-vector; ``default`` when absent."""
+    if default is not None and key not in table:
+        return {a: default for a in ARMS}
+    per = _get(table, key, field)
+    return {a: check(_get(per, a, f"{field}.{key}"), f"{field}.{key}.{a}") for a in ARMS}
+
+
+def _parse_sensors(table: Mapping[str, Any]) -> dict[str, Any]:
+    """The [sensors] table: position signs/offsets per arm, torque scale (shared), torque signs and
+    offsets per arm. Offsets default to 0 and torque signs to +1 when a file omits them."""
+    vec4 = lambda v, f: _vector(v, 4, f)  # noqa: E731
+    scale = _vector(_get(table, "torque_nm_per_unit", "sensors"), 4, "sensors.torque_nm_per_unit")
+    for i, x in enumerate(scale):
+        if x <= 0:
+            raise _fail(f"sensors.torque_nm_per_unit[{i}]", f"must be positive, got {x}")
+    zero, one = (0.0,) * 4, (1.0,) * 4
+    return {
+        "position_sign": _per_arm(table, "position_sign", "sensors", _signs),
+        "position_offset": _per_arm(table, "position_offset", "sensors", vec4, zero),
+        "torque_nm_per_unit": scale,
+        "torque_sign": _per_arm(table, "torque_sign", "sensors", _signs, one),
+        "torque_offset_units": _per_arm(table, "torque_offset_units", "sensors", vec4, zero),
+    }
+
+
 def parse_model_data(raw: Mapping[str, Any], data_hash: str = "") -> dict[str, Any]:
     """Validate the raw TOML mapping; return the typed pieces shared by both arms and the left arm.
 
@@ -239,8 +278,6 @@ def parse_model_data(raw: Mapping[str, Any], data_hash: str = "") -> dict[str, A
     distances = {k: _real(v, f"distances.{k}") for k, v in _get(raw, "distances", "").items()}
     bodies = {n: _body(n, t) for n, t in _get(raw, "bodies", "").items()}
     g, direction, links = _parse_gravity(raw, bodies)
-    sensors = _get(raw, "sensors", "")
-    signs = _get(sensors, "position_sign", "sensors")
     return {
         "distances": distances,
         "per_arm": _parse_arms(raw, distances),
@@ -250,8 +287,7 @@ def parse_model_data(raw: Mapping[str, Any], data_hash: str = "") -> dict[str, A
         "g": g,
         "direction": direction,
         "links": links,
-        "position_sign": {a: _vector(_get(signs, a, "sensors.position_sign"), 4, f"sensors.position_sign.{a}") for a in ARMS},
-        "torque_nm_per_unit": _vector(_get(sensors, "torque_nm_per_unit", "sensors"), 4, "sensors.torque_nm_per_unit"),
+        **_parse_sensors(_get(raw, "sensors", "")),
         "hash": data_hash,
     }
 
@@ -281,6 +317,9 @@ def arm_model(arm: str, p: Mapping[str, Any], frames: Mapping[str, FixedFrame], 
         position_sign=p["position_sign"][arm],
         torque_nm_per_unit=p["torque_nm_per_unit"],
         data_hash=p["hash"],
+        position_offset=p["position_offset"][arm],
+        torque_sign=p["torque_sign"][arm],
+        torque_offset_units=p["torque_offset_units"][arm],
     )
 
 

@@ -71,6 +71,7 @@ class Fit:
     rms_after: np.ndarray
     residual_after: np.ndarray
     cells: int
+    identifiable: np.ndarray
     warnings: list[str] = field(default_factory=list)
 
     @property
@@ -174,11 +175,13 @@ def fit(model: ArmModel, q: np.ndarray, z_nm: np.ndarray) -> Fit:
         elif lam[k] < sigma**2:
             warnings.append(f"weakly excited: the prior toward the model dominates along "
                             f"{_direction_text(v[:, k], names)}")
+    null = v[:, ~excited]
+    identifiable = np.sum(null**2, axis=1) < 1e-12  # x_i is orthogonal to every unexcited direction
     res_after = z - a @ x
     return Fit(names=names, x=x, x_cad=x0, covariance=cov_u * np.outer(s, s), sigma_nm=sigma, dof=dof,
                rank=rank, condition=normalized_condition(a), rms_before=_per_axis_rms(r0, cells),
                rms_after=_per_axis_rms(res_after, cells), residual_after=res_after, cells=len(z),
-               warnings=warnings)
+               identifiable=identifiable, warnings=warnings)
 
 
 def predict_nm(model: ArmModel, f: Fit, q: np.ndarray) -> np.ndarray:

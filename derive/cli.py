@@ -197,6 +197,9 @@ def build_parser() -> argparse.ArgumentParser:
     p_all.add_argument("--out", default=str(REPO_GENERATED), help="output folder (default: the repository's generated/)")
     p_all.set_defaults(func=_cmd_all)
     _add_tool_commands(sub)
+    from derive.calibrate.command import add_parser as add_identify  # derive identify (issue 13)
+
+    add_identify(sub)
     return parser
 
 

@@ -117,10 +117,12 @@ def normalized_condition(a: np.ndarray) -> float:
     return float(sv[0] / sv[-1]) if sv[-1] > RANK_TOL * sv[0] else float("inf")
 
 
-def _direction_text(v: np.ndarray, names: tuple[str, ...]) -> str:
-    big = np.abs(v) >= 0.3 * np.max(np.abs(v))
-    v = v if v[np.argmax(np.abs(v))] > 0 else -v
-    return " ".join(f"{'+' if c >= 0 else '-'} {abs(c):.2f} {n}" for c, n in zip(v[big], np.array(names)[big])).lstrip("+ ")
+def _direction_text(v: np.ndarray, names: tuple[str, ...], rel: float = 1e-3) -> str:
+    """A direction of x (in its own units: kg*m, N*m) as a signed combination, largest entry 1."""
+    v = v / np.max(np.abs(v))
+    big = np.abs(v) >= rel
+    terms = [f"{c:.3g} {n}" for c, n in zip(v[big], np.array(names)[big])]
+    return " ".join(t if i == 0 else ("- " + t[1:] if t.startswith("-") else "+ " + t) for i, t in enumerate(terms))
 
 
 def _per_axis_rms(res: np.ndarray, cells: np.ndarray) -> np.ndarray:
@@ -170,11 +172,11 @@ def fit(model: ArmModel, q: np.ndarray, z_nm: np.ndarray) -> Fit:
     x = x0 + s * u
     for k in np.argsort(lam):
         if not excited[k]:
-            warnings.append(f"not excited: the data do not determine {_direction_text(v[:, k], names)} "
-                            "(kept at the model value)")
+            warnings.append(f"not excited: the data do not determine the direction {_direction_text(s * v[:, k], names)} "
+                            "(kept at the model value along it)")
         elif lam[k] < sigma**2:
             warnings.append(f"weakly excited: the prior toward the model dominates along "
-                            f"{_direction_text(v[:, k], names)}")
+                            f"{_direction_text(s * v[:, k], names)}")
     null = v[:, ~excited]
     identifiable = np.sum(null**2, axis=1) < 1e-12  # x_i is orthogonal to every unexcited direction
     res_after = z - a @ x

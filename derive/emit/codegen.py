@@ -38,6 +38,7 @@ from derive.symbolic import pointing as pnt
 from derive.symbolic.arms import mirror_map
 from derive.model.parse import ARMS
 from derive.symbolic.arms import load_model
+from derive.emit.c_sensors import sensors_context
 from derive.symbolic.symbols import COM, DISTANCES, FRAME_ORIGIN, G, LINK_NAMES, MASS, PAYLOAD, Q, model_symbols, parameter_values
 
 #: Bump when the generated C changes for a reason other than the model data.
@@ -48,7 +49,7 @@ OUTPUT_FILES = ("ade_arm.h", "ade_arm.c", "CMakeLists.txt", "Makefile")
 #: context its function returns (merged over the main spec), and declared in ade_arm.h through a
 #: header fragment templates/c/<stem>.h.j2. Separate units keep the firmware budget of ade_arm.o
 #: measurable, and let a firmware that never calls them drop them at link time.
-EXTRA_UNITS: tuple[tuple[str, Callable[[], dict[str, object]]], ...] = ()
+EXTRA_UNITS: tuple[tuple[str, Callable[[], dict[str, object]]], ...] = (("ade_sensors.c", sensors_context),)
 
 _FUNCS = {"sin": "ADE_SIN", "cos": "ADE_COS", "atan2": "ADE_ATAN2", "acos": "ADE_ACOS", "sqrt": "ADE_SQRT"}
 #: Local symbols of the IK helpers: cos/sin of theta3 and theta4.

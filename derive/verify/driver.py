@@ -12,7 +12,7 @@ import numpy as np
 
 from derive.verify import document as docmod
 from derive.verify import gravity_items, gravity_tables, ik_items, jacobian_items, kinematics_items, mass_items
-from derive.verify import pointing_items, workspace_items
+from derive.verify import pointing_items, regressor_items, workspace_items
 from derive.verify.common import SEED, Doc
 
 #: The ids of the document items, in the document's order, then the extra items.
@@ -22,7 +22,7 @@ SPEC_IDS = (
     "pointing.solution1", "pointing.solution2", "ik.simplified", "workspace.xmin", "workspace.xmax",
     "gravity.formula", "gravity.table.model", "gravity.table.measured",
 )
-EXTRA_IDS = ("mass.gripper_block", "mass.finger_frames")
+EXTRA_IDS = ("mass.gripper_block", "mass.finger_frames", "regressor.base_parameters", "sensors.torque_sign")
 ITEM_IDS = SPEC_IDS + EXTRA_IDS
 
 Check = Callable[[str, Doc, np.random.Generator], dict]
@@ -38,6 +38,8 @@ _BY_ID: dict[str, Check] = {
     "gravity.table.measured": lambda i, d, r: gravity_tables.check_gravity_measured_table(d),
     "mass.gripper_block": lambda i, d, r: mass_items.check_gripper_block(d),
     "mass.finger_frames": lambda i, d, r: mass_items.check_finger_frames(d),
+    "regressor.base_parameters": lambda i, d, r: regressor_items.check_base_parameters(d, r),
+    "sensors.torque_sign": lambda i, d, r: regressor_items.check_torque_sign(d),
 }
 _BY_PREFIX: dict[str, Check] = {
     "fk.": kinematics_items.check_fk,

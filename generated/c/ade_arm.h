@@ -3,7 +3,7 @@
  *
  * GENERATED FILE -- do not edit. Regenerate with `derive all` (templates/c/ade_arm.h.j2).
  * Generator: derive 0.1.0 / codegen c-2
- * Model data (derive/data/model.toml) sha256: 5698df9be5deee80f86650bbbdbeda2c1abaa6e1f38cd0ba87c7489ac3ecf778
+ * Model data (derive/data/model.toml) sha256: 729dfa14616745e2b48b13774a43392377f54d84953f9bacac6f3e393a8c86e4
  *
  * C99; needs only <math.h> (libm). No heap, no I/O, no global mutable state, re-entrant,
  * bounded loops, no recursion.
@@ -108,6 +108,21 @@ ade_status ade_ik(ade_arm arm, const ade_real target[3], const ade_real q_seed[4
 /* ADE_OK if every joint is within [q_min, q_max] ('Limitations des axes', p. 5; bounds included),
  * ADE_E_LIMITS otherwise; ADE_E_ARG, ADE_E_NONFINITE. */
 ade_status ade_check_limits(ade_arm arm, const ade_real q[4]);
+
+/* ---- Sensor conventions (ade_sensors.c; docs/identify.md) ----
+ * Position: q = position_sign * sensor + position_offset (rad, per joint). The document (p. 5): the
+ * tilt joint turns opposite to its position sensor on both arms, the roll joint on the right arm.
+ * Torque: tau = torque_sign * torque_nm_per_unit * (raw - torque_offset), where tau is the HOLDING
+ * torque (N*m, the sign of ade_gravity: what the motors apply to hold the arm) and raw the reading in
+ * sensor units (0.00086029 N*m/unit axes 1-2, 0.000546185 axes 3-4, p. 21). The torque signs and the
+ * offsets come from the model data (derive identify calibrates them; generated/verification.md says
+ * which signs the document's data decide and which are hypotheses).
+ * Each pair is an exact inverse up to rounding. Returns ADE_OK, ADE_E_ARG (NULL pointer, unknown
+ * arm), ADE_E_NONFINITE (NaN/Inf input, or a result that would overflow); outputs untouched on error. */
+ade_status ade_sensor_to_q(ade_arm arm, const ade_real sensor_rad[4], ade_real q[4]);
+ade_status ade_q_to_sensor(ade_arm arm, const ade_real q[4], ade_real sensor_rad[4]);
+ade_status ade_sensor_to_torque(ade_arm arm, const ade_real raw[4], ade_real tau[4]);
+ade_status ade_torque_to_sensor(ade_arm arm, const ade_real tau[4], ade_real raw[4]);
 
 #ifdef __cplusplus
 }

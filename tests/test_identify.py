@@ -1,0 +1,138 @@
+"""derive identify: synthetic recovery (coverage of the stated uncertainty), the calibrated model's
+predictions at fresh poses, malformed CSV errors (file and 1-based line), and the example file."""
+
+import argparse
+import dataclasses
+import tomllib
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from derive.calibrate import command
+from derive.calibrate.calibrated import calibrated_raw, model_from_raw
+from derive.calibrate.fit import fit, measured_nm
+from derive.calibrate.plan import conditioning, plan_poses
+from derive.calibrate.readings import HEADER, format_readings, parse_readings
+from derive.model.parse import Body, DATA_FILE
+from derive.numeric import sensors
+from derive.numeric.api import gravity_torque
+from derive.symbolic.arms import load_model
+from derive.symbolic.regressor import base_values
+
+SIGMA_NM = 0.05
+SEEDS = 30
+EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "document_readings.csv"
+
+
+def _true_model(seed: int):
+    """CAD perturbed: every gravity link's COM moved by up to 15 mm, torque offsets of a few hundred units."""
+    rng = np.random.default_rng(seed)
+    m = load_model("left")
+    bodies = dict(m.bodies)
+    for name in m.gravity_links:
+        b = bodies[name]
+        bodies[name] = Body(b.name, b.frame, b.mass, tuple(np.add(b.com, rng.uniform(-0.015, 0.015, 3))), b.inertia)
+    return dataclasses.replace(m, bodies=bodies, torque_offset_units=tuple(rng.uniform(-400, 400, 4)))
+
+
+@pytest.fixture(scope="module")
+def campaign():
+    """A true model, 8 planned poses measured twice, and 30 noisy campaigns made through
+    torque_to_sensor_units (noise sigma in N*m)."""
+    true = _true_model(7)
+    cad = load_model("left")
+    q = np.repeat(plan_poses(cad, 8), 2, axis=0)
+    tau = gravity_torque(q, true)
+    raws = [sensors.torque_to_sensor_units(tau + np.random.default_rng(100 + s).normal(0, SIGMA_NM, tau.shape), true)
+            for s in range(SEEDS)]
+    return true, cad, q, raws
+
+
+def test_recovery_coverage(campaign):
+    """|fitted - true| <= 1.96 u for about 95 % of (seed, parameter) pairs, base parameters and offsets."""
+    true, cad, q, raws = campaign
+    truth = np.concatenate([base_values(true), np.array(true.torque_nm_per_unit) * np.array(true.torque_sign)
+                            * np.array(true.torque_offset_units)])
+    z, sig = [], []
+    for raw in raws:
+        f = fit(cad, q, measured_nm(cad, raw))
+        assert not f.warnings and f.rank == len(truth)
+        z.append((f.x - truth) / f.uncertainty)
+        sig.append(f.sigma_nm)
+    inside = np.mean(np.abs(np.array(z)) <= 1.96)
+    assert 0.89 <= inside <= 0.995, inside
+    assert abs(np.median(sig) / SIGMA_NM - 1) < 0.15
+
+
+def test_calibrated_model_predicts_fresh_poses(campaign):
+    true, cad, q, raws = campaign
+    f = fit(cad, q, measured_nm(cad, raws[0]))
+    calibrated = model_from_raw(calibrated_raw(cad, f), "left")
+    fresh = np.random.default_rng(5).uniform(np.array(cad.q_min) + 0.2, np.array(cad.q_max) - 0.2, (50, 4))
+    err = gravity_torque(fresh, calibrated) - gravity_torque(fresh, true)
+    assert np.max(np.abs(err)) <= 3 * SIGMA_NM
+    np.testing.assert_allclose(calibrated.torque_offset_units, true.torque_offset_units, atol=3 * SIGMA_NM / 0.000546185)
+    for name in cad.gravity_links:  # only the COMs changed; the masses and inertias are the CAD ones
+        assert calibrated.bodies[name].mass == cad.bodies[name].mass
+        assert calibrated.bodies[name].inertia == cad.bodies[name].inertia
+
+
+def test_plan_beats_the_documents_poses():
+    cad = load_model("left")
+    plan = conditioning(cad, plan_poses(cad, 6))
+    doc = conditioning(cad, np.radians(command.DOCUMENT_POSES_DEG))
+    assert plan["rank"] == plan["unknowns"] and doc["rank"] < doc["unknowns"]
+    poses = plan_poses(cad, 6)
+    assert np.all(poses[:, 1:] >= np.array(cad.q_min)[1:] + np.radians(9.99))
+    assert np.all(poses[:, 1:] <= np.array(cad.q_max)[1:] - np.radians(9.99))
+    with pytest.raises(ValueError, match="at least"):
+        plan_poses(cad, 2)
+
+
+# ----------------------------------------------------------------------------- CSV errors
+MODELS = {a: load_model(a) for a in ("left", "right")}
+GOOD = ",".join(HEADER) + "\nleft,0,-45,10,20,1,2,3,4\n"
+
+
+@pytest.mark.parametrize("text, line, words", [
+    ("", 1, "empty file"),
+    ("arm,q1_deg,q2_deg,q3_deg,q4_deg,m1_raw,m2_raw,m3_raw\nleft,0,0,0,0,1,2,3\n", 1, "missing column(s) m4_raw"),
+    (GOOD + "left,0,abc,0,0,1,2,3,4\n", 3, "q2_deg: not a number"),
+    (GOOD + "left,0,0,0,0,1,2,x,4\n", 3, "m3_raw: not a number"),
+    (GOOD + "\nmiddle,0,0,0,0,1,2,3,4\n", 4, "unknown arm"),
+    (GOOD + "left,0,0,0,-80,1,2,3,4\n", 3, "outside the joint limits"),
+    (GOOD + "left,0,0,0,0,1,2,3\n", 3, "expected 9 cells"),
+])
+def test_malformed_csv_names_file_and_line(text, line, words):
+    with pytest.raises(ValueError) as exc:
+        parse_readings(text, "campaign.csv", MODELS)
+    assert str(exc.value).startswith(f"campaign.csv:{line}: ") and words in str(exc.value)
+
+
+def test_command_exit_status_2_on_bad_csv(tmp_path, capsys):
+    bad = tmp_path / "bad.csv"
+    bad.write_text(GOOD + "left,0,0,0,0,1,2,nan,4\n")
+    args = argparse.Namespace(csv=str(bad), out=None, arm=None, model=None, json=False, plan=None,
+                              allow_outside_limits=False)
+    assert command.run(args) == 2
+    assert f"{bad}:3: m3_raw" in capsys.readouterr().err
+
+
+def test_missing_cells_and_format_round_trip():
+    r = parse_readings(GOOD + "left,0,-90,0,0,,5,,7\n", "x.csv", MODELS)
+    assert np.isnan(r.raw[1, 0]) and np.isnan(r.raw[1, 2]) and r.count == 6 and r.lines == (2, 3)
+    again = parse_readings(format_readings("left", r.q, r.raw), "y.csv", MODELS)
+    np.testing.assert_array_equal(again.q, r.q)
+    np.testing.assert_array_equal(again.raw, r.raw)
+
+
+def test_example_file_is_the_documents_table():
+    """examples/document_readings.csv holds the measured table of document.toml, '???' as empty."""
+    doc = tomllib.loads((DATA_FILE.parent / "document.toml").read_text(encoding="utf-8"))["items"]
+    rows = np.array([[np.nan if v == "???" else float(v) for v in r] for r in doc["gravity.table.measured"]["rows"]])
+    with pytest.raises(ValueError, match="outside the joint limits"):  # theta4 = -80 deg < -43 deg (p. 5)
+        parse_readings(EXAMPLE.read_text(), str(EXAMPLE), MODELS)
+    r = parse_readings(EXAMPLE.read_text(), str(EXAMPLE), MODELS, check_limits=False)
+    np.testing.assert_array_equal(np.degrees(r.q), rows[:, :4])
+    np.testing.assert_array_equal(r.raw, rows[:, 4:])

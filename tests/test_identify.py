@@ -136,3 +136,20 @@ def test_example_file_is_the_documents_table():
     r = parse_readings(EXAMPLE.read_text(), str(EXAMPLE), MODELS, check_limits=False)
     np.testing.assert_array_equal(np.degrees(r.q), rows[:, :4])
     np.testing.assert_array_equal(r.raw, rows[:, 4:])
+
+
+def test_right_arm_calibration_goes_through_the_mirror():
+    """Right-arm readings of a true right arm (the mirror of a perturbed left arm): the calibrated file
+    stores left-arm values whose mirror predicts the true right arm's torques (noise-free readings)."""
+    from derive.symbolic.mirror import mirror_model
+
+    true_left = _true_model(11)
+    true_right = mirror_model(true_left, dataclasses.replace(load_model("right"), torque_offset_units=(50.0, -20.0, 10.0, 5.0)))
+    cad = load_model("right")
+    q = plan_poses(cad, 6)
+    raw = sensors.torque_to_sensor_units(gravity_torque(q, true_right), true_right)
+    f = fit(cad, q, measured_nm(cad, raw))
+    calibrated = model_from_raw(calibrated_raw(cad, f), "right")
+    fresh = np.random.default_rng(6).uniform(np.array(cad.q_min) + 0.2, np.array(cad.q_max) - 0.2, (30, 4))
+    np.testing.assert_allclose(gravity_torque(fresh, calibrated), gravity_torque(fresh, true_right), atol=2e-3)
+    np.testing.assert_allclose(calibrated.torque_offset_units, true_right.torque_offset_units, atol=2.0)

@@ -41,7 +41,7 @@ def test_a_change_outside_the_base_parameters_changes_no_torque():
     """Moving the pan link, or the tilt link's mass and COM z, changes no static torque (they are not
     in any base parameter); moving the forearm's COM x does."""
     m = load_model("left")
-    pan, tilt, fore = m.bodies["pan"], m.bodies["tilt"], m.bodies["forearm_with_gripper"]
+    tilt, fore = m.bodies["tilt"], m.bodies["forearm_with_gripper"]
     q = random_q("left", 20, seed=24)
     same = _moved(m, {"pan": (2.0, (0.1, -0.2, 0.3)), "tilt": (tilt.mass * 1.3, (tilt.com[0] / 1.3, tilt.com[1] / 1.3, 0.2))})
     np.testing.assert_allclose(gravity_torque(q, same), gravity_torque(q, m), atol=1e-12)
@@ -49,7 +49,6 @@ def test_a_change_outside_the_base_parameters_changes_no_torque():
     assert np.max(np.abs(gravity_torque(q, other) - gravity_torque(q, m))) > 1e-3
     assert {s.name for s in base_parameters("left").unidentifiable} == {
         "m_pan", "mc_pan_x", "mc_pan_y", "mc_pan_z", "m_tilt", "mc_tilt_z"}
-    assert pan.frame == "1"
 
 
 @pytest.mark.parametrize("arm_name", ["left", "right"])

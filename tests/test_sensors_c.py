@@ -4,7 +4,6 @@ library's status contract (NULL / unknown arm -> ADE_E_ARG, NaN/Inf or overflow 
 outputs untouched)."""
 
 import ctypes
-import dataclasses
 import sys
 from pathlib import Path
 
@@ -102,4 +101,3 @@ def test_generated_constants_are_the_model_data(arm):
     lib = cbridge.CLib("double")
     out, _ = call(lib, "ade_sensor_to_torque", ARM_ID[arm], np.array(m.torque_offset_units) + 1.0)
     np.testing.assert_allclose(out[0], np.array(m.torque_sign) * np.array(m.torque_nm_per_unit), rtol=1e-12)
-    assert dataclasses.is_dataclass(m)

@@ -7,13 +7,13 @@ Torques in N*m; readings z in the model's holding-torque sign (derive.calibrate.
 from __future__ import annotations
 
 import tomllib
-from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from derive.calibrate.fit import Fit, base_regressor, fit
+from derive.calibrate.calibrated import first_moments  # the same least-change map as calibration
+from derive.calibrate.fit import base_regressor, fit
 from derive.model.parse import ArmModel
 from derive.symbolic.kinematics import base_transforms, where
 from derive.symbolic.regressor import base_values
@@ -93,19 +93,13 @@ def _document_model_table() -> tuple[np.ndarray, np.ndarray]:
 def model_table_source(model: ArmModel) -> dict[str, Any]:
     """Can base parameters reproduce the document's model table, and is the least-change physical set
     behind them plausible (masses as printed, so positive; COM inside the assumed link box)?"""
-    from derive.calibrate.calibrated import first_moments  # the same least-change map as calibration
-
     q, tau = _document_model_table()
     y = base_regressor(model, q).reshape(-1, len(base_values(model)))
     beta0 = base_values(model)
     d, *_ = np.linalg.lstsq(y, tau.ravel() - y @ beta0, rcond=None)  # minimum-norm change
     beta = beta0 + d
     res = tau.ravel() - y @ beta
-    f = Fit(names=(), x=np.concatenate([beta, np.zeros(4)]), x_cad=np.zeros(len(beta) + 4),
-            covariance=np.zeros((len(beta) + 4,) * 2), sigma_nm=0.0, dof=0, rank=0, condition=0.0,
-            rms_before=np.zeros(4), rms_after=np.zeros(4), residual_after=res, cells=res.size,
-            identifiable=np.ones(len(beta) + 4, bool))
-    moments = first_moments(model, replace(f))
+    moments = first_moments(model, beta)
     boxes = link_boxes(model)
     links = []
     for n, body_name in zip(LINK_NAMES, model.gravity_links):

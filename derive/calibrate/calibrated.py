@@ -27,20 +27,20 @@ from derive.model.write import dump_model, read_raw
 from derive.symbolic.arms import mirror_map
 from derive.symbolic.mirror import mirror_model
 from derive.symbolic.regressor import MOMENT, base_parameters, standard_values
-from derive.symbolic.symbols import LINK_NAMES, MASS
+from derive.symbolic.symbols import LINK_NAMES
 from derive.version import __version__
 
 
-def first_moments(model: ArmModel, f: Fit) -> dict[str, np.ndarray]:
-    """Calibrated first moments m*c (kg*m) per link: the least change from the model's that gives
-    the fitted beta; links that no static torque sees keep theirs."""
+def first_moments(model: ArmModel, beta: np.ndarray) -> dict[str, np.ndarray]:
+    """First moments m*c (kg*m) per link: the least change from the model's that gives the base
+    parameters ``beta``; links that no static torque sees keep theirs."""
     bp = base_parameters(model)
     vals = standard_values(model)
     free = [s for n in LINK_NAMES for s in MOMENT[n]]
     fixed = {k: v for k, v in vals.items() if k not in free}
     p = np.array([[float(sp.diff(e, s).xreplace(fixed)) for s in free] for e in bp.expressions])
     theta = np.array([vals[s] for s in free])
-    target = f.beta - np.array([float(e.xreplace(vals)) for e in bp.expressions])
+    target = np.asarray(beta, float) - np.array([float(e.xreplace(vals)) for e in bp.expressions])
     delta = p.T @ np.linalg.solve(p @ p.T, target)
     new = theta + delta
     return {n: new[3 * i: 3 * i + 3] for i, n in enumerate(LINK_NAMES)}
@@ -49,7 +49,7 @@ def first_moments(model: ArmModel, f: Fit) -> dict[str, np.ndarray]:
 def calibrated_raw(model: ArmModel, f: Fit, source: str | Path = DATA_FILE) -> dict[str, Any]:
     """The raw mapping of the source model file with the identified quantities replaced."""
     raw = copy.deepcopy(read_raw(source))
-    moments = first_moments(model, f)
+    moments = first_moments(model, f.beta)
     flips = mirror_map(None if Path(source).resolve() == DATA_FILE else Path(source).resolve()).frame_flips
     for n, body_name in zip(LINK_NAMES, model.gravity_links):
         body = model.bodies[body_name]

@@ -16,10 +16,10 @@ import numpy as np
 
 from derive.calibrate import analysis
 from derive.calibrate.calibrated import calibrated_text
-from derive.calibrate.fit import Fit, fit, measured_nm
+from derive.calibrate.fit import Fit, fit, measured_nm, prior_scale
 from derive.calibrate.plan import conditioning, plan_poses
 from derive.calibrate.readings import Readings, read_readings
-from derive.model.parse import ARMS, ArmModel
+from derive.model.parse import ARMS, DATA_FILE, ArmModel
 from derive.symbolic.arms import load_model
 from derive.symbolic.regressor import base_parameters
 
@@ -57,6 +57,7 @@ def fit_report(model: ArmModel, r: Readings, f: Fit, sha: str) -> dict[str, Any]
     loo = analysis.leave_one_pose_out(model, r.q, z) if len(r.q) > 1 else np.full(z.shape, np.nan)
     scale = np.array(model.torque_sign) * np.array(model.torque_nm_per_unit)
     nb, u = f.n_base, f.uncertainty
+    prior = prior_scale(f.x_cad[:nb])
     bp = base_parameters(model)
     signs = analysis.sign_choices(model, r.q, z)
     joints = [{
@@ -68,7 +69,7 @@ def fit_report(model: ArmModel, r: Readings, f: Fit, sha: str) -> dict[str, Any]
     } for j in range(4)]
     params = [{
         "name": n, "expression": str(e), "fitted": float(f.x[i]), "fitted_u": float(u[i]),
-        "cad": float(f.x_cad[i]), "cad_prior_u": float(abs(f.x_cad[i]) * 0 + _prior(f, i)),
+        "cad": float(f.x_cad[i]), "cad_prior_u": float(prior[i]),
         "identifiable": bool(f.identifiable[i]),
     } for i, (n, e) in enumerate(zip(bp.names, bp.expressions))]
     return {
@@ -83,12 +84,6 @@ def fit_report(model: ArmModel, r: Readings, f: Fit, sha: str) -> dict[str, Any]
         "leave_one_pose_out_nm": [{"line": ln, "residual_nm": [_num(v) for v in row]} for ln, row in zip(r.lines, loo)],
         "warnings": f.warnings,
     }
-
-
-def _prior(f: Fit, i: int) -> float:
-    from derive.calibrate.fit import prior_scale
-
-    return float(prior_scale(f.x_cad[: f.n_base])[i])
 
 
 def _print_fit(rep: dict[str, Any]) -> None:
@@ -166,6 +161,4 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _default_source() -> Path:
-    from derive.model.parse import DATA_FILE
-
     return DATA_FILE

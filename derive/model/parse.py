@@ -83,7 +83,7 @@ class ArmModel:
     position_sign: tuple[float, float, float, float]
     torque_nm_per_unit: tuple[float, float, float, float]
     data_hash: str
-    #: q = position_sign * sensor + position_offset (rad); 0 unless a calibration identified it.
+    #: q = position_sign * sensor + position_offset (rad); 0 by default (a stated assumption).
     position_offset: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
     #: holding torque tau = torque_sign * torque_nm_per_unit * (raw - torque_offset_units) (N*m).
     torque_sign: tuple[float, float, float, float] = (1.0, 1.0, 1.0, 1.0)

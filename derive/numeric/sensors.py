@@ -4,7 +4,7 @@ Model data (``[sensors]`` of the model file, docs/identify.md):
 
 * position: ``q = position_sign * sensor + position_offset`` (rad). The document (p. 5): the tilt
   joint turns opposite to its position sensor on both arms, the roll joint opposite to its sensor on
-  the right arm. Offsets are 0 unless a calibration identified them.
+  the right arm. Position offsets are 0 by default (stated; derive identify does not fit them).
 * torque: ``tau = torque_sign * torque_nm_per_unit * (raw - torque_offset_units)``, where ``tau`` is
   the toolkit's HOLDING torque (N*m, tau = dV/dq, docs/conventions.md) and ``raw`` the sensor reading
   in its own units (0.00086029 N*m per unit on axes 1-2, 0.000546185 on axes 3-4, p. 21). A sign of

@@ -1,6 +1,6 @@
 # GENERATED FILE -- do not edit. Regenerate with `derive all` (templates/c/Makefile.j2).
 # Generator: derive 0.1.0 / codegen c-2
-# Model data sha256: 729dfa14616745e2b48b13774a43392377f54d84953f9bacac6f3e393a8c86e4
+# Model data sha256: badb18fa06878882d8a8acbce406f6e77008a238f802ac6b00239b3530d6db61
 #
 # Plain Makefile for the ADE arm C99 library: `make` builds libade_arm.a (double);
 # `make SINGLE=1` builds the float variant (defines ADE_SINGLE_PRECISION; callers must define it too).

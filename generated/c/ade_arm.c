@@ -3,7 +3,7 @@
  *
  * GENERATED FILE -- do not edit. Regenerate with `derive all` (templates/c/ade_arm.c.j2).
  * Generator: derive 0.1.0 / codegen c-2
- * Model data (derive/data/model.toml) sha256: 729dfa14616745e2b48b13774a43392377f54d84953f9bacac6f3e393a8c86e4
+ * Model data (derive/data/model.toml) sha256: badb18fa06878882d8a8acbce406f6e77008a238f802ac6b00239b3530d6db61
  *
  * Expression bodies: the SymPy expressions of derive.symbolic.kinematics, derive.symbolic.gravity and derive.symbolic.pointing
  * after common-subexpression elimination (sympy.cse); t<n> are the shared subexpressions.

@@ -3,7 +3,7 @@
  *
  * GENERATED FILE -- do not edit. Regenerate with `derive all` (templates/c/ade_arm.h.j2).
  * Generator: derive 0.1.0 / codegen c-2
- * Model data (derive/data/model.toml) sha256: 729dfa14616745e2b48b13774a43392377f54d84953f9bacac6f3e393a8c86e4
+ * Model data (derive/data/model.toml) sha256: badb18fa06878882d8a8acbce406f6e77008a238f802ac6b00239b3530d6db61
  *
  * C99; needs only <math.h> (libm). No heap, no I/O, no global mutable state, re-entrant,
  * bounded loops, no recursion.
@@ -115,7 +115,7 @@ ade_status ade_check_limits(ade_arm arm, const ade_real q[4]);
  * Torque: tau = torque_sign * torque_nm_per_unit * (raw - torque_offset), where tau is the HOLDING
  * torque (N*m, the sign of ade_gravity: what the motors apply to hold the arm) and raw the reading in
  * sensor units (0.00086029 N*m/unit axes 1-2, 0.000546185 axes 3-4, p. 21). The torque signs and the
- * offsets come from the model data (derive identify calibrates them; generated/verification.md says
+ * offsets come from the model data (derive identify calibrates the torque offsets; generated/verification.md says
  * which signs the document's data decide and which are hypotheses).
  * Each pair is an exact inverse up to rounding. Returns ADE_OK, ADE_E_ARG (NULL pointer, unknown
  * arm), ADE_E_NONFINITE (NaN/Inf input, or a result that would overflow); outputs untouched on error. */

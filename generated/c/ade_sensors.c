@@ -3,7 +3,7 @@
  *
  * GENERATED FILE -- do not edit. Regenerate with `derive all` (templates/c/ade_sensors.c.j2).
  * Generator: derive 0.1.0 / codegen c-2
- * Model data sha256: 729dfa14616745e2b48b13774a43392377f54d84953f9bacac6f3e393a8c86e4
+ * Model data sha256: badb18fa06878882d8a8acbce406f6e77008a238f802ac6b00239b3530d6db61
  *
  * The formulas and signs are stated in ade_arm.h ("Sensor conventions"); the numbers are the
  * [sensors] table of the model data. No state: constant tables only.

@@ -39,6 +39,7 @@ from derive.symbolic import pointing as pnt
 from derive.model.parse import ARMS, ArmModel
 from derive.symbolic.arms import load_model, mirror_map_of, per_structure, resolve
 from derive.native.resources import templates_dir
+from derive.emit.c_sensors import sensors_context
 from derive.symbolic.symbols import COM, DISTANCES, FRAME_ORIGIN, G, LINK_NAMES, MASS, PAYLOAD, Q, model_symbols, parameter_values
 
 #: Bump when the generated C changes for a reason other than the model data.
@@ -56,7 +57,7 @@ OUTPUT_FILES = ("ade_arm.h", "ade_arm.c", "CMakeLists.txt", "Makefile", "ade_arm
 #: The context function takes the models being emitted, {"left": ArmModel, "right": ArmModel}; one
 #: without parameters can only be emitted for the shipped model data (see :func:`_unit_context`).
 UnitContext = Callable[..., dict[str, object]]
-EXTRA_UNITS: tuple[tuple[str, UnitContext], ...] = ()
+EXTRA_UNITS: tuple[tuple[str, UnitContext], ...] = (("ade_sensors.c", sensors_context),)
 Models = Mapping[str, ArmModel]
 
 _FUNCS = {"sin": "ADE_SIN", "cos": "ADE_COS", "atan2": "ADE_ATAN2", "acos": "ADE_ACOS", "sqrt": "ADE_SQRT"}

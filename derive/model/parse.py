@@ -97,6 +97,11 @@ class ArmModel:
     position_sign: tuple[float, float, float, float]
     torque_nm_per_unit: tuple[float, float, float, float]
     data_hash: str
+    #: q = position_sign * sensor + position_offset (rad); 0 by default (a stated assumption).
+    position_offset: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
+    #: holding torque tau = torque_sign * torque_nm_per_unit * (raw - torque_offset_units) (N*m).
+    torque_sign: tuple[float, float, float, float] = (1.0, 1.0, 1.0, 1.0)
+    torque_offset_units: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
 
     @cached_property
     def key(self) -> tuple:
@@ -231,11 +236,27 @@ def _positive(value: Any, field: str) -> float:
     return x
 
 
-def _parse_sensors(raw: Mapping[str, Any]) -> tuple[dict[str, tuple[float, ...]], tuple[float, ...]]:
-    sensors = ck.table(raw["sensors"], "sensors", ("position_sign", "torque_nm_per_unit"))
-    signs = ck.table(sensors["position_sign"], "sensors.position_sign", ARMS)
-    per_arm = {a: ck.vector(signs[a], 4, f"sensors.position_sign.{a}", _sign) for a in ARMS}
-    return per_arm, ck.vector(sensors["torque_nm_per_unit"], 4, "sensors.torque_nm_per_unit", _positive)
+def _per_arm(sensors: Mapping[str, Any], key: str, item: Any, default: float | None = None) -> dict[str, tuple[float, ...]]:
+    """``[sensors.<key>]``: a 4-vector per arm, each entry checked by ``item``; all ``default`` when
+    the file omits the table (an optional key)."""
+    if key not in sensors and default is not None:
+        return {a: (default,) * 4 for a in ARMS}
+    per = ck.table(sensors[key], f"sensors.{key}", ARMS)
+    return {a: ck.vector(per[a], 4, f"sensors.{key}.{a}", item) for a in ARMS}
+
+
+def _parse_sensors(raw: Mapping[str, Any]) -> dict[str, Any]:
+    """The [sensors] table: position signs (and offsets, rad, default 0) per arm, the torque scale
+    (N*m per unit, shared), torque signs (default +1) and offsets (sensor units, default 0) per arm."""
+    sensors = ck.table(raw["sensors"], "sensors", ("position_sign", "torque_nm_per_unit"),
+                       ("position_offset", "torque_sign", "torque_offset_units"))
+    return {
+        "position_sign": _per_arm(sensors, "position_sign", _sign),
+        "position_offset": _per_arm(sensors, "position_offset", ck.angle, 0.0),
+        "torque_nm_per_unit": ck.vector(sensors["torque_nm_per_unit"], 4, "sensors.torque_nm_per_unit", _positive),
+        "torque_sign": _per_arm(sensors, "torque_sign", _sign, 1.0),
+        "torque_offset_units": _per_arm(sensors, "torque_offset_units", ck.real, 0.0),
+    }
 
 
 def _check_schema(raw: Any) -> None:
@@ -260,7 +281,6 @@ def parse_model_data(raw: Mapping[str, Any], data_hash: str = "") -> dict[str, A
     bodies_table = ck.table(raw["bodies"], "bodies", BODY_NAMES)
     bodies = {n: _body(n, bodies_table[n]) for n in BODY_NAMES}
     g, direction, links = _parse_gravity(raw, bodies)
-    signs, torque = _parse_sensors(raw)
     return {
         "distances": distances,
         "per_arm": _parse_arms(raw, distances),
@@ -270,8 +290,7 @@ def parse_model_data(raw: Mapping[str, Any], data_hash: str = "") -> dict[str, A
         "g": g,
         "direction": direction,
         "links": links,
-        "position_sign": signs,
-        "torque_nm_per_unit": torque,
+        **_parse_sensors(raw),
         "hash": data_hash,
     }
 
@@ -314,6 +333,9 @@ def arm_model(arm: str, p: Mapping[str, Any], frames: Mapping[str, FixedFrame], 
         position_sign=p["position_sign"][arm],
         torque_nm_per_unit=p["torque_nm_per_unit"],
         data_hash=p["hash"],
+        position_offset=p["position_offset"][arm],
+        torque_sign=p["torque_sign"][arm],
+        torque_offset_units=p["torque_offset_units"][arm],
     )
 
 

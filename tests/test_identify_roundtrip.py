@@ -2,8 +2,7 @@
 Python gravity (both arms), and the calibrated file is complete (it loads; only the COMs of the
 gravity links and the identified arm's torque offsets differ from the source model).
 
-`derive all --model FILE` (generate_all(root, model_path=...)) is not on this branch: the C is written
-with derive.emit.codegen.write_c while the default model file points at the calibrated one.
+The C comes from the user's command, `derive all --model calibrated.toml --out DIR`.
 """
 
 import argparse
@@ -13,7 +12,7 @@ import numpy as np
 import pytest
 
 from derive.calibrate import command
-from derive.emit import codegen
+from derive import cli
 from derive.model.write import read_raw
 from derive.native import cbridge
 from derive.numeric.api import gravity_torque
@@ -32,23 +31,11 @@ def calibrated(tmp_path_factory):
     return out, path
 
 
-def _clear_caches() -> None:
-    for fn in (codegen.arm_spec, codegen.ik_structure, codegen.mirror_spec, arms._load, arms.mirror_map):
-        fn.cache_clear()
-
-
 @pytest.fixture(scope="module")
 def c_library(calibrated):
     out, path = calibrated
-    mp = pytest.MonkeyPatch()
-    mp.setattr(arms, "DATA_FILE", path)  # load_model(arm) now reads the calibrated file
-    _clear_caches()
-    try:
-        codegen.write_c(out)
-    finally:
-        mp.undo()
-        _clear_caches()
-    return cbridge.CLib("double", source_dir=out / "c")
+    assert cli.main(["all", "--model", str(path), "--out", str(out / "gen")]) == 0
+    return cbridge.CLib("double", source_dir=out / "gen" / "c")
 
 
 def test_c_gravity_equals_calibrated_python_gravity(calibrated, c_library, arm):

@@ -31,13 +31,14 @@ from derive.verify.ik_items import ik_errors, ik_tolerance
 from derive.verify.jacobian_items import document_jacobian, tool_in_frames, where_jacobian_in_tool
 from derive.verify.mass_items import finger_orientation_search
 from derive.verify.pointing_items import pointing_error, pointing_targets
-from derive.verify.report import compact_json, errata_markdown, render_markdown, summary_line, to_json, write_reports
+from derive.verify.report import (approximations_markdown, errata_markdown, errata_summary, render_markdown, summary_line,
+                                  to_json, with_causes, write_reports)
 from derive.verify.workspace_items import document_closed_form
 
 __all__ = [
     "ARM", "SEED", "STATUSES", "SPEC_IDS", "EXTRA_IDS", "ITEM_IDS", "check", "verify_all", "num",
     "compare_matrices", "document_gravity_formula", "gravity_variants", "holding_torque", "ik_errors",
     "ik_tolerance", "document_jacobian", "tool_in_frames", "where_jacobian_in_tool", "finger_orientation_search",
-    "pointing_error", "pointing_targets", "compact_json", "errata_markdown", "render_markdown", "summary_line",
+    "pointing_error", "pointing_targets", "approximations_markdown", "errata_markdown", "errata_summary", "with_causes", "render_markdown", "summary_line",
     "to_json", "write_reports", "document_closed_form",
 ]

@@ -206,22 +206,26 @@ def _axis_fits(conv: np.ndarray, ours: np.ndarray, doc_model: np.ndarray) -> lis
         s_ours, rms_ours, max_ours = _fit_sign(conv[:, k], ours[:, k])
         s_doc, rms_doc, max_doc = _fit_sign(conv[:, k], doc_model[:, k])
         raw_rms = float(np.sqrt(np.nanmean((conv[:, k] - ours[:, k]) ** 2)))
+        flipped = float(np.sqrt(np.nanmean((conv[:, k] + ours[:, k]) ** 2)))
         axes.append({"axis": f"M{k + 1}z", "sign_vs_our_M": s_ours, "rms_vs_our_M": rms_ours, "max_vs_our_M": max_ours,
-                     "rms_vs_our_M_without_sign_fit": raw_rms, "sign_vs_document_model": s_doc,
+                     "rms_vs_our_M_without_sign_fit": raw_rms, "rms_if_sign_plus": raw_rms, "rms_if_sign_minus": flipped,
+                     "sign_vs_document_model": s_doc,
                      "rms_vs_document_model": rms_doc, "max_vs_document_model": max_doc,
                      "cells_used": int(np.sum(np.isfinite(conv[:, k])))})
     return axes
 
 
-def _measured_detail(flagged: list[dict], problems: list[str], unknown: int, axes: list[dict]) -> str:
+def _measured_detail(flagged: list[dict], problems: list[str], unknown: int, axes: list[dict], poses: int) -> str:
     return ((f"{len(flagged)} printed N*m cell(s) differ from raw*factor: "
              + ", ".join(f"row {f['row']} {f['axis']}" for f in flagged) if flagged else
              "every printed N*m cell equals raw*factor (relative tolerance 1e-5)")
             + ("; " + "; ".join(problems) if problems else "")
-            + f"; {unknown} unknown cell(s) '???' excluded; measured vs our M (= -tau), sign fitted per axis "
-            "(+1: the sensor reads M, the torque gravity applies; -1: it reads the holding torque tau; 0: model is "
-            "zero there, sign undetermined): "
-            + ", ".join(f"{a['axis']} sign {a['sign_vs_our_M']:+.0f} rms {a['rms_vs_our_M']:.3f}" for a in axes)
+            + f"; {unknown} unknown cell(s) '???' excluded; the sensor sign per axis is a HYPOTHESIS from "
+            f"{poses} poses: measured vs our M (= -tau), rms residual under each sign choice (+1: the sensor reads M, "
+            "the torque gravity applies; -1: it reads the holding torque tau; 0: model is zero there, sign "
+            "undetermined): "
+            + ", ".join(f"{a['axis']} sign {a['sign_vs_our_M']:+.0f} (rms {a['rms_if_sign_plus']:.3f} if +1, "
+                        f"{a['rms_if_sign_minus']:.3f} if -1)" for a in axes)
             + " N*m; vs the document's model table: "
             + ", ".join(f"{a['axis']} sign {a['sign_vs_document_model']:+.0f} rms {a['rms_vs_document_model']:.3f}"
                         for a in axes)
@@ -252,4 +256,4 @@ def check_gravity_measured_table(doc: Doc) -> dict:
                "our_M_Nm": ours.tolist()}
     document = {k: it[k] for k in ("columns", "rows", "rows_nm", "conversion")}
     return make_item("gravity.table.measured", it, status, document, derived, _measured_detail(flagged, problems,
-                                                                                                  unknown, axes))
+                                                                                                  unknown, axes, len(conv)))

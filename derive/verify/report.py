@@ -1,7 +1,10 @@
 """The verification report: generated/verification.json (items, sorted keys, floats via num()) and
-verification.md (templates/verification.md.j2), the README errata table and a one-line summary.
+verification.md (templates/verification.md.j2: per item the cause in one sentence, the printed and the
+correct expressions typeset with sympy.latex, the numbers that decide the status; no JSON), the errata
+tables of the README and docs/verification.md, and a one-line summary.
 
-Output is deterministic: no timestamps, fixed random seeds in the checks, sorted JSON keys.
+Output is deterministic: no timestamps, fixed random seeds in the checks and in the cause search
+(derive.verify.explain), sorted JSON keys.
 """
 
 from __future__ import annotations
@@ -10,8 +13,11 @@ import json
 from pathlib import Path
 from typing import Any, Mapping
 
-from derive.verify.common import STATUSES, clean
-from derive.verify.driver import verify_all
+import numpy as np
+
+from derive.verify.causes import describe
+from derive.verify.common import SEED, STATUSES, clean
+from derive.verify.driver import ITEM_IDS, verify_all
 
 TEMPLATES = Path(__file__).resolve().parents[2] / "templates"
 
@@ -21,48 +27,28 @@ def to_json(items: list[dict]) -> str:
     return json.dumps(clean(items), indent=2, sort_keys=True, ensure_ascii=False) + "\n"
 
 
-def _one_line(text: str, limit: int = 160) -> str:
-    """The first '; '-separated clause of ``text`` outside brackets, cut to ``limit`` characters."""
-    depth, first = 0, text
-    for k, ch in enumerate(text):
-        depth += ch in "([{"
-        depth -= ch in ")]}"
-        if depth == 0 and text.startswith("; ", k):
-            first = text[:k]
-            break
-    return first if len(first) <= limit else first[: limit - 1] + "…"
-
-
 def _md_cell(text: Any) -> str:
     s = text if isinstance(text, str) else json.dumps(text, sort_keys=True, ensure_ascii=False)
     return s.replace("|", "\\|").replace("\n", " ")
 
 
 def errata_markdown(items: list[dict]) -> str:
-    """Markdown table: id -> what is wrong -> correct expression, for mismatches and approximations."""
-    lines = ["| id | status | what is wrong | correct |", "| --- | --- | --- | --- |"]
-    for it in items:
-        if it["status"] == "match":
-            continue
-        correct = it["derived"].get("correct", "")
-        if not isinstance(correct, str):
-            correct = "see generated/verification.json"
-        lines.append(f"| `{it['id']}` | {it['status']} | {_md_cell(_one_line(it['detail'], 300))} | {_md_cell(correct)} |")
+    """Markdown table of the mismatches (the errata): id -> cause in one sentence."""
+    lines = ["| id | cause |", "| --- | --- |"]
+    lines += [f"| `{it['id']}` | {_md_cell(it['cause'])} |" for it in items if it["status"] == "mismatch"]
     return "\n".join(lines) + "\n"
 
 
-def compact_json(obj: Any, indent: int = 0) -> str:
-    """JSON with dicts indented and lists of scalars (matrix rows, vectors) on one line."""
-    pad, inner = " " * indent, " " * (indent + 2)
-    if isinstance(obj, dict):
-        if not obj:
-            return "{}"
-        body = ",\n".join(f"{inner}{json.dumps(k, ensure_ascii=False)}: {compact_json(obj[k], indent + 2)}"
-                          for k in sorted(obj))
-        return "{\n" + body + "\n" + pad + "}"
-    if isinstance(obj, list) and any(isinstance(v, (dict, list)) for v in obj):
-        return "[\n" + ",\n".join(inner + compact_json(v, indent + 2) for v in obj) + "\n" + pad + "]"
-    return json.dumps(obj, ensure_ascii=False)
+def approximations_markdown(items: list[dict]) -> str:
+    """Markdown table of the approximate items (correct as approximations): id -> cause."""
+    lines = ["| id | what the approximation is |", "| --- | --- |"]
+    lines += [f"| `{it['id']}` | {_md_cell(it['cause'])} |" for it in items if it["status"] == "approximate"]
+    return "\n".join(lines) + "\n"
+
+
+def errata_summary(items: list[dict]) -> str:
+    """The README's short errata list: one line per mismatch, its cause."""
+    return "\n".join(f"- `{it['id']}`: {it['cause']}" for it in items if it["status"] == "mismatch") + "\n"
 
 
 def _torque_tables(by_id: Mapping[str, dict]) -> dict[str, list[list[str]]]:
@@ -82,29 +68,40 @@ def _torque_tables(by_id: Mapping[str, dict]) -> dict[str, list[list[str]]]:
     return {"gravity": out}
 
 
-def render_markdown(items: list[dict]) -> str:
-    """verification.md from templates/verification.md.j2."""
+def with_causes(items: list[dict]) -> list[tuple[dict, dict]]:
+    """(item with its "cause" sentence added, its description: cause, formulas, numbers) for every item;
+    the cause search of each item draws from its own generator (SEED, 1000 + index of the id)."""
+    out = []
+    for it in items:
+        rng = np.random.default_rng([SEED, 1000 + ITEM_IDS.index(it["id"])])
+        d = describe(it, rng)
+        out.append(({**it, "cause": d["cause"]}, d))
+    return out
+
+
+def render_markdown(described: list[tuple[dict, dict]]) -> str:
+    """verification.md from templates/verification.md.j2, for the output of with_causes()."""
     import jinja2
 
     env = jinja2.Environment(loader=jinja2.FileSystemLoader(str(TEMPLATES)), keep_trailing_newline=True,
                              undefined=jinja2.StrictUndefined, autoescape=False)
     env.filters["cell"] = _md_cell
-    env.filters["one_line"] = _one_line
-    env.filters["pretty"] = compact_json
+    items = [it for it, _ in described]
     counts = {s: sum(1 for i in items if i["status"] == s) for s in STATUSES}
     tables = _torque_tables({i["id"]: i for i in items})
-    return env.get_template("verification.md.j2").render(items=items, counts=counts, errata=errata_markdown(items),
-                                                          tables=tables)
+    return env.get_template("verification.md.j2").render(
+        described=described, items=items, counts=counts, errata=errata_markdown(items),
+        approximations=approximations_markdown(items), tables=tables)
 
 
 def write_reports(out_root: Path) -> list[Path]:
     """Write verification.json and verification.md into ``out_root`` (deterministic); return the paths."""
     out_root = Path(out_root)
     out_root.mkdir(parents=True, exist_ok=True)
-    items = clean(verify_all())
+    described = with_causes(clean(verify_all()))
     j, m = out_root / "verification.json", out_root / "verification.md"
-    j.write_text(to_json(items), encoding="utf-8")
-    m.write_text(render_markdown(items), encoding="utf-8")
+    j.write_text(to_json([it for it, _ in described]), encoding="utf-8")
+    m.write_text(render_markdown(described), encoding="utf-8")
     return [j, m]
 
 

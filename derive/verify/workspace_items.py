@@ -44,6 +44,13 @@ def document_closed_form(it: Mapping[str, Any]) -> float:
     return float(x.xreplace(values).evalf())
 
 
+def _rounds_to(value: float, printed: str | float) -> bool:
+    """Does ``value`` rounded to the printed number of decimals give the printed number?"""
+    text = str(printed)
+    decimals = len(text.split(".")[1]) if "." in text else 0
+    return round(value, decimals) == float(text)
+
+
 def _tiny(x: float) -> str:
     return "< 1e-12" if abs(x) < 1e-12 else f"{x:.1e}"
 
@@ -55,7 +62,11 @@ def _status(diff: float) -> str:
 def _workspace_detail(which: str, opt: Any, printed: float, closed: float, w: dict[str, Any]) -> str:
     diff = opt.distance - printed
     qdeg = [round(math.degrees(v), 3) for v in opt.q]
-    detail = (f"exact {which} {opt.distance:.4f} m vs printed {printed} m ({diff * 1e3:+.2f} mm); "
+    head = (f"the printed {printed} m is the document's approximate closed form ({closed:.6f} m) rounded, "
+            f"{abs(diff) * 1e3:.2f} mm from the exact {which} {opt.distance:.6f} m" if _rounds_to(closed, printed)
+            and _status(diff) == "approximate" else f"exact {which} {opt.distance:.4f} m vs printed {printed} m "
+            f"({diff * 1e3:+.2f} mm)")
+    detail = (head + "; "
               f"exact {which} distance of the tool origin from the base origin within the limits: {opt.distance:.6f} m "
               f"at theta3 = {qdeg[2]} deg, theta4 = {qdeg[3]} deg (theta1, theta2 do not change it: max change "
               f"{_tiny(max(w['invariance'].values()))} m over random redraws); printed {printed} m, difference "
@@ -82,7 +93,8 @@ def check_workspace(item_id: str, doc: Doc) -> dict:
                "distance_m": opt.distance, "q_rad": [num(v, 6) for v in opt.q],
                "q_deg": qdeg, "grid_distance_m": grid.distance, "grid_q_rad": list(grid.q),
                "grid_tolerance_m": w["grid_tolerance"], "invariance_m": w["invariance"],
-               "document_closed_form_m": closed, "difference_m": opt.distance - printed}
+               "document_closed_form_m": closed, "difference_m": opt.distance - printed,
+               "document_closed_form_rounds_to_printed": _rounds_to(closed, it["value"])}
     detail = _workspace_detail(which, opt, printed, closed, w)
     document = {"value": printed, "unit": it.get("unit", "m"), "x": it["x"]}
     return make_item(item_id, it, _status(opt.distance - printed), document, derived, detail)

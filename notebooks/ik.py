@@ -1,3 +1,11 @@
+# ---
+# jupyter:
+#   kernelspec:
+#     display_name: Python 3 (ipykernel)
+#     language: python
+#     name: python3
+# ---
+
 # %% [markdown]
 # # Inverse kinematics, SOLVE and tool pointing (issue 4)
 #
@@ -8,9 +16,7 @@
 # CasADi functions the solvers use). Units: m, rad (degrees only in labels).
 
 # %%
-%matplotlib inline
-import time
-
+import nbhelpers  # noqa: F401 - inline figures, reproducible PNGs (notebooks/nbhelpers.py)
 import matplotlib.pyplot as plt
 import numpy as np
 
@@ -23,7 +29,6 @@ from derive.symbolic.symbols import Q
 
 ARMS = ("left", "right")
 LIMITS = {a: (np.array(derive.load_model(a).q_min), np.array(derive.load_model(a).q_max)) for a in ARMS}
-T0 = time.perf_counter()
 
 
 def position(q, arm):
@@ -52,9 +57,9 @@ for arm in ARMS:
     assert all(r.success for r in res) and err.max() <= 1e-8
     assert all(in_limits(qi, arm) for qi in q)
     starts = {s: sum(r.start == s for r in res) for s in sorted({r.start for r in res})}
-    rows.append((arm, len(res), err.max(), np.median([r.solve_time_s for r in res]) * 1e3, starts))
-for arm, n, e, t, s in rows:
-    print(f"{arm:>5}: {n} reachable targets, 100 % success, max error {e:.1e} m, median {t:.1f} ms; winning starts {s}")
+    rows.append((arm, len(res), err.max(), starts))
+for arm, n, e, s in rows:
+    print(f"{arm:>5}: {n} reachable targets, 100 % success, max error {e:.1e} m; winning starts {s}")
 
 # %% [markdown]
 # A vertical slice of the left arm's workspace (the plane y = 0.07 m, through the shoulder): a grid of targets,
@@ -270,6 +275,3 @@ for arm in ARMS:
           f"('une vingtaine de centimètres')")
     for name, e in b.items():
         print(f"   {name} at q = {np.round(np.degrees(e.q), 3)} deg")
-
-# %%
-print(f"notebook computed in {time.perf_counter() - T0:.1f} s")

@@ -1,0 +1,248 @@
+"""What verification.md says about each item: the cause in one sentence, the printed and the correct
+expressions (typeset with sympy.latex), and the numbers that decide the status.
+
+Everything here is computed from the report item (the document's strings are re-parsed with
+derive.verify.document, the derived strings are in the same notation) and, for the matrix items, from
+derive.verify.explain's search of the smallest edits. Nothing is looked up in a list of known answers.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Callable, Mapping
+
+import numpy as np
+import sympy as sp
+
+from derive.symbolic.pointing import TARGET
+from derive.symbolic.symbols import FRAME_ORIGIN, Q
+from derive.verify import document as docmod
+from derive.verify.explain import Explanation, smallest_edits
+
+Item = Mapping[str, Any]
+Formula = tuple[str, str, str]  # (label, printed LaTeX, correct LaTeX)
+
+_DISPLAY = {**{sp.cos(q): sp.Symbol(f"C_{i}") for i, q in enumerate(Q, 1)},
+            **{sp.sin(q): sp.Symbol(f"S_{i}") for i, q in enumerate(Q, 1)},
+            **{q: sp.Symbol(f"theta_{i}") for i, q in enumerate(Q, 1)},
+            **dict(zip(FRAME_ORIGIN["tool"], sp.symbols("d_x d_y d_z"))),
+            **dict(zip(TARGET, sp.symbols("x_a y_a z_a")))}
+
+
+def tex(e: sp.Expr | str) -> str:
+    """LaTeX of an expression in the document's notation (C_i, S_i, d_x.., x_a..), products with a centre dot."""
+    e = docmod.parse(e) if isinstance(e, str) else e
+    return sp.latex(e.xreplace(_DISPLAY), mul_symbol="dot")
+
+
+def _plain(e: sp.Expr) -> str:
+    """Short text form (C1·S3·C4) of an expression, for the cause sentence."""
+    names = {**{sp.cos(q): sp.Symbol(f"C{i}") for i, q in enumerate(Q, 1)},
+             **{sp.sin(q): sp.Symbol(f"S{i}") for i, q in enumerate(Q, 1)},
+             **dict(zip(FRAME_ORIGIN["tool"], sp.symbols("dx dy dz")))}
+    return str(e.xreplace(names)).replace("**", "^").replace("*", "·")
+
+
+# ----------------------------------------------------------------------------- matrix items
+def _edit_words(x: Explanation) -> str:
+    """'S1·S2·C4 should be S1·S3·C4' / 'the sign of ... is wrong' / 'term ... is missing' for one explanation."""
+    words = []
+    for e in x.edits:
+        if e.kind == "substitute":
+            words.append(f"{_plain(e.before)} where {_plain(e.after)} belongs")
+        elif e.kind == "sign":
+            words.append(f"the sign of {_plain(e.before)} is wrong")
+        elif e.kind == "drop":
+            words.append(f"the term {_plain(e.before)} does not belong")
+        else:
+            words.append(f"the term {_plain(e.after)} is missing")
+    return " and ".join(words)
+
+
+def _substitution_context(x: Explanation, printed: sp.Expr) -> str:
+    """For a one-letter substitution: the printed term containing it and that term corrected."""
+    e = x.edits[0]
+    if len(x.edits) != 1 or e.kind != "substitute":
+        return _edit_words(x)
+    for term in sp.Add.make_args(sp.expand(printed)):
+        fixed = term.xreplace({e.before: e.after})
+        if term.has(e.before) and fixed in sp.Add.make_args(sp.expand(x.edited)):
+            return f"{_plain(term)} should be {_plain(fixed)}"
+    return _edit_words(x)
+
+
+def matrix_explanations(item: Item, rng: np.random.Generator) -> list[dict[str, Any]]:
+    """Per differing entry of every matrix field: printed and correct SymPy, and the smallest edits."""
+    out: list[dict[str, Any]] = []
+    differing = item["derived"].get("differing_entries", {})
+    if not isinstance(differing, dict):  # a formula evaluated to a matrix (jacobian/gravity): no printed entries
+        return out
+    for label, entries in differing.items():
+        doc_rows, our_rows = item["document"].get(label), item["derived"].get(label)
+        if doc_rows is None or our_rows is None:
+            continue
+        for r, c in entries:
+            if isinstance(doc_rows, str) or isinstance(our_rows, str):
+                printed, ours = docmod.parse(doc_rows), docmod.parse(our_rows)
+            else:
+                printed, ours = docmod.parse(doc_rows[r - 1][c - 1]), docmod.parse(our_rows[r - 1][c - 1])
+            out.append({"label": label, "entry": (r, c), "printed": printed, "correct": ours,
+                        "explanations": smallest_edits(printed, ours, rng)})
+    return out
+
+
+def _matrix_cause(item: Item, found: list[dict[str, Any]]) -> str:
+    if not found:
+        if item["status"] != "match":
+            return _first_clause(item)
+        return "The printed expression equals the derived one, symbolically and at random points."
+    parts, unexplained = [], []
+    for f in found:
+        where = "" if f["label"] == "expr" else f"entry {f['entry']}: ".replace(", ", ",")
+        if f["explanations"]:
+            x = f["explanations"][0]
+            n = len(x.edits)
+            parts.append(where + _substitution_context(x, f["printed"]) + ("" if n == 1 else f" ({n} edits)"))
+        else:
+            unexplained.append(f["entry"])
+    head = ("One typo: " if len(parts) == 1 and not unexplained else
+            f"{len(found)} differing entr{'y' if len(found) == 1 else 'ies'}: ")
+    tail = ""
+    if unexplained:
+        tail = ("; no edit of at most two letters, signs or terms explains entr"
+                + ("y " if len(unexplained) == 1 else "ies ") + ", ".join(f"({r},{c})" for r, c in unexplained))
+    if not parts:
+        return (f"The printed expression differs from the derived one in {len(found)} place(s) and no edit of at most "
+                "two letters, signs or terms explains it" + (": " + item["detail"].split("; ")[0] if item["id"].startswith("where.p") else "") + ".")
+    return head + "; ".join(parts) + tail + "."
+
+
+def _matrix_formulas(found: list[dict[str, Any]]) -> list[Formula]:
+    return [("" if f["label"] == "expr" else f"{f['label']} {f['entry']}", tex(f["printed"]), tex(f["correct"]))
+            for f in found]
+
+
+# ----------------------------------------------------------------------------- other items
+def _pointing(item: Item) -> tuple[str, list[Formula], list[str]]:
+    d, doc = item["derived"], item["document"]
+    theirs = d["document_formula"]
+    hyp = d["hypotheses"]
+    fixes = [k for k, v in hyp.items() if v["fraction_ok"] == 1.0]
+    fails = [k for k, v in theirs["per_quadrant"].items() if v < 1.0]
+    if not fails:
+        cause = "The printed formulas point y_2 at every target."
+    elif fixes:
+        steps = {"atan(a/b) -> atan2(a, b)": "atan(a/b) loses the quadrant (it needs atan2)",
+                 "atan2 and sqrt restored in the tilt denominator": "the tilt's denominator lacks its square root "
+                 "(and atan needs atan2)"}
+        cause = (f"The printed formula points at {theirs['fraction_ok']:.0%} of the targets because "
+                 f"{steps.get(fixes[0], fixes[0])}: with that correction it points at all of them.")
+    else:
+        cause = f"The printed formula points at {theirs['fraction_ok']:.0%} of the targets and no tested correction fixes it."
+    formulas = [("pan", tex(doc["pan"]), tex(hyp[fixes[0]]["pan"]) if fixes else "")]
+    formulas.append(("tilt", tex(doc["tilt"]), tex(hyp[fixes[0]]["tilt"]) if fixes else ""))
+    numbers = [f"targets pointed at (angle < {d['tolerance_rad']:g} rad): printed {theirs['fraction_ok']:.1%} of "
+               f"{theirs['targets']}, per quadrant " + ", ".join(f"{k} {v:.0%}" for k, v in theirs["per_quadrant"].items()),
+               f"derive.symbolic.pointing: {d['derived_formula']['fraction_ok']:.1%}"]
+    numbers += [f"correction '{k}': {v['fraction_ok']:.1%}" for k, v in hyp.items()]
+    return cause, formulas, numbers
+
+
+def _workspace(item: Item) -> tuple[str, list[Formula], list[str]]:
+    d, doc = item["derived"], item["document"]
+    printed, exact, closed = doc["value"], d["distance_m"], d["document_closed_form_m"]
+    which = "minimum" if item["id"].endswith("xmin") else "maximum"
+    rounds = round(closed, 3) == printed
+    if item["status"] == "match":
+        cause = f"The printed {printed} m is the exact {which} {exact:.6f} m rounded to the printed digits."
+    elif item["status"] == "approximate":
+        cause = (f"A correct approximation: the printed {printed} m is " +
+                 (f"the document's own approximate closed form ({closed:.6f} m) rounded, " if rounds else "")
+                 + f"{abs(d['difference_m']) * 1e3:.2f} mm from the exact {which} {exact:.6f} m.")
+    else:
+        cause = f"The printed {printed} m is {abs(d['difference_m']) * 1e3:.2f} mm from the exact {which} {exact:.6f} m."
+    formulas = [("x (printed closed form)", tex(doc["x"]), f"{exact:.6f}\\ \\mathrm{{m}}")]
+    numbers = [f"printed {printed} m; the printed closed form with its numbers {closed:.6f} m "
+               f"({'rounds' if rounds else 'does not round'} to it)",
+               f"exact {which} {exact:.6f} m at θ3, θ4 = {d['q_deg'][2]}°, {d['q_deg'][3]}° (dense grid "
+               f"{d['grid_distance_m']:.6f} m); difference {d['difference_m'] * 1e3:+.2f} mm"]
+    return cause, formulas, numbers
+
+
+def _first_clause(item: Item) -> str:
+    text = item["detail"].split("; ")[0]
+    return text[:1].upper() + text[1:] + ("" if text.endswith(".") else ".")
+
+
+def _gravity_model(item: Item) -> tuple[str, list[Formula], list[str]]:
+    d = item["derived"]
+    best = d["best_variant"]
+    cause = _first_clause(item)
+    numbers = [f"best of {len(d['variants'])} variants: {best['link4']}, angles {best['angles']}, g {best['gravity']}, "
+               "rms per axis " + ", ".join(f"{r:.3f}" for r in best["rms_per_axis"]) + " N·m",
+               f"tolerance {d['tolerance_relative']:g} relative"]
+    return cause, [], numbers
+
+
+def sensor_sign_hypothesis(item: Item) -> list[str]:
+    """Per axis of gravity.table.measured: the sign the least-squares fit prefers and the residual under each
+    sign choice (N·m), worded as a hypothesis with the number of poses used."""
+    out = []
+    for a in item["derived"]["axes"]:
+        plus, minus = a.get("rms_if_sign_plus"), a.get("rms_if_sign_minus")
+        if a["sign_vs_our_M"] == 0:
+            out.append(f"{a['axis']}: undetermined (our model is zero at every pose), {a['cells_used']} pose(s)")
+            continue
+        reads = "M (the torque gravity applies)" if a["sign_vs_our_M"] > 0 else "τ = −M (the holding torque)"
+        ratio = (max(plus, minus) / min(plus, minus)) if plus is not None and min(plus, minus) > 0 else float("inf")
+        out.append(f"{a['axis']}: reads {reads}? rms {plus:.3f} N·m if +M, {minus:.3f} N·m if −M "
+                   f"({ratio:.1f}× apart), {a['cells_used']} pose(s)")
+    return out
+
+
+def _gravity_measured(item: Item) -> tuple[str, list[Formula], list[str]]:
+    d = item["derived"]
+    poses = len(item["document"]["rows"])
+    cause = (_first_clause(item)[:-1] + f"; the per-axis sensor sign is a hypothesis from {poses} poses "
+             f"({d['unknown_cells_excluded']} cell '???'), with the residuals below.")
+    return cause, [], sensor_sign_hypothesis(item)
+
+
+def _ik(item: Item) -> tuple[str, list[Formula], list[str]]:
+    d = item["derived"]
+    dr = d["derived_route_simplified_ik"]
+    p = d["printed_pairing"]
+    cause = (f"An approximation, as the document says: neglecting a3, d4 and dz leaves the tool "
+             f"{dr['rigid_offset_m'] * 1e3:.1f} mm off wherever the simplified arm reaches, within the "
+             f"{d['tolerance_m'] * 1e3:.1f} mm bound |a3| + |d4| + |dz|." if item["status"] == "approximate" else
+             f"The simplified IK misses by up to {p['max_m'] * 1e3:.1f} mm, beyond the bound {d['tolerance_m'] * 1e3:.1f} mm.")
+    doc = item["document"]
+    formulas = [("θ2 (solution 1)", tex(doc["theta2_solution1"]), ""), ("θ4 (solution 1)", tex(doc["theta4_solution1"]), "")]
+    numbers = [f"full-model error over {d['targets']} targets: median {p['median_m'] * 1e3:.1f} mm, 95 % "
+               f"{p['p95_m'] * 1e3:.1f} mm, max {p['max_m'] * 1e3:.1f} mm; bound {d['tolerance_m'] * 1e3:.1f} mm",
+               f"swapped sign pairing: median {d['swapped_pairing']['median_m'] * 1e3:.1f} mm",
+               f"acos clipped for {d['acos_clipped']} targets"]
+    return cause, formulas, numbers
+
+
+def _generic(item: Item) -> tuple[str, list[Formula], list[str]]:
+    return _first_clause(item), [], [c for c in item["detail"].split("; ")[1:4]]
+
+
+_SPECIAL: dict[str, Callable[[Item], tuple[str, list[Formula], list[str]]]] = {
+    "pointing.": _pointing, "workspace.": _workspace, "gravity.table.model": _gravity_model,
+    "gravity.table.measured": _gravity_measured, "ik.": _ik, "mass.": _generic,
+}
+
+
+def describe(item: Item, rng: np.random.Generator) -> dict[str, Any]:
+    """{"cause": one sentence, "formulas": [(label, printed LaTeX, correct LaTeX)], "numbers": [str]}."""
+    for prefix, fn in _SPECIAL.items():
+        if item["id"].startswith(prefix):
+            cause, formulas, numbers = fn(item)
+            return {"cause": cause, "formulas": formulas, "numbers": numbers}
+    found = matrix_explanations(item, rng)
+    numbers = [item["detail"].split("; ")[0]] + [c for c in item["detail"].split("; ")[1:] if "self-consistency" in c
+                                                 or "printed product" in c or "dx" in c]
+    if item["status"] == "match":
+        return {"cause": _matrix_cause(item, found), "formulas": [], "numbers": numbers}
+    return {"cause": _matrix_cause(item, found), "formulas": _matrix_formulas(found), "numbers": numbers}

@@ -24,7 +24,11 @@ def _cmd_all(args: argparse.Namespace) -> int:
         from derive.emit.generate import sync_readme
 
         if sync_readme(REPO_GENERATED):
-            print("        README: errata table updated")
+            print("        README/docs: generated blocks updated")
+        if not args.no_notebooks:
+            from derive.emit.generate import write_notebooks
+
+            print(f"{'notebooks':>14}: {len(write_notebooks())} executed")
     print(f"derive all: done in {time.perf_counter() - start:.1f} s")
     return 0
 
@@ -195,6 +199,8 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True)
     p_all = sub.add_parser("all", help="derive the model, verify it against the document, regenerate generated/")
     p_all.add_argument("--out", default=str(REPO_GENERATED), help="output folder (default: the repository's generated/)")
+    p_all.add_argument("--no-notebooks", action="store_true",
+                       help="do not execute notebooks/*.py into notebooks/*.ipynb (they run only for the repository's generated/)")
     p_all.set_defaults(func=_cmd_all)
     _add_tool_commands(sub)
     return parser

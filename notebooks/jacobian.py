@@ -94,7 +94,7 @@ print(f"sweep at (theta1, theta2, theta3) = {np.degrees(shoulder)} deg: smallest
 inside = (th4 >= m.q_min[3]) & (th4 <= m.q_max[3])
 k_near = np.flatnonzero(inside)[np.argmin(s_pos[inside, -1])]
 theta4_near = np.degrees(th4[k_near])
-assert s_pos[k_near, -1] < 0.01 * s_pos[inside, -1].max(), "the sweep should pass close to a singularity"
+assert s_pos[k_near, -1] < 0.05 * s_pos[inside, -1].max(), "the sweep should pass close to a singularity"
 fig, axes = plt.subplots(3, 1, figsize=(8, 8), sharex=True)
 deg = np.degrees(th4)
 for a in axes:

@@ -17,12 +17,12 @@ def test_generated_is_fresh(tmp_path):
 
 
 def test_readme_generated_blocks_match_report():
+    """Every block `derive all` owns (README.md, docs/*.md) equals what the committed report gives."""
     import json
 
-    from derive.emit.readme import README, block, findings_markdown
-    from derive.verify import errata_markdown
+    from derive.emit.readme import block, home, owned_blocks
 
     items = json.loads((REPO / "generated" / "verification.json").read_text(encoding="utf-8"))
-    text = README.read_text(encoding="utf-8")
-    assert block(text, "errata").strip() == errata_markdown(items).strip(), "README errata stale: run make all"
-    assert block(text, "findings").strip() == findings_markdown(items).strip(), "README findings stale: run make all"
+    for name, content in owned_blocks(items).items():
+        text = home(name).read_text(encoding="utf-8")
+        assert block(text, name).strip() == content.strip(), f"block '{name}' in {home(name).name} stale: run make all"

@@ -1,60 +1,136 @@
-"""The verification notebooks fk_where, jacobian, gravity, pointing_ik and workspace.
+"""The verification notebooks: notebooks/*.py (Jupytext percent scripts) -> notebooks/*.ipynb with outputs.
 
-Each is executed in memory with nbclient on the venv's python3 kernel, in an empty temporary working
-directory (the notebook is never written back); a cell that raises — every claim in them is an assert —
-fails the test. The committed .ipynb files must be exactly notebooks/_build.py's output, without outputs.
+Each notebook is executed once per test process (nbclient, the python3 kernel of this interpreter, an
+empty temporary working directory; cached by ``fresh``) and that one execution is shared by the tests:
+- it runs without error, and every claim in it is an assert, so a false claim fails here;
+- it writes nothing into its working directory, and a notebook that calls plt.show() renders PNGs;
+- the committed .ipynb is fresh: its cells equal the source converted by Jupytext, and its outputs equal
+  the fresh execution (text exactly; images by presence and pixel size).
+A stale .ipynb fails with the hint to run `derive all`.
 """
 
 from __future__ import annotations
 
-import importlib.util
+import functools
+import struct
+import tempfile
 from pathlib import Path
 
 import nbformat
+import numpy as np
 import pytest
-from nbclient import NotebookClient
 
-NOTEBOOK_DIR = Path(__file__).resolve().parents[1] / "notebooks"
-NOTEBOOKS = ("fk_where", "jacobian", "gravity", "pointing_ik", "workspace")
-CELL_TIMEOUT_S = 300  # a hang guard, not a performance claim
+from derive.emit import notebooks as nbs
 
-
-def _builder():
-    spec = importlib.util.spec_from_file_location("notebooks_build", NOTEBOOK_DIR / "_build.py")
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+SOURCES = {p.stem: p for p in nbs.sources()}
 
 
-@pytest.mark.parametrize("name", NOTEBOOKS)
-def test_notebook_executes(name: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    workdir = tmp_path / "cwd"
-    workdir.mkdir()
-    # kernel connection files and IPython history go to the tmp dir, not to $HOME
-    monkeypatch.setenv("JUPYTER_RUNTIME_DIR", str(tmp_path / "runtime"))
-    monkeypatch.setenv("IPYTHONDIR", str(tmp_path / "ipython"))
-    monkeypatch.setenv("MPLBACKEND", "Agg")
-    nb = nbformat.read(NOTEBOOK_DIR / f"{name}.ipynb", as_version=4)
-    client = NotebookClient(nb, timeout=CELL_TIMEOUT_S, kernel_name="python3",
-                            resources={"metadata": {"path": str(workdir)}})
-    client.execute()
-    errors = [o for c in nb.cells if c.cell_type == "code" for o in c.get("outputs", []) if o.get("output_type") == "error"]
+@functools.lru_cache(maxsize=None)
+def fresh(name: str) -> tuple[nbformat.NotebookNode, list[str]]:
+    """(the executed notebook of notebooks/<name>.py, files it left in its working directory)."""
+    with tempfile.TemporaryDirectory() as tmp:
+        nb = nbs.execute(nbs.to_notebook(SOURCES[name]), workdir=Path(tmp))
+        return nb, sorted(p.name for p in Path(tmp).iterdir())
+
+
+def committed(name: str) -> nbformat.NotebookNode:
+    return nbformat.read(SOURCES[name].with_suffix(".ipynb"), as_version=4)
+
+
+def _code(nb: nbformat.NotebookNode) -> list[nbformat.NotebookNode]:
+    return [c for c in nb.cells if c.cell_type == "code"]
+
+
+def _png_size(b64: str) -> tuple[int, int]:
+    """(width, height) in pixels from a base64 PNG's IHDR chunk."""
+    import base64
+
+    raw = base64.b64decode(b64)
+    assert raw[:8] == b"\x89PNG\r\n\x1a\n", "not a PNG"
+    return struct.unpack(">II", raw[16:24])
+
+
+def _comparable(output: nbformat.NotebookNode) -> dict:
+    """An output with every PNG replaced by its pixel size (text and other data kept as they are)."""
+    out = {k: v for k, v in output.items() if k not in ("data", "metadata")}
+    data = dict(output.get("data", {}))
+    if "image/png" in data:
+        data["image/png"] = _png_size(data["image/png"])
+    return {**out, "data": data}
+
+
+def test_every_source_has_a_committed_notebook_and_back():
+    directory = nbs.NOTEBOOK_DIR
+    assert SOURCES, "no notebooks/*.py sources found"
+    assert {p.stem for p in directory.glob("*.ipynb")} == set(SOURCES), "a .ipynb without source or a source without .ipynb"
+    assert "nbhelpers" not in SOURCES  # the shared helpers are a module, not a notebook
+
+
+@pytest.mark.parametrize("name", sorted(SOURCES))
+def test_notebook_executes_and_writes_nothing(name: str) -> None:
+    nb, left = fresh(name)
+    assert left == [], f"{name} wrote files into its working directory: {left}"
+    errors = [o for c in _code(nb) for o in c.outputs if o.output_type == "error"]
     assert not errors, errors
-    assert list(workdir.iterdir()) == [], "a notebook wrote files into its working directory"
-    images = sum(1 for c in nb.cells if c.cell_type == "code" for o in c.get("outputs", []) if "image/png" in o.get("data", {}))
-    has_plot = any("plt.show()" in c.source for c in nb.cells if c.cell_type == "code")
-    assert images >= 1 or not has_plot, "plots were not rendered inline"
+    images = sum("image/png" in o.get("data", {}) for c in _code(nb) for o in c.outputs)
+    if any("plt.show()" in c.source for c in _code(nb)):
+        assert images >= 1, "plots were not rendered inline"
 
 
-@pytest.mark.parametrize("name", NOTEBOOKS + ("ik",))  # ik.ipynb executes in test_notebook_ik.py
-def test_committed_notebook_is_generator_output_without_outputs(name: str) -> None:
-    path = NOTEBOOK_DIR / f"{name}.ipynb"
-    nb = nbformat.read(path, as_version=4)
-    for cell in nb.cells:
-        if cell.cell_type == "code":
-            assert cell.outputs == [] and cell.execution_count is None, f"{name}: committed with outputs"
-    build = _builder()
-    assert path.read_text(encoding="utf-8") == build.render(build.build()[name]), (
-        f"{path.name} is stale: run .venv/bin/python notebooks/_build.py"
-    )
+@pytest.mark.parametrize("name", sorted(SOURCES))
+def test_committed_cells_equal_the_source(name: str) -> None:
+    """The committed notebook's cells are the Jupytext conversion of notebooks/<name>.py (code and text)."""
+    want = [(c.cell_type, c.source) for c in nbs.to_notebook(SOURCES[name]).cells]
+    have = [(c.cell_type, c.source) for c in committed(name).cells]
+    assert have == want, f"notebooks/{name}.ipynb does not match notebooks/{name}.py: run `derive all`"
+
+
+@pytest.mark.parametrize("name", sorted(SOURCES))
+def test_committed_outputs_equal_a_fresh_execution(name: str) -> None:
+    nb, _ = fresh(name)
+    old = committed(name)
+    assert len(_code(old)) == len(_code(nb))
+    for k, (a, b) in enumerate(zip(_code(old), _code(nb))):
+        assert a.execution_count == b.execution_count, f"{name} cell {k}: execution count"
+        assert [_comparable(o) for o in a.outputs] == [_comparable(o) for o in b.outputs], (
+            f"notebooks/{name}.ipynb cell {k} has stale outputs: run `derive all`")
+    has_images = any("image/png" in o.get("data", {}) for c in _code(old) for o in c.outputs)
+    assert has_images == any("plt.show()" in c.source for c in _code(old)), "committed without its plots"
+
+
+def _stream_text(nb: nbformat.NotebookNode) -> str:
+    return "".join(o.get("text", "") for c in _code(nb) for o in c.outputs if o.output_type == "stream")
+
+
+def test_ik_notebook_claims():
+    nb, _ = fresh("ik")
+    text = _stream_text(nb)
+    assert "100 % success" in text and "attainable pose recovered" in text
+    assert sum("image/png" in o.get("data", {}) for c in _code(nb) for o in c.outputs) >= 3
+
+
+def test_jacobian_marks_the_near_singularity_it_computes():
+    """The marked theta4 is the in-limit minimum of sigma_3(J_v) along the sweep, recomputed here with
+    numpy from derive.jacobian (independently of the notebook's code)."""
+    import re
+
+    import derive
+
+    nb, _ = fresh("jacobian")
+    m = re.search(r"marked: theta4 = (-?[0-9.]+) deg", _stream_text(nb))
+    assert m, "the Jacobian notebook does not print the marked near-singularity"
+    model = derive.load_model("left")
+    th4 = np.radians(np.linspace(-180, 180, 1441))
+    th4 = th4[(th4 >= model.q_min[3]) & (th4 <= model.q_max[3])]
+    q = np.column_stack([np.tile(np.radians([0.0, -45.0, 30.0]), (len(th4), 1)), th4])
+    s3 = np.linalg.svd(derive.jacobian(q, "left")[:, :3, :], compute_uv=False)[:, -1]
+    assert float(m.group(1)) == pytest.approx(np.degrees(th4[np.argmin(s3)]), abs=0.005)
+    assert -10 < float(m.group(1)) < 0  # the reader's "theta4 near -6 deg"
+
+
+def test_pointing_plot_draws_every_quadrant_and_marks_failures():
+    nb, _ = fresh("pointing_ik")
+    text = _stream_text(nb)
+    line = next(l for l in text.splitlines() if l.startswith("document rays that miss their target:"))
+    for quadrant in ("(+1, -1)", "(-1, -1)"):  # the lower quadrants, where atan(x/y) loses the half-plane
+        assert f"quadrant {quadrant} solution 1" in line

@@ -361,10 +361,85 @@ def test_json_is_ordered_and_summary_counts(tmp_path, items):
                     f"{counts['approximate']} approximate")
 
 
-def test_errata_lists_exactly_the_non_matching_items(items):
-    table = verify.errata_markdown(list(items.values()))
-    for i, it in items.items():
-        assert (f"| `{i}` |" in table) == (it["status"] != "match"), i
+def test_errata_lists_exactly_the_mismatches_and_approximations_the_rest(items):
+    described = [it for it, _ in verify.with_causes(list(items.values()))]
+    errata, approx = verify.errata_markdown(described), verify.approximations_markdown(described)
+    for it in described:
+        assert (f"| `{it['id']}` |" in errata) == (it["status"] == "mismatch"), it["id"]
+        assert (f"| `{it['id']}` |" in approx) == (it["status"] == "approximate"), it["id"]
+        assert it["cause"].endswith(".") and "\n" not in it["cause"], it["id"]
+
+
+# ---- the cause search (derive.verify.explain): plant a known edit, the search must find exactly it ----------
+def _t04_entry(r: int, c: int):
+    from derive.symbolic import kinematics as kin
+
+    return kin.fk("left")[r, c]
+
+
+def test_explain_finds_a_planted_index_typo():
+    from derive.symbolic.symbols import Q
+    from derive.verify.explain import smallest_edits
+
+    correct = sp.expand(_t04_entry(0, 0))  # C1 C2 C3 C4 - C1 S2 S4 - S1 S3 C4
+    term = next(t for t in sp.Add.make_args(correct) if t.has(sp.sin(Q[0])))
+    printed = correct - term + term.xreplace({sp.sin(Q[2]): sp.sin(Q[1])})  # S3 -> S2 in that one term
+    found = smallest_edits(printed, correct, np.random.default_rng(1))
+    assert found and all(len(x.edits) == 1 for x in found)
+    assert any(e.kind == "substitute" and e.before == sp.sin(Q[1]) and e.after == sp.sin(Q[2])
+               for x in found for e in x.edits)
+
+
+def test_explain_finds_a_planted_sign_and_a_lost_term_and_nothing_for_equal():
+    from derive.verify.explain import smallest_edits
+
+    correct = sp.expand(_t04_entry(0, 2))  # -C1 C2 S3 - S1 C3
+    first, second = sp.Add.make_args(correct)
+    sign = smallest_edits(correct - 2 * first, correct, np.random.default_rng(2))
+    assert sign and sign[0].edits[0].kind == "sign"
+    lost = smallest_edits(correct - second, correct, np.random.default_rng(3))
+    assert lost and lost[0].edits[0].kind == "add" and sp.simplify(lost[0].edits[0].after - second) == 0
+    two = smallest_edits(-(correct - second), correct, np.random.default_rng(4))
+    assert two and len(two[0].edits) == 2
+    unrelated = smallest_edits(sp.Symbol("d2") * 7 + 3, correct, np.random.default_rng(5))
+    assert unrelated == []
+
+
+def test_t04_expanded_cause_names_the_typo_the_issue_reports(items):
+    """Entry (1,1) of the printed expanded 0_4T: S1*S2*C4 where S1*S3*C4 belongs (found by the search)."""
+    described = dict((it["id"], it) for it, _ in verify.with_causes([items["fk.T04.expanded"]]))
+    assert "entry (1,1): -C4·S1·S2 should be -C4·S1·S3" in described["fk.T04.expanded"]["cause"]
+
+
+def test_workspace_xmin_is_a_correct_approximation_unless_the_print_changes(items):
+    it = items["workspace.xmin"]
+    assert it["status"] == "approximate" and it["derived"]["document_closed_form_rounds_to_printed"]
+    doc = fresh()
+    doc["workspace.xmin"]["value"] = 0.420
+    out = verify.check("workspace.xmin", doc)
+    assert out["status"] == "mismatch" and not out["derived"]["document_closed_form_rounds_to_printed"]
+
+
+def test_sensor_signs_are_reported_as_a_hypothesis_with_both_residuals(items):
+    it = items["gravity.table.measured"]
+    assert "HYPOTHESIS" in it["detail"]
+    conv = np.array([[np.nan if v is None else v for v in r] for r in it["derived"]["converted_Nm"]])
+    ours = np.array(it["derived"]["our_M_Nm"])
+    for k, a in enumerate(it["derived"]["axes"]):
+        ok = np.isfinite(conv[:, k])
+        assert a["rms_if_sign_plus"] == pytest.approx(np.sqrt(np.mean((conv[ok, k] - ours[ok, k]) ** 2)), rel=1e-6)
+        assert a["rms_if_sign_minus"] == pytest.approx(np.sqrt(np.mean((conv[ok, k] + ours[ok, k]) ** 2)), rel=1e-6)
+
+
+def test_verification_md_has_a_cause_and_no_json(tmp_path):
+    verify.write_reports(tmp_path)
+    md = (tmp_path / "verification.md").read_text(encoding="utf-8")
+    assert "```json" not in md
+    sections = md.split("\n## `")[1:]
+    assert len(sections) == len(SPEC_IDS) + len(EXTRA_IDS)
+    for sec in sections:
+        assert "**Cause.** " in sec and "**Numbers.**" in sec, sec[:60]
+    assert "printed $`" in md and "\\cdot" in md  # typeset with sympy.latex
 
 
 def test_bad_item_id_raises():

@@ -28,12 +28,19 @@ def generate_all(root: Path) -> dict[str, list[Path]]:
 
 
 def sync_readme(root: Path) -> bool:
-    """Rewrite the README's errata and findings blocks from ``root``/verification.json; True when changed."""
+    """Rewrite the generated blocks of README.md and docs/*.md from ``root``/verification.json; True when any changed."""
     import json
 
-    from derive.emit.readme import findings_markdown, sync_block
-    from derive.verify import errata_markdown
+    from derive.emit.readme import owned_blocks, sync_block
 
     items = json.loads((root / "verification.json").read_text(encoding="utf-8"))
-    changed = sync_block("errata", errata_markdown(items))
-    return sync_block("findings", findings_markdown(items)) or changed
+    changed = [sync_block(name, content) for name, content in owned_blocks(items).items()]
+    return any(changed)
+
+
+def write_notebooks() -> list[Path]:
+    """Execute notebooks/*.py (Jupytext sources) and write notebooks/*.ipynb with outputs; needs the
+    `notebooks` extra and a current generated/verification.json (the notebooks read it)."""
+    from derive.emit.notebooks import write_notebooks as write
+
+    return write()

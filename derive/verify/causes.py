@@ -97,7 +97,7 @@ def _matrix_cause(item: Item, found: list[dict[str, Any]]) -> str:
         return "The printed expression equals the derived one, symbolically and at random points."
     parts, unexplained = [], []
     for f in found:
-        where = "" if f["label"] == "expr" else f"entry {f['entry']}: ".replace(", ", ",")
+        where = "" if f["label"] == "expr" else f"entry ({f['entry'][0]},{f['entry'][1]}): "
         if f["explanations"]:
             x = f["explanations"][0]
             n = len(x.edits)
@@ -111,14 +111,24 @@ def _matrix_cause(item: Item, found: list[dict[str, Any]]) -> str:
         tail = ("; no edit of at most two letters, signs or terms explains entr"
                 + ("y " if len(unexplained) == 1 else "ies ") + ", ".join(f"({r},{c})" for r, c in unexplained))
     if not parts:
-        return (f"The printed expression differs from the derived one in {len(found)} place(s) and no edit of at most "
-                "two letters, signs or terms explains it" + (": " + item["detail"].split("; ")[0] if item["id"].startswith("where.p") else "") + ".")
+        return _first_clause(item)[:-1] + " (no edit of at most two letters, signs or terms explains it)."
     return head + "; ".join(parts) + tail + "."
 
 
 def _matrix_formulas(found: list[dict[str, Any]]) -> list[Formula]:
-    return [("" if f["label"] == "expr" else f"{f['label']} {f['entry']}", tex(f["printed"]), tex(f["correct"]))
-            for f in found]
+    return [("" if f["label"] == "expr" else f"{f['label']} entry ({f['entry'][0]},{f['entry'][1]})", tex(f["printed"]),
+             tex(f["correct"])) for f in found]
+
+
+def _printed_matrices(item: Item) -> list[Formula]:
+    """The printed matrices (or expression) of a matching item, typeset once: printed = correct."""
+    out = []
+    for label, value in item["document"].items():
+        if isinstance(value, list) and value and all(isinstance(r, list) for r in value):
+            out.append((label, tex(docmod.matrix(item["document"], label)), "the same"))
+        elif label == "expr":
+            out.append(("", tex(value), "the same"))
+    return out
 
 
 # ----------------------------------------------------------------------------- other items
@@ -176,7 +186,13 @@ def _first_clause(item: Item) -> str:
 def _gravity_model(item: Item) -> tuple[str, list[Formula], list[str]]:
     d = item["derived"]
     best = d["best_variant"]
-    cause = _first_clause(item)
+    any_variant = d["reproduced_by_any_variant"]
+    largest = float(np.nanmax(np.abs(np.array(item["document"]["rows"], dtype=float)[:, 4:]
+                                      - np.array(d["M_minus_tau_Nm"], dtype=float))))
+    cause = ("The printed model table follows from the printed mass properties." if d["reproduced_from_printed_parameters"]
+             else f"The printed model table does not follow from the printed mass properties (up to {largest:.3f} N·m off), "
+             + ("but a variant reproduces it." if any_variant else f"and none of the {len(d['variants'])} variants tried "
+                "(link-4 body × angle signs × gravity sign, sign fitted per axis) reproduces it."))
     numbers = [f"best of {len(d['variants'])} variants: {best['link4']}, angles {best['angles']}, g {best['gravity']}, "
                "rms per axis " + ", ".join(f"{r:.3f}" for r in best["rms_per_axis"]) + " N·m",
                f"tolerance {d['tolerance_relative']:g} relative"]
@@ -224,13 +240,46 @@ def _ik(item: Item) -> tuple[str, list[Formula], list[str]]:
     return cause, formulas, numbers
 
 
+def _mass_block(item: Item) -> tuple[str, list[Formula], list[str]]:
+    d = item["derived"]
+    if not d["mass_holds"]:
+        return _generic(item)
+    cause = (f"The block is both fingers together: its mass is their sum exactly, and forearm + block land "
+             f"{d['distance_forearm_mm']:.3f} mm from the forearm-with-gripper COM"
+             + (f" (within {d['tolerance_com_mm']:g} mm, not exact)." if item["status"] == "approximate" else "."))
+    numbers = [f"mass {item['document']['mass']} kg; fingers {d['sum_fingers_kg']:.8f} kg; forearm_with_gripper - forearm "
+               f"{d['forearm_difference_kg']:.8f} kg",
+               f"COM distance {d['distance_forearm_mm']:.3f} mm (match within {d['exact_com_mm']:g} mm, approximate within "
+               f"{d['tolerance_com_mm']:g} mm)"]
+    return cause, [], numbers
+
+
+def _mass_fingers(item: Item) -> tuple[str, list[Formula], list[str]]:
+    d = item["derived"]
+    s, z = d["finger_orientation_search"], d["dz_shift"]
+    if item["status"] != "mismatch":
+        return _generic(item)
+    cause = (f"With the assumed finger orientations the fingers' COM is {d['distance_mm']:.3f} mm from the block's, "
+             f"{z['z_residual_inch']:+.4f} inch along z_4, i.e. {z['nearest_sixteenth_inch']} inch "
+             f"(to {z['off_by_m'] * 1e6:.3f} µm); no axis-aligned orientation pair fits "
+             f"({s['within_tolerance']} of {s['pairs']}), so the printed finger-origin dz or the fingers' COM z is off by "
+             f"{z['nearest_sixteenth_inch']} inch." if not s["within_tolerance"] else _first_clause(item))
+    numbers = [f"distance {d['distance_mm']:.3f} mm (tolerance {d['tolerance_com_mm']:g} mm)",
+               f"with finger-origin dz {z['shifted_finger_dz_m']:.5f} m instead of {z['printed_finger_dz_m']:.5f} m: "
+               f"{z['distance_with_shifted_dz_m'] * 1e3:.3f} mm from the printed block COM, "
+               f"{z['distance_with_shifted_dz_to_forearm_implied_m'] * 1e3:.5f} mm from the one implied by the forearm masses",
+               f"best axis-aligned orientation pair: {s['best_distance_m'] * 1e3:.3f} mm"]
+    return cause, [], numbers
+
+
 def _generic(item: Item) -> tuple[str, list[Formula], list[str]]:
     return _first_clause(item), [], [c for c in item["detail"].split("; ")[1:4]]
 
 
 _SPECIAL: dict[str, Callable[[Item], tuple[str, list[Formula], list[str]]]] = {
     "pointing.": _pointing, "workspace.": _workspace, "gravity.table.model": _gravity_model,
-    "gravity.table.measured": _gravity_measured, "ik.": _ik, "mass.": _generic,
+    "gravity.table.measured": _gravity_measured, "ik.": _ik, "mass.gripper_block": _mass_block,
+    "mass.finger_frames": _mass_fingers,
 }
 
 
@@ -241,8 +290,8 @@ def describe(item: Item, rng: np.random.Generator) -> dict[str, Any]:
             cause, formulas, numbers = fn(item)
             return {"cause": cause, "formulas": formulas, "numbers": numbers}
     found = matrix_explanations(item, rng)
-    numbers = [item["detail"].split("; ")[0]] + [c for c in item["detail"].split("; ")[1:] if "self-consistency" in c
-                                                 or "printed product" in c or "dx" in c]
+    numbers = ["exact (symbolic) and numeric (random points) comparisons: " + item["detail"].split("; ")[0]]
+    numbers += [c for c in item["detail"].split("; ")[1:] if "printed product" in c or "dx" in c or "DISAGREE" in c]
     if item["status"] == "match":
-        return {"cause": _matrix_cause(item, found), "formulas": [], "numbers": numbers}
+        return {"cause": _matrix_cause(item, found), "formulas": _printed_matrices(item), "numbers": numbers}
     return {"cause": _matrix_cause(item, found), "formulas": _matrix_formulas(found), "numbers": numbers}

@@ -67,17 +67,6 @@ def test_every_source_has_a_committed_notebook_and_back():
 
 
 @pytest.mark.parametrize("name", sorted(SOURCES))
-def test_notebook_executes_and_writes_nothing(name: str) -> None:
-    nb, left = fresh(name)
-    assert left == [], f"{name} wrote files into its working directory: {left}"
-    errors = [o for c in _code(nb) for o in c.outputs if o.output_type == "error"]
-    assert not errors, errors
-    images = sum("image/png" in o.get("data", {}) for c in _code(nb) for o in c.outputs)
-    if any("plt.show()" in c.source for c in _code(nb)):
-        assert images >= 1, "plots were not rendered inline"
-
-
-@pytest.mark.parametrize("name", sorted(SOURCES))
 def test_committed_cells_equal_the_source(name: str) -> None:
     """The committed notebook's cells are the Jupytext conversion of notebooks/<name>.py (code and text)."""
     want = [(c.cell_type, c.source) for c in nbs.to_notebook(SOURCES[name]).cells]
@@ -86,37 +75,41 @@ def test_committed_cells_equal_the_source(name: str) -> None:
 
 
 @pytest.mark.parametrize("name", sorted(SOURCES))
-def test_committed_outputs_equal_a_fresh_execution(name: str) -> None:
-    nb, _ = fresh(name)
+def test_notebook_executes_and_its_committed_outputs_are_fresh(name: str) -> None:
+    """One test per notebook, so that under pytest-xdist each notebook executes once (in one worker)."""
+    nb, left = fresh(name)
+    assert left == [], f"{name} wrote files into its working directory: {left}"
+    errors = [o for c in _code(nb) for o in c.outputs if o.output_type == "error"]
+    assert not errors, errors
+    has_plot = any("plt.show()" in c.source for c in _code(nb))
+    images = sum("image/png" in o.get("data", {}) for c in _code(nb) for o in c.outputs)
+    assert images >= 1 or not has_plot, "plots were not rendered inline"
     old = committed(name)
     assert len(_code(old)) == len(_code(nb))
     for k, (a, b) in enumerate(zip(_code(old), _code(nb))):
         assert a.execution_count == b.execution_count, f"{name} cell {k}: execution count"
         assert [_comparable(o) for o in a.outputs] == [_comparable(o) for o in b.outputs], (
             f"notebooks/{name}.ipynb cell {k} has stale outputs: run `derive all`")
-    has_images = any("image/png" in o.get("data", {}) for c in _code(old) for o in c.outputs)
-    assert has_images == any("plt.show()" in c.source for c in _code(old)), "committed without its plots"
+    CLAIMS.get(name, lambda _: None)(nb)
 
 
 def _stream_text(nb: nbformat.NotebookNode) -> str:
     return "".join(o.get("text", "") for c in _code(nb) for o in c.outputs if o.output_type == "stream")
 
 
-def test_ik_notebook_claims():
-    nb, _ = fresh("ik")
+def _ik_claims(nb: nbformat.NotebookNode) -> None:
     text = _stream_text(nb)
     assert "100 % success" in text and "attainable pose recovered" in text
     assert sum("image/png" in o.get("data", {}) for c in _code(nb) for o in c.outputs) >= 3
 
 
-def test_jacobian_marks_the_near_singularity_it_computes():
+def _jacobian_claims(nb: nbformat.NotebookNode) -> None:
     """The marked theta4 is the in-limit minimum of sigma_3(J_v) along the sweep, recomputed here with
     numpy from derive.jacobian (independently of the notebook's code)."""
     import re
 
     import derive
 
-    nb, _ = fresh("jacobian")
     m = re.search(r"marked: theta4 = (-?[0-9.]+) deg", _stream_text(nb))
     assert m, "the Jacobian notebook does not print the marked near-singularity"
     model = derive.load_model("left")
@@ -128,9 +121,13 @@ def test_jacobian_marks_the_near_singularity_it_computes():
     assert -10 < float(m.group(1)) < 0  # the reader's "theta4 near -6 deg"
 
 
-def test_pointing_plot_draws_every_quadrant_and_marks_failures():
-    nb, _ = fresh("pointing_ik")
+def _pointing_claims(nb: nbformat.NotebookNode) -> None:
+    """The pointing plot draws a ray for every quadrant and reports the lower quadrants' failures."""
     text = _stream_text(nb)
     line = next(l for l in text.splitlines() if l.startswith("document rays that miss their target:"))
     for quadrant in ("(+1, -1)", "(-1, -1)"):  # the lower quadrants, where atan(x/y) loses the half-plane
         assert f"quadrant {quadrant} solution 1" in line
+
+
+#: notebook-specific claims checked on the shared execution, beside the notebooks' own asserts
+CLAIMS = {"ik": _ik_claims, "jacobian": _jacobian_claims, "pointing_ik": _pointing_claims}

@@ -7,18 +7,24 @@ PYTHONPATH for nbhelpers; no bytecode written) and writes the .ipynb WITH its ou
 deterministic: cell ids ``<name>-NN``, no execution timestamps, fixed kernelspec, and the notebooks
 themselves use fixed seeds and PNGs without metadata (nbhelpers). Needs the ``notebooks`` extra
 (jupytext, nbclient, nbformat, ipykernel).
+
+A notebook is executed again only when one of its inputs changed: its source, nbhelpers.py, the
+package's code and data, or generated/verification.json (their SHA-256 is kept in the notebook's
+metadata ``ade.inputs_sha256``). Delete a .ipynb to force its execution.
 """
 
 from __future__ import annotations
 
 import contextlib
+import hashlib
 import os
 import re
 import tempfile
 from pathlib import Path
 from typing import Any, Iterator
 
-NOTEBOOK_DIR = Path(__file__).resolve().parents[2] / "notebooks"
+REPO = Path(__file__).resolve().parents[2]
+NOTEBOOK_DIR = REPO / "notebooks"
 KERNELSPEC = {"name": "python3", "display_name": "Python 3 (ipykernel)", "language": "python"}
 CELL_TIMEOUT_S = 600  # a hang guard, not a performance claim
 _MARKER = re.compile(r"^# %%", re.M)
@@ -88,13 +94,36 @@ def build(source: Path) -> str:
     return render(execute(to_notebook(source)))
 
 
+def inputs_digest(source: Path) -> str:
+    """SHA-256 of everything a notebook's outputs depend on: its source, notebooks/nbhelpers.py, the
+    package's .py and data files, and generated/verification.json (paths relative, sorted)."""
+    files = {Path(source), NOTEBOOK_DIR / "nbhelpers.py", REPO / "generated" / "verification.json"}
+    package = REPO / "derive"
+    files |= {p for p in package.rglob("*") if p.suffix in (".py", ".toml") and "__pycache__" not in p.parts}
+    h = hashlib.sha256()
+    for p in sorted(f for f in files if f.exists()):
+        h.update(str(p.relative_to(REPO) if p.is_relative_to(REPO) else p.name).encode() + b"\0")
+        h.update(p.read_bytes() + b"\0")
+    return h.hexdigest()
+
+
+def _committed_digest(target: Path) -> str | None:
+    import json
+
+    if not target.exists():
+        return None
+    return json.loads(target.read_text(encoding="utf-8")).get("metadata", {}).get("ade", {}).get("inputs_sha256")
+
+
 def write_notebooks(directory: Path = NOTEBOOK_DIR) -> list[Path]:
-    """Execute every source and write ``<name>.ipynb`` beside it (only when its text changed); the paths."""
+    """Execute every source whose inputs changed and write ``<name>.ipynb`` beside it; the paths of all."""
     out = []
     for src in sources(directory):
         target = src.with_suffix(".ipynb")
-        text = build(src)
-        if not target.exists() or target.read_text(encoding="utf-8") != text:
-            target.write_text(text, encoding="utf-8")
+        digest = inputs_digest(src)
+        if _committed_digest(target) != digest:
+            nb = execute(to_notebook(src))
+            nb.metadata["ade"] = {"inputs_sha256": digest}
+            target.write_text(render(nb), encoding="utf-8")
         out.append(target)
     return out

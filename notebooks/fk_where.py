@@ -51,7 +51,7 @@ display(Markdown("$^0_4T$ (right arm)"), kin.fk("right"))
 # %% [markdown]
 # ## The document's printed matrices beside ours
 #
-# Each printed item (transcribed in `derive/data/document.toml`, errors included) is parsed to SymPy
+# Each printed item (transcribed in `derive/model/data/document.toml`, errors included) is parsed to SymPy
 # and compared with ours entry by entry, two ways: exactly (canonical trigonometric-polynomial form,
 # `derive.symbolic.algebra.is_zero`) and numerically at random $q$ with the model's numbers. The document's
 # matrices are for the left arm; the document's $d_x$ is 0 for this arm (so its WHERE omits it).

@@ -13,7 +13,7 @@
 # the document's $M_i = \sum r \times m g$ (z component in frame $i$) is the torque gravity applies,
 # $M = -\tau$. The tables below are in the document's convention ($M$, N·m), left arm (where the masses
 # were measured), links pan, tilt, roll and forearm-with-gripper, no payload. The document's numbers
-# are read from `derive/data/document.toml` (not re-typed here).
+# are read from `derive/model/data/document.toml` (not re-typed here).
 
 # %%
 from nbhelpers import *  # noqa: F403 - the notebooks' shared setup (notebooks/nbhelpers.py)

@@ -51,6 +51,8 @@ def _edit_words(x: Explanation) -> str:
             words.append(f"{_plain(e.before)} where {_plain(e.after)} belongs")
         elif e.kind == "sign":
             words.append(f"the sign of {_plain(e.before)} is wrong")
+        elif e.kind == "extra":
+            words.append(f"the factor {_plain(e.before)} does not belong")
         elif e.kind == "drop":
             words.append(f"the term {_plain(e.before)} does not belong")
         else:

@@ -217,11 +217,26 @@ def sensor_sign_hypothesis(item: Item) -> list[str]:
     return out
 
 
+def _reversals(item: Item) -> str:
+    """Which fitted sensor signs the documented sensor reversals (model data position_sign: joint angle =
+    sign * sensor angle) predict, if an unreversed sensor reads M."""
+    from derive.symbolic.arms import load_model
+    from derive.verify.common import ARM
+
+    signs = load_model(ARM).position_sign
+    fitted = [(a["axis"], a["sign_vs_our_M"], s) for a, s in zip(item["derived"]["axes"], signs) if a["sign_vs_our_M"]]
+    agree = [ax for ax, f, s in fitted if f == s]
+    differ = [ax for ax, f, s in fitted if f != s]
+    return ("reading M except where the document reports a reversed sensor predicts the sign of "
+            + (", ".join(agree) if agree else "no axis")
+            + (f" but not {', '.join(differ)}" if differ else ""))
+
+
 def _gravity_measured(item: Item) -> tuple[str, list[Formula], list[str]]:
     d = item["derived"]
     poses = len(item["document"]["rows"])
     cause = (_first_clause(item)[:-1] + f"; the per-axis sensor sign is a hypothesis from {poses} poses "
-             f"({d['unknown_cells_excluded']} cell '???'), with the residuals below.")
+             f"({d['unknown_cells_excluded']} cell '???'), and {_reversals(item)}.")
     return cause, [], sensor_sign_hypothesis(item)
 
 

@@ -218,8 +218,13 @@ def _cmd_all(args: argparse.Namespace) -> int:
     print(summary_line(out))
     root = repo_root()
     in_repo = root is not None and out.resolve() == (root / "generated").resolve()
-    if args.model is None and in_repo and sync_readme(root / "generated"):
-        print("        README: errata table updated")
+    if args.model is None and in_repo:
+        if sync_readme(root / "generated"):
+            print("        README/docs: generated blocks updated")
+        if not args.no_notebooks:
+            from derive.emit.generate import write_notebooks
+
+            print(f"{'notebooks':>14}: {len(write_notebooks())} executed")
     print(f"derive all: done in {time.perf_counter() - start:.1f} s")
     return EXIT_OK
 
@@ -477,6 +482,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", default=None, help="output folder (default: generated/ of the source checkout "
                    "when run from one, else ./generated of the current directory)")
     p.add_argument("--model", metavar="FILE", help="model file instead of the shipped one (use with --out)")
+    p.add_argument("--no-notebooks", action="store_true",
+                   help="do not execute notebooks/*.py into notebooks/*.ipynb (they run only for the repository's generated/)")
     p.set_defaults(func=_cmd_all, arm="left")
     _add_eval_commands(sub)
     _add_tool_commands(sub)

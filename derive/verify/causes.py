@@ -306,6 +306,9 @@ def describe(item: Item, rng: np.random.Generator) -> dict[str, Any]:
         if item["id"].startswith(prefix):
             cause, formulas, numbers = fn(item)
             return {"cause": cause, "formulas": formulas, "numbers": numbers}
+    if not isinstance(item.get("document"), dict):  # a table or a list of readings, not printed formulas
+        cause, formulas, numbers = _generic(item)
+        return {"cause": cause, "formulas": formulas, "numbers": numbers}
     found = matrix_explanations(item, rng)
     numbers = ["exact (symbolic) and numeric (random points) comparisons: " + item["detail"].split("; ")[0]]
     numbers += [c for c in item["detail"].split("; ")[1:] if "printed product" in c or "dx" in c or "DISAGREE" in c]

@@ -51,7 +51,8 @@ class FixedFrame:
 
 @dataclass(frozen=True)
 class Body:
-    """Rigid-body mass properties: mass (kg), COM (m) and inertia about the COM (kg*m^2) in ``frame``."""
+    """Rigid-body mass properties: mass (kg), COM (m) and inertia (kg*m^2) in ``frame``, as printed:
+    reference point and product sign per ArmModel.inertia_reference / inertia_products."""
 
     name: str
     frame: str
@@ -83,6 +84,10 @@ class ArmModel:
     position_sign: tuple[float, float, float, float]
     torque_nm_per_unit: tuple[float, float, float, float]
     data_hash: str
+    #: How Body.inertia (as printed) is read: about "com" or "frame_origin"; printed products are the
+    #: tensor's entries ("tensor") or +integral(x y dm) ("integral"). derive.symbolic.inertia applies it.
+    inertia_reference: str = "com"
+    inertia_products: str = "tensor"
 
     @cached_property
     def key(self) -> tuple:
@@ -231,6 +236,22 @@ def _parse_gravity(raw: Mapping[str, Any], bodies: Mapping[str, Body]) -> tuple[
     return _real(_get(grav, "g", "gravity"), "gravity.g"), direction, links
 
 
+INERTIA_REFERENCES = ("com", "frame_origin")
+INERTIA_PRODUCTS = ("tensor", "integral")
+
+
+def _parse_inertia_convention(raw: Mapping[str, Any]) -> tuple[str, str]:
+    """The optional [inertia] table: (reference, products); absent means ("com", "tensor")."""
+    table = raw.get("inertia", {})
+    ref = table.get("reference", "com")
+    prod = table.get("products", "tensor")
+    if ref not in INERTIA_REFERENCES:
+        raise _fail("inertia.reference", f"expected one of {INERTIA_REFERENCES}, got {ref!r}")
+    if prod not in INERTIA_PRODUCTS:
+        raise _fail("inertia.products", f"expected one of {INERTIA_PRODUCTS}, got {prod!r}")
+    return ref, prod
+
+
 def parse_model_data(raw: Mapping[str, Any], data_hash: str = "") -> dict[str, Any]:
     """Validate the raw TOML mapping; return the typed pieces shared by both arms and the left arm.
 
@@ -253,6 +274,7 @@ def parse_model_data(raw: Mapping[str, Any], data_hash: str = "") -> dict[str, A
         "position_sign": {a: _vector(_get(signs, a, "sensors.position_sign"), 4, f"sensors.position_sign.{a}") for a in ARMS},
         "torque_nm_per_unit": _vector(_get(sensors, "torque_nm_per_unit", "sensors"), 4, "sensors.torque_nm_per_unit"),
         "hash": data_hash,
+        "inertia_convention": _parse_inertia_convention(raw),
     }
 
 
@@ -281,6 +303,8 @@ def arm_model(arm: str, p: Mapping[str, Any], frames: Mapping[str, FixedFrame], 
         position_sign=p["position_sign"][arm],
         torque_nm_per_unit=p["torque_nm_per_unit"],
         data_hash=p["hash"],
+        inertia_reference=p["inertia_convention"][0],
+        inertia_products=p["inertia_convention"][1],
     )
 
 

@@ -11,7 +11,7 @@ from typing import Callable
 import numpy as np
 
 from derive.verify import document as docmod
-from derive.verify import gravity_items, gravity_tables, ik_items, jacobian_items, kinematics_items, mass_items
+from derive.verify import gravity_items, gravity_tables, ik_items, inertia_items, jacobian_items, kinematics_items, mass_items
 from derive.verify import pointing_items, workspace_items
 from derive.verify.common import SEED, Doc
 
@@ -22,7 +22,7 @@ SPEC_IDS = (
     "pointing.solution1", "pointing.solution2", "ik.simplified", "workspace.xmin", "workspace.xmax",
     "gravity.formula", "gravity.table.model", "gravity.table.measured",
 )
-EXTRA_IDS = ("mass.gripper_block", "mass.finger_frames")
+EXTRA_IDS = ("mass.gripper_block", "mass.finger_frames", "mass.inertia_reference")
 ITEM_IDS = SPEC_IDS + EXTRA_IDS
 
 Check = Callable[[str, Doc, np.random.Generator], dict]
@@ -38,6 +38,7 @@ _BY_ID: dict[str, Check] = {
     "gravity.table.measured": lambda i, d, r: gravity_tables.check_gravity_measured_table(d),
     "mass.gripper_block": lambda i, d, r: mass_items.check_gripper_block(d),
     "mass.finger_frames": lambda i, d, r: mass_items.check_finger_frames(d),
+    "mass.inertia_reference": lambda i, d, r: inertia_items.check_inertia_reference(d),
 }
 _BY_PREFIX: dict[str, Check] = {
     "fk.": kinematics_items.check_fk,

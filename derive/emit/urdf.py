@@ -1,8 +1,17 @@
 """URDF for ROS/Gazebo, emitted from the model data through templates/urdf/ade_arm.urdf.j2.
 
-Links: base (fixed shoulder part), link1..link4 (pan, tilt, roll, forearm without gripper), the two
-finger links on their revolute joints, and a massless `tool` frame on a fixed joint. Joint values
-are the document's DH theta, so URDF forward kinematics equals derive.where/derive.fk.
+One mass model everywhere: the links carry exactly the bodies the firmware's gravity and the
+dynamics use (derive.symbolic.inertia.link_bodies: pan, tilt, roll, forearm WITH gripper), with the
+inertia about the COM under the model's declared reading (mass.inertia_reference). The two finger
+links are massless frames on their revolute joints: their printed mass properties hang on finger
+frame orientations the document only draws (mass.finger_frames), and the measured forearm-with-
+gripper block already contains them.
+
+Names carry the arm as a prefix (``left_base``, ``left_pan_joint``, ...), so the two arms combine:
+``ade_arms.urdf`` mounts both on a common ``body`` link (MOUNT_Y_M, a documented parameter: the
+document does not give the mounting). Joint values are the document's DH theta, so URDF forward
+kinematics equals derive.where/derive.fk. Geometry: primitives sized from the frame distances,
+collision = visual.
 """
 
 from __future__ import annotations
@@ -13,19 +22,35 @@ import jinja2
 import numpy as np
 import sympy as sp
 
-from derive.model.parse import ArmModel, Body
-
-from derive.symbolic.arms import load_model
+from derive.model.parse import ArmModel
+from derive.symbolic.arms import load_model, resolve
+from derive.symbolic.inertia import com_tensor, link_bodies
 
 TEMPLATES = Path(__file__).resolve().parents[2] / "templates"
-GENERATOR_VERSION = "derive-urdf 1"
-# Effort/velocity are not in the document; URDF requires them. Placeholder bounds, stated here.
-EFFORT_NM = 30.0
-VELOCITY_RAD_S = 2.0
+GENERATOR_VERSION = "derive-urdf 2"
+#: Effort (N*m) and velocity (rad/s) limits: NOT in the document, but URDF requires them. These are
+#: placeholders that a user must replace with the actuators' values; the URDF marks every one.
+EFFORT_PLACEHOLDER_NM = 30.0
+VELOCITY_PLACEHOLDER_RAD_S = 2.0
+#: Mounting of the two arms on the common body frame (ade_arms.urdf): each base frame has the body's
+#: orientation, the left one at +MOUNT_Y_M along the body y axis, the right one at -MOUNT_Y_M (the
+#: arms are mirror images through the body's x-z plane, which is their sagittal mirror plane,
+#: derive.symbolic.mirror). The document gives no mounting: 0.15 m is a stated default.
+MOUNT_Y_M = 0.15
+#: Radius of the link primitives (m): not in the document; only for display and coarse collision.
+LINK_RADIUS_M = 0.025
+#: Joint drums: radius and length (m) of the cylinder drawn on each joint axis.
+DRUM_RADIUS_M = 0.035
+DRUM_LENGTH_M = 0.05
+#: Finger bar cross-section (m).
+FINGER_BAR_M = 0.012
+JOINTS = ("pan", "tilt", "roll", "elbow")
+FINGERS = ("finger_upper", "finger_lower")
 
 
 def _num(x: float) -> str:
-    return f"{float(x) + 0.0:.15g}"
+    v = float(x) + 0.0
+    return "0" if abs(v) < 1e-15 else f"{v:.15g}"
 
 
 def _rpy(r: np.ndarray) -> tuple[float, float, float]:
@@ -41,8 +66,8 @@ def _origin(t: np.ndarray) -> dict[str, str]:
     return {"xyz": " ".join(_num(v) for v in t[:3, 3]), "rpy": " ".join(_num(v) for v in _rpy(t[:3, :3]))}
 
 
-def _dh_origin(model: ArmModel, i: int) -> np.ndarray:
-    """Constant part of the DH transform: RotX(alpha) TransX(a) RotZ(theta_offset) TransZ(d)."""
+def dh_origin(model: ArmModel, i: int) -> np.ndarray:
+    """Constant part of DH row i: RotX(alpha) TransX(a) RotZ(theta_offset) TransZ(d) (4x4, m)."""
     row = model.dh[i]
     values = {sp.Symbol(k, real=True): v for k, v in model.distances.items()}
     a, d = float(row.a.subs(values)), float(row.d.subs(values))
@@ -51,59 +76,147 @@ def _dh_origin(model: ArmModel, i: int) -> np.ndarray:
     return np.array([[ct, -st, 0, a], [st * ca, ct * ca, -sa, -sa * d], [st * sa, ct * sa, ca, ca * d], [0, 0, 0, 1]])
 
 
-def _inertial(body: Body) -> dict[str, str]:
-    i = body.inertia
-    return {
-        "xyz": " ".join(_num(v) for v in body.com),
-        "mass": _num(body.mass),
-        "ixx": _num(i[0][0]), "ixy": _num(i[0][1]), "ixz": _num(i[0][2]),
-        "iyy": _num(i[1][1]), "iyz": _num(i[1][2]), "izz": _num(i[2][2]),
-    }
-
-
-def _fixed(model: ArmModel, name: str) -> np.ndarray:
+def fixed_transform(model: ArmModel, name: str) -> np.ndarray:
+    """4_XT of a frame fixed to link 4 (4x4, m)."""
     f = model.frames[name]
     t = np.eye(4)
     t[:3, :3], t[:3, 3] = f.rotation, f.origin
     return t
 
 
-def urdf_context(model: ArmModel) -> dict:
-    """Links and joints of ``model`` for the template."""
-    b = model.bodies
-    link_bodies = ["shoulder_fixed", "pan", "tilt", "roll", "forearm"]
-    links = [{"name": n, "inertial": _inertial(b[body])} for n, body in zip(["base", "link1", "link2", "link3", "link4"], link_bodies)]
-    links += [{"name": n, "inertial": _inertial(b[n])} for n in ("finger_upper", "finger_lower")]
-    links.append({"name": "tool", "inertial": None})
-    names = ["pan", "tilt", "roll", "elbow"]
-    parents = ["base", "link1", "link2", "link3"]
+def _inertial(model: ArmModel, name: str) -> dict[str, str]:
+    body = model.bodies[name]
+    i = com_tensor(model, name)
+    return {
+        "body": name, "xyz": " ".join(_num(v) for v in body.com), "mass": _num(body.mass),
+        "ixx": _num(i[0, 0]), "ixy": _num(i[0, 1]), "ixz": _num(i[0, 2]),
+        "iyy": _num(i[1, 1]), "iyz": _num(i[1, 2]), "izz": _num(i[2, 2]),
+    }
+
+
+def _cylinder(p0: np.ndarray, p1: np.ndarray, radius: float) -> dict[str, str]:
+    """A cylinder from p0 to p1 (link frame, m): URDF cylinders lie along their own z axis."""
+    axis = p1 - p0
+    length = float(np.linalg.norm(axis))
+    z = axis / length
+    helper = np.array([1.0, 0.0, 0.0]) if abs(z[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
+    x = np.cross(helper, z)
+    x /= np.linalg.norm(x)
+    t = np.eye(4)
+    t[:3, :3], t[:3, 3] = np.column_stack([x, np.cross(z, x), z]), (p0 + p1) / 2
+    return {**_origin(t), "shape": f'<cylinder radius="{_num(radius)}" length="{_num(length)}"/>'}
+
+
+def _drum() -> dict[str, str]:
+    """The joint drum: a cylinder on the link's own z axis (its joint axis), centred on the origin."""
+    return {"xyz": "0 0 0", "rpy": "0 0 0",
+            "shape": f'<cylinder radius="{_num(DRUM_RADIUS_M)}" length="{_num(DRUM_LENGTH_M)}"/>'}
+
+
+def link_geometry(model: ArmModel) -> dict[str, list[dict[str, str]]]:
+    """Primitives per link (name without prefix), sized from the frame distances: a drum on every
+    joint axis, a cylinder from each DH origin to the next (to the tool origin for link 4), the base's
+    column down to the shoulder's COM depth, a bar along each finger to the tool plane."""
+    zero = np.zeros(3)
+    nxt = [dh_origin(model, i + 1)[:3, 3] for i in range(3)] + [fixed_transform(model, "tool")[:3, 3]]
+    base_depth = np.array([0.0, 0.0, 2.0 * model.bodies["shoulder_fixed"].com[2]])
+    geo: dict[str, list[dict[str, str]]] = {"base": [_cylinder(zero, base_depth, DRUM_RADIUS_M)]}
+    for i in range(4):
+        parts = [_drum()]
+        if np.linalg.norm(nxt[i]) > 1e-3:
+            parts.append(_cylinder(zero, nxt[i], LINK_RADIUS_M))
+        geo[f"link{i + 1}"] = parts
+    tool_y = fixed_transform(model, "tool")[1, 3]
+    for f in FINGERS:
+        length = tool_y - model.frames[f].origin[1]  # finger origin to the tool plane, along y_4 = x_finger
+        geo[f] = [{"xyz": f"{_num(length / 2)} 0 0", "rpy": "0 0 0",
+                   "shape": f'<box size="{_num(length)} {_num(FINGER_BAR_M)} {_num(FINGER_BAR_M)}"/>'}]
+    geo["tool"] = []
+    return geo
+
+
+def arm_elements(model: ArmModel, prefix: str) -> tuple[list[dict], list[dict]]:
+    """(links, joints) of one arm, every name prefixed with ``prefix``."""
+    geo = link_geometry(model)
+    names = ["base"] + [f"link{i + 1}" for i in range(4)]
+    bodies = ["shoulder_fixed", *link_bodies(model)]
+    links = [{"name": prefix + n, "inertial": _inertial(model, b), "geometry": geo[n]} for n, b in zip(names, bodies)]
+    links += [{"name": prefix + n, "inertial": None, "geometry": geo[n]} for n in (*FINGERS, "tool")]
+    limit = {"effort": _num(EFFORT_PLACEHOLDER_NM), "velocity": _num(VELOCITY_PLACEHOLDER_RAD_S)}
     joints = [
-        {"name": f"{names[i]}_joint", "type": "revolute", "parent": parents[i], "child": f"link{i + 1}",
-         **_origin(_dh_origin(model, i)), "lower": _num(model.q_min[i]), "upper": _num(model.q_max[i]),
-         "effort": _num(EFFORT_NM), "velocity": _num(VELOCITY_RAD_S)}
+        {"name": f"{prefix}{JOINTS[i]}_joint", "type": "revolute", "parent": prefix + names[i], "child": prefix + names[i + 1],
+         **_origin(dh_origin(model, i)), "lower": _num(model.q_min[i]), "upper": _num(model.q_max[i]), **limit}
         for i in range(4)
     ]
-    for k, finger in enumerate(("finger_upper", "finger_lower")):
-        joints.append({"name": f"{finger}_joint", "type": "revolute", "parent": "link4", "child": finger,
-                       **_origin(_fixed(model, finger)), "lower": _num(model.gripper_min[k]),
-                       "upper": _num(model.gripper_max[k]), "effort": _num(EFFORT_NM), "velocity": _num(VELOCITY_RAD_S)})
-    joints.append({"name": "tool_joint", "type": "fixed", "parent": "link4", "child": "tool", **_origin(_fixed(model, "tool"))})
-    return {"arm": model.arm, "links": links, "joints": joints,
-            "banner": f"Generated by {GENERATOR_VERSION} from model data sha256 {model.data_hash}. Do not edit."}
+    for k, finger in enumerate(FINGERS):
+        joints.append({"name": f"{prefix}{finger}_joint", "type": "revolute", "parent": prefix + "link4",
+                       "child": prefix + finger, **_origin(fixed_transform(model, finger)),
+                       "lower": _num(model.gripper_min[k]), "upper": _num(model.gripper_max[k]), **limit})
+    joints.append({"name": f"{prefix}tool_joint", "type": "fixed", "parent": prefix + "link4", "child": prefix + "tool",
+                   **_origin(fixed_transform(model, "tool"))})
+    return links, joints
 
 
-def render_urdf(arm: str) -> str:
+def _banner(models: list[ArmModel]) -> str:
+    hashes = ", ".join(sorted({m.data_hash for m in models}))
+    return f"Generated by {GENERATOR_VERSION} from model data sha256 {hashes}. Do not edit."
+
+
+def urdf_context(model: ArmModel) -> dict:
+    """Links and joints of one arm (prefix ``<arm>_``) for the template."""
+    links, joints = arm_elements(model, f"{model.arm}_")
+    return {"robot": f"ade_{model.arm}_arm", "arms": model.arm, "links": links, "joints": joints, "banner": _banner([model]),
+            "effort": _num(EFFORT_PLACEHOLDER_NM), "velocity": _num(VELOCITY_PLACEHOLDER_RAD_S), "mount": None}
+
+
+def both_context(mount_y_m: float = MOUNT_Y_M) -> dict:
+    """Both arms on a common ``body`` link: fixed joints body -> <arm>_base at (0, +-mount_y_m, 0)."""
+    models = [load_model(a) for a in ("left", "right")]
+    links: list[dict] = [{"name": "body", "inertial": None, "geometry": []}]
+    joints: list[dict] = []
+    for m, sign in zip(models, (1.0, -1.0)):
+        l, j = arm_elements(m, f"{m.arm}_")
+        t = np.eye(4)
+        t[1, 3] = sign * mount_y_m
+        joints.append({"name": f"{m.arm}_mount_joint", "type": "fixed", "parent": "body", "child": f"{m.arm}_base", **_origin(t)})
+        links += l
+        joints += j
+    return {"robot": "ade_arms", "arms": "left and right", "links": links, "joints": joints, "banner": _banner(models),
+            "effort": _num(EFFORT_PLACEHOLDER_NM), "velocity": _num(VELOCITY_PLACEHOLDER_RAD_S), "mount": _num(mount_y_m)}
+
+
+def _render(context: dict) -> str:
     env = jinja2.Environment(loader=jinja2.FileSystemLoader(TEMPLATES), undefined=jinja2.StrictUndefined, keep_trailing_newline=True)
-    return env.get_template("urdf/ade_arm.urdf.j2").render(**urdf_context(load_model(arm)))
+    return env.get_template("urdf/ade_arm.urdf.j2").render(**context)
+
+
+def render_urdf(arm: str | ArmModel) -> str:
+    """The URDF of one arm (names prefixed ``<arm>_``)."""
+    return _render(urdf_context(resolve(arm)))
+
+
+def render_both(mount_y_m: float = MOUNT_Y_M) -> str:
+    """The URDF of both arms on the common body frame."""
+    if not np.isfinite(mount_y_m) or mount_y_m < 0:
+        raise ValueError(f"mount_y_m must be finite and >= 0, got {mount_y_m!r}")
+    return _render(both_context(mount_y_m))
+
+
+URDF_FILES = ("ade_left.urdf", "ade_right.urdf", "ade_arms.urdf")
+
+
+def urdf_texts() -> dict[str, str]:
+    """File name -> URDF text, for generated/urdf and the ROS package."""
+    return {"ade_left.urdf": render_urdf("left"), "ade_right.urdf": render_urdf("right"), "ade_arms.urdf": render_both()}
 
 
 def write_urdf(root: Path) -> list[Path]:
-    """Write generated/urdf/ade_<arm>.urdf for both arms."""
+    """Write generated/urdf/ade_{left,right,arms}.urdf."""
     out = root / "urdf"
     out.mkdir(parents=True, exist_ok=True)
     paths = []
-    for arm in ("left", "right"):
-        p = out / f"ade_{arm}.urdf"
-        p.write_text(render_urdf(arm), encoding="utf-8")
+    for name, text in urdf_texts().items():
+        p = out / name
+        p.write_text(text, encoding="utf-8")
         paths.append(p)
     return paths

@@ -1,0 +1,84 @@
+"""NumPy evaluation of the rigid-body dynamics (derive.symbolic.dynamics), batched like derive.numeric.api.
+
+q, qd, qdd, tau: shape (4,) or (N, 4) (rad, rad/s, rad/s^2, N*m); payload_kg >= 0 at the tool origin.
+Bad shapes, non-finite values or a negative payload: ValueError.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import sympy as sp
+
+from derive.model.parse import ArmModel
+from derive.numeric.api import ArrayFn, as_joint_array
+from derive.symbolic import dynamics as dyn
+from derive.symbolic.arms import per_model, resolve
+from derive.symbolic.symbols import PAYLOAD, Q
+
+_SOURCES = {"id": dyn.inverse_dynamics, "bias": dyn.bias, "M": dyn.mass_matrix}
+_ARGS = {"id": Q + dyn.QD + dyn.QDD + (PAYLOAD,), "bias": Q + dyn.QD + (PAYLOAD,), "M": Q + (PAYLOAD,)}
+
+
+@per_model
+def _compiled(arm: ArmModel, name: str) -> ArrayFn:
+    expr = _SOURCES[name](arm)
+    flat = [e.xreplace(dyn.dynamics_values(arm)) for e in expr]
+    f = sp.lambdify(_ARGS[name], flat, modules="numpy", cse=True)
+    shape = expr.shape
+
+    def evaluate(*arrays: np.ndarray) -> np.ndarray:
+        n = np.broadcast(*arrays).shape
+        cols = [np.broadcast_to(np.asarray(v, dtype=float), n) for v in f(*arrays)]
+        return np.stack(cols, axis=-1).reshape(n + shape)
+
+    return evaluate
+
+
+def _payload(payload_kg: float) -> float:
+    p = float(payload_kg)
+    if not np.isfinite(p) or p < 0:
+        raise ValueError(f"payload_kg must be finite and >= 0, got {payload_kg!r}")
+    return p
+
+
+def _batch(*named: tuple[object, str]) -> tuple[list[np.ndarray], bool]:
+    arrays, singles = zip(*(as_joint_array(v, n) for v, n in named))
+    sizes = {a.shape[0] for a in arrays}
+    if len(sizes) != 1:
+        raise ValueError(f"{', '.join(n for _, n in named)} must have the same number of rows, got {sorted(sizes)}")
+    return list(arrays), all(singles)
+
+
+def inverse_dynamics(q: object, qd: object, qdd: object, arm: str | ArmModel = "left", payload_kg: float = 0.0) -> np.ndarray:
+    """tau = M(q) qdd + C(q, qd) qd + g(q) (N*m), shape (4,) or (N, 4)."""
+    p = _payload(payload_kg)
+    (a, b, c), single = _batch((q, "q"), (qd, "qd"), (qdd, "qdd"))
+    out = _compiled(resolve(arm), "id")(*a.T, *b.T, *c.T, p)[..., 0]
+    return out[0] if single else out
+
+
+def bias(q: object, qd: object, arm: str | ArmModel = "left", payload_kg: float = 0.0) -> np.ndarray:
+    """h = C(q, qd) qd + g(q) (N*m), shape (4,) or (N, 4)."""
+    p = _payload(payload_kg)
+    (a, b), single = _batch((q, "q"), (qd, "qd"))
+    out = _compiled(resolve(arm), "bias")(*a.T, *b.T, p)[..., 0]
+    return out[0] if single else out
+
+
+def mass_matrix(q: object, arm: str | ArmModel = "left", payload_kg: float = 0.0) -> np.ndarray:
+    """M(q) (kg*m^2), shape (4, 4) or (N, 4, 4); symmetric positive definite."""
+    p = _payload(payload_kg)
+    a, single = as_joint_array(q)
+    out = _compiled(resolve(arm), "M")(*a.T, p)
+    return out[0] if single else out
+
+
+def forward_dynamics(q: object, qd: object, tau: object, arm: str | ArmModel = "left", payload_kg: float = 0.0) -> np.ndarray:
+    """qdd = M^-1 (tau - h) (rad/s^2), shape (4,) or (N, 4), by Cholesky."""
+    (a, b, t), single = _batch((q, "q"), (qd, "qd"), (tau, "tau"))
+    m = mass_matrix(a, arm, payload_kg)
+    rhs = t - bias(a, b, arm, payload_kg)
+    low = np.linalg.cholesky(m)
+    y = np.linalg.solve(low, rhs[..., None])
+    out = np.linalg.solve(np.swapaxes(low, -1, -2), y)[..., 0]
+    return out[0] if single else out

@@ -31,6 +31,7 @@ import sympy as sp
 from sympy.printing.c import C99CodePrinter
 
 from derive.version import __version__
+from derive.emit.c_dynamics import dynamics_context
 from derive.symbolic import gravity as grav
 from derive.symbolic import kinematics as kin
 from derive.numeric import api as numeric
@@ -48,7 +49,7 @@ OUTPUT_FILES = ("ade_arm.h", "ade_arm.c", "CMakeLists.txt", "Makefile")
 #: context its function returns (merged over the main spec), and declared in ade_arm.h through a
 #: header fragment templates/c/<stem>.h.j2. Separate units keep the firmware budget of ade_arm.o
 #: measurable, and let a firmware that never calls them drop them at link time.
-EXTRA_UNITS: tuple[tuple[str, Callable[[], dict[str, object]]], ...] = ()
+EXTRA_UNITS: tuple[tuple[str, Callable[[], dict[str, object]]], ...] = (("ade_dynamics.c", dynamics_context),)
 
 _FUNCS = {"sin": "ADE_SIN", "cos": "ADE_COS", "atan2": "ADE_ATAN2", "acos": "ADE_ACOS", "sqrt": "ADE_SQRT"}
 #: Local symbols of the IK helpers: cos/sin of theta3 and theta4.

@@ -1,6 +1,6 @@
 # GENERATED FILE -- do not edit. Regenerate with `derive all` (templates/c/CMakeLists.txt.j2).
 # Generator: derive 0.1.0 / codegen c-2
-# Model data sha256: 5698df9be5deee80f86650bbbdbeda2c1abaa6e1f38cd0ba87c7489ac3ecf778
+# Model data sha256: 0c79811e5a4b12e0b03d423544722acb5afb3301eabcb04d5040612181c30314
 #
 # ADE arm C99 library. In a firmware project:
 #   add_subdirectory(path/to/generated/c ade_arm)

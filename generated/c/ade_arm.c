@@ -3,7 +3,7 @@
  *
  * GENERATED FILE -- do not edit. Regenerate with `derive all` (templates/c/ade_arm.c.j2).
  * Generator: derive 0.1.0 / codegen c-2
- * Model data (derive/data/model.toml) sha256: 5698df9be5deee80f86650bbbdbeda2c1abaa6e1f38cd0ba87c7489ac3ecf778
+ * Model data (derive/data/model.toml) sha256: 0c79811e5a4b12e0b03d423544722acb5afb3301eabcb04d5040612181c30314
  *
  * Expression bodies: the SymPy expressions of derive.symbolic.kinematics, derive.symbolic.gravity and derive.symbolic.pointing
  * after common-subexpression elimination (sympy.cse); t<n> are the shared subexpressions.

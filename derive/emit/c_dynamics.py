@@ -1,0 +1,122 @@
+"""Context of the generated C unit ade_dynamics.c (templates/c/ade_dynamics.c.j2, .h.j2).
+
+The bodies are the left arm's SymPy recursive Newton-Euler expressions (derive.symbolic.dynamics)
+after ``sympy.cse``, every model number a named constant ``ADE_DYN_<SYMBOL>``; the right arm is
+computed through the sagittal mirror (derive.symbolic.arms.mirror_map): with S = diag(s),
+tau_right(q, qd, qdd) = S tau_left(S q, S qd, S qdd) and M_right(q) = S M_left(S q) S, because the
+mirror maps the right arm's motion onto the left's with the same kinetic and potential energy
+(gravity lies in the mirror plane). tests/test_dynamics_c.py checks both arms against Pinocchio.
+Registered in derive.emit.codegen.EXTRA_UNITS; rendered by codegen.write_c.
+"""
+
+from __future__ import annotations
+
+import re
+from functools import lru_cache
+
+import sympy as sp
+from sympy.printing.c import C99CodePrinter
+
+from derive.model.parse import ArmModel
+from derive.symbolic import dynamics as dyn
+from derive.symbolic.arms import load_model, mirror_map
+from derive.symbolic.inertia import link_bodies
+from derive.symbolic.symbols import COM, DISTANCES, FRAME_ORIGIN, G, LINK_NAMES, MASS, PAYLOAD, Q, model_symbols
+
+ARM = "left"
+_FUNCS = {"sin": "ADE_SIN", "cos": "ADE_COS"}
+
+
+class _Printer(C99CodePrinter):
+    """Precision-generic C: literals as ADE_R(x), sin/cos through ADE_SIN/ADE_COS, small integer powers
+    as products (the same conventions as ade_arm.c)."""
+
+    def __init__(self) -> None:
+        super().__init__({"user_functions": _FUNCS})
+
+    def _print_Float(self, expr: sp.Float) -> str:
+        return f"ADE_R({float(expr)!r})"
+
+    def _print_Integer(self, expr: sp.Integer) -> str:
+        return f"ADE_R({float(int(expr))!r})"
+
+    def _print_Rational(self, expr: sp.Rational) -> str:
+        return f"(ADE_R({float(expr.p)!r})/ADE_R({float(expr.q)!r}))"
+
+    def _print_Pow(self, expr: sp.Pow) -> str:
+        if expr.exp.is_Integer and 1 < int(expr.exp) <= 4:
+            return "(" + "*".join([self.parenthesize(expr.base, 100)] * int(expr.exp)) + ")"
+        raise ValueError(f"c_dynamics: power {expr} has no exact C form here")
+
+
+_PRINTER = _Printer()
+
+
+def const_name(sym: sp.Symbol) -> str:
+    """C macro of a model symbol: I_pan_xx -> ADE_DYN_I_PAN_XX."""
+    return f"ADE_DYN_{sym.name.upper()}"
+
+
+def _source(sym: sp.Symbol, model: ArmModel) -> str:
+    """Unit and origin of a constant, for its comment."""
+    bodies = dict(zip(LINK_NAMES, link_bodies(model)))
+    if sym in DISTANCES.values():
+        return "m, DH distance ('Distance entre les differents reperes', p. 32-34)"
+    for frame, syms in FRAME_ORIGIN.items():
+        if sym in syms:
+            return f"m, frame-4 origin of frame '{frame}' (p. 33-34)"
+    for link in LINK_NAMES:
+        if sym == MASS[link]:
+            return f"kg, mass of link '{link}' (body {bodies[link]}, 'Proprietes de masse')"
+        if sym in COM[link]:
+            return f"m, COM of link '{link}' in its frame (body {bodies[link]})"
+        if sym in dyn.INERTIA[link].values():
+            return (f"kg*m^2, inertia of link '{link}' about its frame origin (body {bodies[link]}; "
+                    "tensor entry = -printed product, mass.inertia_reference)")
+    if sym == G:
+        return "m/s^2, gravity ('Compensation de gravite', p. 17)"
+    raise ValueError(f"c_dynamics: no source for {sym}")
+
+
+def _body(exprs: list[sp.Expr], outputs: list[str], inputs: list[tuple[sp.Symbol, str]], names: dict) -> dict:
+    """CSE the expressions (model symbols as named constants) into a straight-line C body."""
+    flat = [sp.sympify(e).xreplace(names) for e in exprs]
+    temps, reduced = sp.cse(flat, symbols=sp.numbered_symbols("t"), order="canonical")
+    used: set = set()
+    for _, e in temps:
+        used |= e.free_symbols
+    for e in reduced:
+        used |= e.free_symbols
+    return {"inputs": [(str(s), init) for s, init in inputs if s in used],
+            "temps": [(str(t), _PRINTER.doprint(e)) for t, e in temps],
+            "outputs": [(o, _PRINTER.doprint(e)) for o, e in zip(outputs, reduced)]}
+
+
+@lru_cache(maxsize=None)
+def dynamics_context() -> dict[str, object]:
+    """Constants, bodies (inverse dynamics, bias, lower-triangular M) and the mirror signs."""
+    model = load_model(ARM)
+    values = dyn.dynamics_values(model)
+    symbols = model_symbols() + dyn.inertia_symbols()
+    names = {s: sp.Symbol(const_name(s), real=True) for s in symbols}
+    q_in = [(s, f"q[{i}]") for i, s in enumerate(Q)]
+    qd_in = [(s, f"qd[{i}]") for i, s in enumerate(dyn.QD)]
+    qdd_in = [(s, f"qdd[{i}]") for i, s in enumerate(dyn.QDD)]
+    pay = [(PAYLOAD, "payload_kg")]
+    m = dyn.mass_matrix(model)
+    lower = [(r, c) for r in range(4) for c in range(r + 1)]
+    bodies = {
+        "id": _body(list(dyn.inverse_dynamics(model)), [f"tau[{i}]" for i in range(4)], q_in + qd_in + qdd_in + pay, names),
+        "bias": _body(list(dyn.bias(model)), [f"h[{i}]" for i in range(4)], q_in + qd_in + pay, names),
+        "mass": _body([m[r, c] for r, c in lower], [f"M[{4 * r + c}]" for r, c in lower], q_in + pay, names),
+    }
+    text = " ".join(e for b in bodies.values() for _, e in b["temps"] + b["outputs"])
+    used = {s for s in symbols if re.search(rf"\b{const_name(s)}\b", text)}
+    constants = [{"name": const_name(s), "value": f"ADE_R({values[s]!r})", "comment": _source(s, model)}
+                 for s in symbols if s in used]
+    mm = mirror_map()
+    return {"dyn": {"constants": constants, **bodies, "signs": [int(v) for v in mm.joint_signs],
+                    "qneg": [i for i, v in enumerate(mm.joint_signs) if v < 0],
+                    "mneg": [4 * r + c for r in range(4) for c in range(4)
+                             if mm.joint_signs[r] * mm.joint_signs[c] < 0],
+                    "ops": sum(len(b["temps"]) for b in bodies.values())}}

@@ -16,9 +16,9 @@ def generators() -> list[tuple[str, Generator]]:
     """(name, generator) in the order `derive all` runs them."""
     from derive import verify
     from derive.emit import codegen
-    from derive.emit import urdf
+    from derive.emit import ros, urdf
 
-    return [("verification", verify.write_reports), ("c", codegen.write_c), ("urdf", urdf.write_urdf)]
+    return [("verification", verify.write_reports), ("c", codegen.write_c), ("urdf", urdf.write_urdf), ("ros", ros.write_ros)]
 
 
 def generate_all(root: Path) -> dict[str, list[Path]]:

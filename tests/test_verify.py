@@ -16,7 +16,7 @@ from derive import verify
 REPO = Path(__file__).resolve().parent.parent
 
 # SPEC §5, typed here independently of derive.verify.SPEC_IDS.
-EXTRA_IDS = ["mass.gripper_block", "mass.finger_frames"]
+EXTRA_IDS = ["mass.gripper_block", "mass.finger_frames", "mass.inertia_reference"]
 SPEC_IDS = [
     "fk.T01", "fk.T12", "fk.T23", "fk.T34", "fk.T24", "fk.T14", "fk.T04.expanded", "fk.T04.compact", "fk.T04.zero",
     "where.T04", "where.rotation", "where.px", "where.py", "where.pz", "jacobian.formula",

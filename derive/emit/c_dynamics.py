@@ -79,7 +79,8 @@ def _source(sym: sp.Symbol, model: ArmModel) -> str:
 
 
 def _body(exprs: list[sp.Expr], outputs: list[str], inputs: list[tuple[sp.Symbol, str]], names: dict) -> dict:
-    """CSE the expressions (model symbols as named constants) into a straight-line C body."""
+    """CSE the expressions (model symbols as named constants) into a straight-line C body.
+    ``names`` maps a zero-valued model number to 0: C may not drop 0.0 * x (IEEE), SymPy may."""
     flat = [sp.sympify(e).xreplace(names) for e in exprs]
     temps, reduced = sp.cse(flat, symbols=sp.numbered_symbols("t"), order="canonical")
     used: set = set()
@@ -98,7 +99,7 @@ def dynamics_context() -> dict[str, object]:
     model = load_model(ARM)
     values = dyn.dynamics_values(model)
     symbols = model_symbols() + dyn.inertia_symbols()
-    names = {s: sp.Symbol(const_name(s), real=True) for s in symbols}
+    names = {s: (sp.Integer(0) if values[s] == 0.0 else sp.Symbol(const_name(s), real=True)) for s in symbols}
     q_in = [(s, f"q[{i}]") for i, s in enumerate(Q)]
     qd_in = [(s, f"qd[{i}]") for i, s in enumerate(dyn.QD)]
     qdd_in = [(s, f"qdd[{i}]") for i, s in enumerate(dyn.QDD)]

@@ -11,7 +11,6 @@
 # %%
 import ctypes
 
-import matplotlib
 import matplotlib.pyplot as plt
 import numpy as np
 import pinocchio as pin
@@ -63,7 +62,6 @@ for arm in ARMS:
     mass = nd.mass_matrix(q, arm)
     err = {"rnea": 0.0, "crba": 0.0, "aba": 0.0, "C": 0.0}
     for k in range(len(q)):
-        perm = np.argsort(idx)  # pinocchio's joint order -> ours
         qq, vv, aa = (np.empty(4) for _ in range(3))
         qq[idx], vv[idx], aa[idx] = q[k], qd[k], qdd[k]
         err["rnea"] = max(err["rnea"], np.abs(pin.rnea(model, data, qq, vv, aa)[idx] - tau[k]).max())

@@ -21,8 +21,8 @@ def _states(arm, seed):
     return random_q(arm, N, seed), rng.uniform(-3, 3, (N, 4)), rng.uniform(-10, 10, (N, 4))
 
 
-@pytest.mark.parametrize("payload", [0.0, PAYLOAD])
-def test_rnea_crba_aba(arm, payload):
+def test_rnea_crba_aba(arm, payload=PAYLOAD):
+    """With a payload (tests/test_dynamics_c.py covers the C at payload 0 for M)."""
     model, data, idx = build(arm, payload)
     q, qd, qdd = _states(arm, 51)
     tau = nd.inverse_dynamics(q, qd, qdd, arm, payload)

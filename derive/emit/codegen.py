@@ -32,6 +32,7 @@ import sympy as sp
 from sympy.printing.c import C99CodePrinter
 
 from derive.version import __version__
+from derive.emit.c_dynamics import dynamics_context
 from derive.symbolic import gravity as grav
 from derive.symbolic import kinematics as kin
 from derive.numeric import api as numeric
@@ -57,7 +58,7 @@ OUTPUT_FILES = ("ade_arm.h", "ade_arm.c", "CMakeLists.txt", "Makefile", "ade_arm
 #: The context function takes the models being emitted, {"left": ArmModel, "right": ArmModel}; one
 #: without parameters can only be emitted for the shipped model data (see :func:`_unit_context`).
 UnitContext = Callable[..., dict[str, object]]
-EXTRA_UNITS: tuple[tuple[str, UnitContext], ...] = (("ade_sensors.c", sensors_context),)
+EXTRA_UNITS: tuple[tuple[str, UnitContext], ...] = (("ade_sensors.c", sensors_context), ("ade_dynamics.c", dynamics_context))
 Models = Mapping[str, ArmModel]
 
 _FUNCS = {"sin": "ADE_SIN", "cos": "ADE_COS", "atan2": "ADE_ATAN2", "acos": "ADE_ACOS", "sqrt": "ADE_SQRT"}

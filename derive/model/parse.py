@@ -34,6 +34,8 @@ DISTANCE_NAMES = ("d2", "d3", "a3", "d4")
 BODY_NAMES = ("shoulder_fixed", "pan", "tilt", "roll", "forearm", "forearm_with_gripper", "finger_lower",
               "finger_upper", "gripper_block")
 TOP_LEVEL = ("schema", "distances", "arms", "gripper", "frames", "bodies", "gravity", "sensors")
+#: Optional top-level tables.
+OPTIONAL_TOP_LEVEL = ("inertia",)
 _INERTIA_KEYS = ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
 
 Vec3 = tuple[float, float, float]
@@ -65,7 +67,8 @@ class FixedFrame:
 
 @dataclass(frozen=True)
 class Body:
-    """Rigid-body mass properties: mass (kg), COM (m) and inertia about the COM (kg*m^2) in ``frame``."""
+    """Rigid-body mass properties: mass (kg), COM (m) and inertia (kg*m^2) in ``frame``, as printed:
+    reference point and product sign per ArmModel.inertia_reference / inertia_products."""
 
     name: str
     frame: str
@@ -102,6 +105,10 @@ class ArmModel:
     #: holding torque tau = torque_sign * torque_nm_per_unit * (raw - torque_offset_units) (N*m).
     torque_sign: tuple[float, float, float, float] = (1.0, 1.0, 1.0, 1.0)
     torque_offset_units: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
+    #: How Body.inertia (as printed) is read: about "com" or "frame_origin"; printed products are the
+    #: tensor's entries ("tensor") or +integral(x y dm) ("integral"). derive.symbolic.inertia applies it.
+    inertia_reference: str = "com"
+    inertia_products: str = "tensor"
 
     @cached_property
     def key(self) -> tuple:
@@ -167,6 +174,11 @@ def _dh(rows: Any, distances: Mapping[str, float], field: str) -> tuple[DHRow, .
     return tuple(_dh_row(r, distances, f"{field}[{i}]") for i, r in enumerate(rows))
 
 
+def _printed(i: Mapping[str, float]) -> tuple[tuple[float, float, float], ...]:
+    """The six printed inertia numbers as a symmetric 3x3 matrix (kg*m^2), as printed."""
+    return ((i["ixx"], i["ixy"], i["ixz"]), (i["ixy"], i["iyy"], i["iyz"]), (i["ixz"], i["iyz"], i["izz"]))
+
+
 def _body(name: str, table: Any) -> Body:
     field = f"bodies.{name}"
     t = ck.table(table, field, ("frame", "mass", "com", "inertia"))
@@ -181,7 +193,7 @@ def _body(name: str, table: Any) -> Body:
         frame=frame,
         mass=mass,
         com=ck.vector(t["com"], 3, f"{field}.com", ck.length),  # type: ignore[arg-type]
-        inertia=ck.inertia(components, mass, f"{field}.inertia"),
+        inertia=_printed(components),
     )
 
 
@@ -268,6 +280,39 @@ def _check_schema(raw: Any) -> None:
         raise ck.fail("schema", f"unknown schema {raw['schema']!r}; this toolkit reads {SCHEMA!r}")
 
 
+INERTIA_REFERENCES = ("com", "frame_origin")
+INERTIA_PRODUCTS = ("tensor", "integral")
+
+
+def _parse_inertia_convention(raw: Mapping[str, Any]) -> tuple[str, str]:
+    """The optional [inertia] table: (reference, products); absent means ("com", "tensor")."""
+    table = ck.table(raw.get("inertia", {}), "inertia", (), ("reference", "products"))
+    ref = table.get("reference", "com")
+    prod = table.get("products", "tensor")
+    if ref not in INERTIA_REFERENCES:
+        raise ck.fail("inertia.reference", f"expected one of {INERTIA_REFERENCES}, got {ref!r}")
+    if prod not in INERTIA_PRODUCTS:
+        raise ck.fail("inertia.products", f"expected one of {INERTIA_PRODUCTS}, got {prod!r}")
+    return ref, prod
+
+
+def _check_inertias(bodies: Mapping[str, Body], convention: tuple[str, str]) -> None:
+    """Each body's tensor about its COM, as the declared [inertia] reading gives it, must be physically
+    consistent (derive.model.checks.inertia). The printed numbers themselves are kept as printed:
+    the verification weighs every reading of them."""
+    ref, prod = convention
+    for name, b in bodies.items():
+        t = [list(row) for row in b.inertia]
+        if prod == "integral":  # a printed product is +integral(xy dm): the tensor entry is its negative
+            t = [[v if r == c else -v for c, v in enumerate(row)] for r, row in enumerate(t)]
+        if ref == "frame_origin":  # parallel axis: I_com = I_origin - m (|c|^2 E - c c^T)
+            c = b.com
+            cc = sum(x * x for x in c)
+            t = [[t[r][k] - b.mass * ((cc if r == k else 0.0) - c[r] * c[k]) for k in range(3)] for r in range(3)]
+        comp = dict(zip(_INERTIA_KEYS, (t[0][0], t[0][1], t[0][2], t[1][1], t[1][2], t[2][2])))
+        ck.inertia(comp, b.mass, f"bodies.{name}.inertia (about the COM, read as [inertia] declares)")
+
+
 def parse_model_data(raw: Mapping[str, Any], data_hash: str = "") -> dict[str, Any]:
     """Validate the raw TOML mapping; return the typed pieces shared by both arms and the left arm.
 
@@ -275,11 +320,13 @@ def parse_model_data(raw: Mapping[str, Any], data_hash: str = "") -> dict[str, A
     out-of-range or physically inconsistent entry (docs/model-file.md lists the rules).
     """
     _check_schema(raw)
-    ck.table(raw, "", TOP_LEVEL)
+    ck.table(raw, "", TOP_LEVEL, OPTIONAL_TOP_LEVEL)
     table = ck.table(raw["distances"], "distances", DISTANCE_NAMES)
     distances = {k: ck.length(table[k], f"distances.{k}") for k in DISTANCE_NAMES}
     bodies_table = ck.table(raw["bodies"], "bodies", BODY_NAMES)
     bodies = {n: _body(n, bodies_table[n]) for n in BODY_NAMES}
+    convention = _parse_inertia_convention(raw)
+    _check_inertias(bodies, convention)
     g, direction, links = _parse_gravity(raw, bodies)
     return {
         "distances": distances,
@@ -292,6 +339,7 @@ def parse_model_data(raw: Mapping[str, Any], data_hash: str = "") -> dict[str, A
         "links": links,
         **_parse_sensors(raw),
         "hash": data_hash,
+        "inertia_convention": convention,
     }
 
 
@@ -336,6 +384,8 @@ def arm_model(arm: str, p: Mapping[str, Any], frames: Mapping[str, FixedFrame], 
         position_offset=p["position_offset"][arm],
         torque_sign=p["torque_sign"][arm],
         torque_offset_units=p["torque_offset_units"][arm],
+        inertia_reference=p["inertia_convention"][0],
+        inertia_products=p["inertia_convention"][1],
     )
 
 

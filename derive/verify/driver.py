@@ -11,7 +11,8 @@ from typing import Callable
 import numpy as np
 
 from derive.verify import document as docmod
-from derive.verify import gravity_items, gravity_tables, ik_items, jacobian_items, kinematics_items, mass_items
+from derive.verify import (gravity_items, gravity_tables, ik_items, inertia_items, jacobian_items, kinematics_items,
+    mass_items)
 from derive.verify import pointing_items, regressor_items, workspace_items
 from derive.model.parse import ArmModel
 from derive.verify.common import SEED, Doc, using_model
@@ -23,7 +24,8 @@ SPEC_IDS = (
     "pointing.solution1", "pointing.solution2", "ik.simplified", "workspace.xmin", "workspace.xmax",
     "gravity.formula", "gravity.table.model", "gravity.table.measured",
 )
-EXTRA_IDS = ("mass.gripper_block", "mass.finger_frames", "regressor.base_parameters", "sensors.torque_sign")
+EXTRA_IDS = ("mass.gripper_block", "mass.finger_frames", "mass.inertia_reference", "regressor.base_parameters",
+             "sensors.torque_sign")
 ITEM_IDS = SPEC_IDS + EXTRA_IDS
 
 Check = Callable[[str, Doc, np.random.Generator], dict]
@@ -41,6 +43,7 @@ _BY_ID: dict[str, Check] = {
     "mass.finger_frames": lambda i, d, r: mass_items.check_finger_frames(d),
     "regressor.base_parameters": lambda i, d, r: regressor_items.check_base_parameters(d, r),
     "sensors.torque_sign": lambda i, d, r: regressor_items.check_torque_sign(d),
+    "mass.inertia_reference": lambda i, d, r: inertia_items.check_inertia_reference(d),
 }
 _BY_PREFIX: dict[str, Check] = {
     "fk.": kinematics_items.check_fk,

@@ -95,11 +95,15 @@ def _body(exprs: list[sp.Expr], outputs: list[str], inputs: list[tuple[sp.Symbol
             "outputs": [(o, _PRINTER.doprint(e)) for o, e in zip(outputs, reduced)]}
 
 
-@lru_cache(maxsize=None)
 def dynamics_context(models: Mapping[str, ArmModel]) -> dict[str, object]:
     """Constants, bodies (inverse dynamics, bias, lower-triangular M) and the mirror signs, for the
     arms ``models`` ({"left": ..., "right": ...}: the left arm's bodies, the right arm by the mirror)."""
-    model = models[ARM]
+    return _context(models["left"], models["right"])
+
+
+@lru_cache(maxsize=None)
+def _context(left: ArmModel, right: ArmModel) -> dict[str, object]:
+    model = left
     values = dyn.dynamics_values(model)
     symbols = model_symbols() + dyn.inertia_symbols()
     names = {s: (sp.Integer(0) if values[s] == 0.0 else sp.Symbol(const_name(s), real=True)) for s in symbols}
@@ -118,7 +122,7 @@ def dynamics_context(models: Mapping[str, ArmModel]) -> dict[str, object]:
     used = {s for s in symbols if re.search(rf"\b{const_name(s)}\b", text)}
     constants = [{"name": const_name(s), "value": f"ADE_R({values[s]!r})", "comment": _source(s, model)}
                  for s in symbols if s in used]
-    mm = mirror_map_of(models["left"], models["right"])
+    mm = mirror_map_of(left, right)
     return {"dyn": {"constants": constants, **bodies, "signs": [int(v) for v in mm.joint_signs],
                     "qneg": [i for i, v in enumerate(mm.joint_signs) if v < 0],
                     "mneg": [4 * r + c for r in range(4) for c in range(4)

@@ -168,9 +168,9 @@ def urdf_context(model: ArmModel) -> dict:
             "effort": _num(EFFORT_PLACEHOLDER_NM), "velocity": _num(VELOCITY_PLACEHOLDER_RAD_S), "mount": None}
 
 
-def both_context(mount_y_m: float = MOUNT_Y_M) -> dict:
+def both_context(mount_y_m: float = MOUNT_Y_M, model_path: str | Path | None = None) -> dict:
     """Both arms on a common ``body`` link: fixed joints body -> <arm>_base at (0, +-mount_y_m, 0)."""
-    models = [load_model(a) for a in ("left", "right")]
+    models = [load_model(a, model_path) for a in ARMS]
     links: list[dict] = [{"name": "body", "inertial": None, "geometry": []}]
     joints: list[dict] = []
     for m, sign in zip(models, (1.0, -1.0)):
@@ -194,27 +194,31 @@ def render_urdf(arm: str | ArmModel) -> str:
     return _render(urdf_context(resolve(arm)))
 
 
-def render_both(mount_y_m: float = MOUNT_Y_M) -> str:
-    """The URDF of both arms on the common body frame."""
+def render_both(mount_y_m: float = MOUNT_Y_M, model_path: str | Path | None = None) -> str:
+    """The URDF of both arms (of the model file ``model_path``, default the shipped data) on the
+    common body frame."""
     if not np.isfinite(mount_y_m) or mount_y_m < 0:
         raise ValueError(f"mount_y_m must be finite and >= 0, got {mount_y_m!r}")
-    return _render(both_context(mount_y_m))
+    return _render(both_context(mount_y_m, model_path))
 
 
 URDF_FILES = ("ade_left.urdf", "ade_right.urdf", "ade_arms.urdf")
 
 
-def urdf_texts() -> dict[str, str]:
-    """File name -> URDF text, for generated/urdf and the ROS package."""
-    return {"ade_left.urdf": render_urdf("left"), "ade_right.urdf": render_urdf("right"), "ade_arms.urdf": render_both()}
+def urdf_texts(model_path: str | Path | None = None) -> dict[str, str]:
+    """File name -> URDF text, for generated/urdf and the ROS package, for the model file
+    ``model_path`` (default: the shipped model data)."""
+    left, right = (load_model(a, model_path) for a in ARMS)
+    return {"ade_left.urdf": render_urdf(left), "ade_right.urdf": render_urdf(right),
+            "ade_arms.urdf": render_both(model_path=model_path)}
 
 
-def write_urdf(root: Path) -> list[Path]:
-    """Write generated/urdf/ade_{left,right,arms}.urdf."""
-    out = root / "urdf"
+def write_urdf(root: Path, model_path: str | Path | None = None) -> list[Path]:
+    """Write urdf/ade_{left,right,arms}.urdf under ``root`` for the model file ``model_path``."""
+    out = Path(root) / "urdf"
     out.mkdir(parents=True, exist_ok=True)
     paths = []
-    for name, text in urdf_texts().items():
+    for name, text in urdf_texts(model_path).items():
         p = out / name
         p.write_text(text, encoding="utf-8")
         paths.append(p)

@@ -1,6 +1,6 @@
 # GENERATED FILE -- do not edit. Regenerate with `derive all` (templates/c/CMakeLists.txt.j2).
 # Generator: derive 0.1.0 / codegen c-2
-# Model data sha256: 729abcc8b03675d44f677bf3c05cb7b7ccae65a62f19fe980be78c2d9331d86e
+# Model data sha256: ebaefc23cfe5b312d2d2f5c89bc836944f0d140ca80da9a9e72098f93368a729
 #
 # ADE arm C99 library (static). In a firmware project, either
 #   add_subdirectory(path/to/generated/c ade_arm)
@@ -25,7 +25,7 @@ option(ADE_ARM_INSTALL "install the library, its CMake package and ade_arm.pc" $
 
 include(GNUInstallDirs)
 
-add_library(ade_arm STATIC ade_arm.c ade_sensors.c ade_arm.h)
+add_library(ade_arm STATIC ade_arm.c ade_sensors.c ade_dynamics.c ade_arm.h)
 add_library(ade_arm::ade_arm ALIAS ade_arm)
 target_include_directories(ade_arm PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>

@@ -1,6 +1,6 @@
 # GENERATED FILE -- do not edit. Regenerate with `derive all` (templates/c/Makefile.j2).
 # Generator: derive 0.1.0 / codegen c-2
-# Model data sha256: 729abcc8b03675d44f677bf3c05cb7b7ccae65a62f19fe980be78c2d9331d86e
+# Model data sha256: ebaefc23cfe5b312d2d2f5c89bc836944f0d140ca80da9a9e72098f93368a729
 #
 # Plain Makefile for the ADE arm C99 library: `make` builds libade_arm.a (double);
 # `make SINGLE=1` builds the float variant (defines ADE_SINGLE_PRECISION; callers must define it too).
@@ -12,7 +12,7 @@ AR      ?= ar
 CFLAGS  ?= -O2
 WARN     = -std=c99 -Wall -Wextra -Wpedantic -Wconversion -Wdouble-promotion -Wshadow
 DEFS     = $(if $(SINGLE),-DADE_SINGLE_PRECISION,)
-SOURCES  = ade_arm.c ade_sensors.c
+SOURCES  = ade_arm.c ade_sensors.c ade_dynamics.c
 OBJECTS  = $(SOURCES:.c=.o)
 FLAGS_FILE = .ade_build_flags
 # What the objects depend on besides their sources, as one line (single quotes escaped for the shell).

@@ -3,7 +3,7 @@
  *
  * GENERATED FILE -- do not edit. Regenerate with `derive all` (templates/c/ade_arm.h.j2).
  * Generator: derive 0.1.0 / codegen c-2
- * Model data (derive/model/data/model.toml) sha256: 729abcc8b03675d44f677bf3c05cb7b7ccae65a62f19fe980be78c2d9331d86e
+ * Model data (derive/model/data/model.toml) sha256: ebaefc23cfe5b312d2d2f5c89bc836944f0d140ca80da9a9e72098f93368a729
  *
  * C99; needs only <math.h> (libm). No heap, no I/O, no global mutable state, re-entrant,
  * bounded loops, no recursion.
@@ -124,6 +124,30 @@ ade_status ade_q_to_sensor(ade_arm arm, const ade_real q[4], ade_real sensor_rad
 ade_status ade_sensor_to_torque(ade_arm arm, const ade_real raw[4], ade_real tau[4]);
 ade_status ade_torque_to_sensor(ade_arm arm, const ade_real tau[4], ade_real raw[4]);
 
+/* ---- Rigid-body dynamics (ade_dynamics.c) ----
+ * tau = M(q) qdd + C(q, qd) qd + g(q): recursive Newton-Euler generated from SymPy
+ * (derive/symbolic/dynamics.py; docs/dynamics.md). Links pan, tilt, roll and forearm with gripper
+ * (the same mass model as ade_gravity), inertias about the frame origins as the document prints
+ * them (products read as +integral(xy dm)); payload_kg (kg, >= 0): a point mass at the tool origin.
+ * q rad, qd rad/s, qdd rad/s^2, tau/h N*m, M kg*m^2 row-major M[4*row + col]. At qd = qdd = 0,
+ * tau is ade_gravity's holding torque. Any finite input (limits are the caller's policy).
+ * Returns ADE_OK, ADE_E_ARG (NULL, unknown arm, payload_kg < 0), ADE_E_NONFINITE (a NaN/Inf input,
+ * or a result that would overflow); on error the outputs are untouched. No heap; each call's stack
+ * is measured by tests/test_dynamics_c.py (<= 512 B on a Cortex-M4F in float). */
+
+/* Inverse dynamics: the joint torques tau (N*m) that produce qdd at (q, qd). */
+ade_status ade_inverse_dynamics(ade_arm arm, const ade_real q[4], const ade_real qd[4], const ade_real qdd[4],
+                                ade_real payload_kg, ade_real tau[4]);
+
+/* Joint-space mass matrix M(q) (kg*m^2, symmetric positive definite), without payload. */
+ade_status ade_mass_matrix(ade_arm arm, const ade_real q[4], ade_real M[16]);
+
+/* Bias h = C(q, qd) qd + g(q) (N*m): the torque at qdd = 0. */
+ade_status ade_bias(ade_arm arm, const ade_real q[4], const ade_real qd[4], ade_real payload_kg, ade_real h[4]);
+
+/* Forward dynamics: qdd = M^-1 (tau - h) (rad/s^2), M with the payload, by Cholesky (no heap). */
+ade_status ade_forward_dynamics(ade_arm arm, const ade_real q[4], const ade_real qd[4], const ade_real tau[4],
+                                ade_real payload_kg, ade_real qdd[4]);
 #ifdef __cplusplus
 }
 #endif

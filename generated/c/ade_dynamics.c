@@ -3,7 +3,7 @@
  *
  * GENERATED FILE -- do not edit. Regenerate with `derive all` (templates/c/ade_dynamics.c.j2).
  * Generator: derive 0.1.0 / codegen c-2
- * Model data (derive/data/model.toml) sha256: 0c79811e5a4b12e0b03d423544722acb5afb3301eabcb04d5040612181c30314
+ * Model data (derive/data/model.toml) sha256: ebaefc23cfe5b312d2d2f5c89bc836944f0d140ca80da9a9e72098f93368a729
  *
  * Bodies: the left arm's recursive Newton-Euler expressions (derive/symbolic/dynamics.py) after
  * common-subexpression elimination (t<n>: shared subexpressions, 294 in all). The right arm

@@ -154,7 +154,7 @@ def trans(x=0.0, z=0.0):
 
 
 def length(expr, m):
-    return float(expr.subs({s: m.distances[s.name] for s in expr.free_symbols}))
+    return expr.evaluate(m.distances)  # the model file's length expression, evaluated with plain arithmetic
 
 
 def chain(q, m):

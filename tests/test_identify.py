@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from derive.calibrate import command
+from derive.symbolic import inertia
 from derive.calibrate.calibrated import calibrated_raw, model_from_raw
 from derive.calibrate.fit import fit, measured_nm
 from derive.calibrate.plan import conditioning, plan_poses
@@ -73,9 +74,11 @@ def test_calibrated_model_predicts_fresh_poses(campaign):
     err = gravity_torque(fresh, calibrated) - gravity_torque(fresh, true)
     assert np.max(np.abs(err)) <= 3 * SIGMA_NM
     np.testing.assert_allclose(calibrated.torque_offset_units, true.torque_offset_units, atol=3 * SIGMA_NM / 0.000546185)
-    for name in cad.gravity_links:  # only the COMs changed; the masses and inertias are the CAD ones
+    reading = inertia.declared(cad)
+    for name in cad.gravity_links:  # only the COMs changed; the masses and inertias about the COM are the CAD ones
         assert calibrated.bodies[name].mass == cad.bodies[name].mass
-        assert calibrated.bodies[name].inertia == cad.bodies[name].inertia
+        np.testing.assert_allclose(inertia.about_com(calibrated.bodies[name], reading),
+                                   inertia.about_com(cad.bodies[name], reading), rtol=0, atol=1e-15)
 
 
 def test_plan_beats_the_documents_poses():

@@ -16,7 +16,7 @@ from derive import cli
 from derive.model.write import read_raw
 from derive.native import cbridge
 from derive.numeric.api import gravity_torque
-from derive.symbolic import arms
+from derive.symbolic import arms, inertia
 from derive.model.parse import DATA_FILE
 from tests.conftest import random_q
 
@@ -51,8 +51,15 @@ def test_c_gravity_equals_calibrated_python_gravity(calibrated, c_library, arm):
 def test_calibrated_file_changes_only_identified_quantities(calibrated):
     _, path = calibrated
     new, old = read_raw(path), read_raw(DATA_FILE)
+    calibrated_left, shipped_left = arms.load_model("left", path), arms.load_model("left")
     for name in ("pan", "tilt", "roll", "forearm_with_gripper"):
         assert new["bodies"][name].pop("com") is not None and old["bodies"][name].pop("com") is not None
+        # the printed numbers may move with the COM (tensors about the frame origin), the tensor about
+        # the COM does not
+        new["bodies"][name].pop("inertia"), old["bodies"][name].pop("inertia")
+        reading = inertia.declared(shipped_left)
+        np.testing.assert_allclose(inertia.about_com(calibrated_left.bodies[name], reading),
+                                   inertia.about_com(shipped_left.bodies[name], reading), rtol=0, atol=1e-15)
     assert new["sensors"].pop("torque_offset_units")["right"] == old["sensors"].pop("torque_offset_units")["right"]
     assert new == old
     text = path.read_text()

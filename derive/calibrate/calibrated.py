@@ -56,11 +56,34 @@ def calibrated_raw(model: ArmModel, f: Fit, source: str | Path = DATA_FILE) -> d
         com = moments[n] / body.mass
         if model.arm == "right":  # the file holds the left arm's values: un-mirror (each flip is +-1)
             com = np.array(flips[int(body.frame)]) * com
+        _keep_com_inertia(raw, body_name, com)
         raw["bodies"][body_name]["com"] = [float(c) for c in com]
     scale = np.array(model.torque_sign) * np.array(model.torque_nm_per_unit)
     raw["sensors"].setdefault("torque_offset_units", {"left": [0.0] * 4, "right": [0.0] * 4})
     raw["sensors"]["torque_offset_units"][model.arm] = [float(v) for v in f.offsets_nm / scale]
     return raw
+
+
+_KEYS = ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
+
+
+def _keep_com_inertia(raw: dict[str, Any], body_name: str, com: np.ndarray) -> None:
+    """Rewrite ``body_name``'s printed inertia numbers so that its tensor about the COM is unchanged
+    when the COM moves to ``com`` (m). Only needed when the file's [inertia] reading refers the
+    printed tensors to the frame origin: I_origin = I_com + m (|c|^2 E - c c^T) moves with c."""
+    reading = raw.get("inertia", {})
+    if reading.get("reference", "com") != "frame_origin":
+        return
+    body = raw["bodies"][body_name]
+    i = body["inertia"]
+    printed = np.array([[i["ixx"], i["ixy"], i["ixz"]], [i["ixy"], i["iyy"], i["iyz"]], [i["ixz"], i["iyz"], i["izz"]]], float)
+    flip = reading.get("products", "tensor") == "integral"  # printed products are +integral(xy dm)
+    tensor = 2.0 * np.diag(np.diag(printed)) - printed if flip else printed
+    m, c_old, c_new = float(body["mass"]), np.asarray(body["com"], float), np.asarray(com, float)
+    parallel = lambda c: m * (np.dot(c, c) * np.eye(3) - np.outer(c, c))  # noqa: E731
+    moved = tensor - parallel(c_old) + parallel(c_new)
+    out = 2.0 * np.diag(np.diag(moved)) - moved if flip else moved
+    body["inertia"] = {k: float(out[r, c]) for k, (r, c) in zip(_KEYS, ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2)))}
 
 
 def model_from_raw(raw: dict[str, Any], arm: str, text: str = "") -> ArmModel:

@@ -17,8 +17,8 @@ from functools import lru_cache
 from typing import Mapping
 
 import sympy as sp
-from sympy.printing.c import C99CodePrinter
 
+from derive.emit.cprinter import AdePrinter
 from derive.model.parse import ArmModel
 from derive.symbolic import dynamics as dyn
 from derive.symbolic.arms import mirror_map_of
@@ -26,32 +26,9 @@ from derive.symbolic.inertia import link_bodies
 from derive.symbolic.symbols import COM, DISTANCES, FRAME_ORIGIN, G, LINK_NAMES, MASS, PAYLOAD, Q, model_symbols
 
 ARM = "left"
-_FUNCS = {"sin": "ADE_SIN", "cos": "ADE_COS"}
 
 
-class _Printer(C99CodePrinter):
-    """Precision-generic C: literals as ADE_R(x), sin/cos through ADE_SIN/ADE_COS, small integer powers
-    as products (the same conventions as ade_arm.c)."""
-
-    def __init__(self) -> None:
-        super().__init__({"user_functions": _FUNCS})
-
-    def _print_Float(self, expr: sp.Float) -> str:
-        return f"ADE_R({float(expr)!r})"
-
-    def _print_Integer(self, expr: sp.Integer) -> str:
-        return f"ADE_R({float(int(expr))!r})"
-
-    def _print_Rational(self, expr: sp.Rational) -> str:
-        return f"(ADE_R({float(expr.p)!r})/ADE_R({float(expr.q)!r}))"
-
-    def _print_Pow(self, expr: sp.Pow) -> str:
-        if expr.exp.is_Integer and 1 < int(expr.exp) <= 4:
-            return "(" + "*".join([self.parenthesize(expr.base, 100)] * int(expr.exp)) + ")"
-        raise ValueError(f"c_dynamics: power {expr} has no exact C form here")
-
-
-_PRINTER = _Printer()
+_PRINTER = AdePrinter()
 
 
 def const_name(sym: sp.Symbol) -> str:

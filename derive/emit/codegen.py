@@ -29,10 +29,10 @@ from typing import Callable, Mapping
 import jinja2
 import numpy as np
 import sympy as sp
-from sympy.printing.c import C99CodePrinter
 
 from derive.version import __version__
 from derive.emit.c_dynamics import dynamics_context
+from derive.emit.cprinter import AdePrinter
 from derive.symbolic import gravity as grav
 from derive.symbolic import kinematics as kin
 from derive.numeric import api as numeric
@@ -61,7 +61,6 @@ UnitContext = Callable[..., dict[str, object]]
 EXTRA_UNITS: tuple[tuple[str, UnitContext], ...] = (("ade_sensors.c", sensors_context), ("ade_dynamics.c", dynamics_context))
 Models = Mapping[str, ArmModel]
 
-_FUNCS = {"sin": "ADE_SIN", "cos": "ADE_COS", "atan2": "ADE_ATAN2", "acos": "ADE_ACOS", "sqrt": "ADE_SQRT"}
 #: Local symbols of the IK helpers: cos/sin of theta3 and theta4.
 C3, S3, C4, S4 = sp.symbols("c3 s3 c4 s4", real=True)
 
@@ -77,38 +76,6 @@ _FRAME_SOURCES = {
     "finger_upper": "'Distance entre le repere 4 et le repere de la pince du haut' (p. 33)",
     "finger_lower": "'Distance entre le repere 4 et le repere de la pince du bas' (p. 34)",
 }
-
-
-class AdePrinter(C99CodePrinter):
-    """C99 printer for precision-generic code: literals as ADE_R(x), math through ADE_* macros."""
-
-    def __init__(self) -> None:
-        super().__init__({"user_functions": _FUNCS})
-
-    def _print_Float(self, expr: sp.Float) -> str:
-        return f"ADE_R({float(expr)!r})"
-
-    def _print_Integer(self, expr: sp.Integer) -> str:
-        return f"ADE_R({float(int(expr))!r})"
-
-    def _print_Rational(self, expr: sp.Rational) -> str:
-        return f"(ADE_R({float(expr.p)!r})/ADE_R({float(expr.q)!r}))"
-
-    def _print_Pi(self, expr: sp.Expr) -> str:
-        return "ADE_PI"
-
-    def _print_Pow(self, expr: sp.Pow) -> str:
-        base, exp = expr.base, expr.exp
-        b = self.parenthesize(base, 100)
-        if exp == sp.Rational(1, 2):
-            return f"ADE_SQRT({self._print(base)})"
-        if exp == -sp.Rational(1, 2):
-            return f"(ADE_R(1.0)/ADE_SQRT({self._print(base)}))"
-        if exp.is_Integer and 1 < int(exp) <= 4:
-            return "(" + "*".join([b] * int(exp)) + ")"
-        if exp.is_Integer and -4 <= int(exp) < 0:
-            return "(ADE_R(1.0)/(" + "*".join([b] * -int(exp)) + "))"
-        raise ValueError(f"codegen: power {expr} has no exact C form")
 
 
 _PRINTER = AdePrinter()

@@ -3,19 +3,23 @@
 Targets: the tool origin at joint vectors drawn uniformly within the limits (fixed seed); seeds:
 other uniform in-limit joint vectors (fixed seed). Every solver gets the same target and seed, and
 every result is judged the same way, with derive's NumPy model: success = position error <= 1e-8 m
-and q within the joint limits. Solvers, all in one run:
+and q within the joint limits. Solvers, all in one run, interleaved target by target (each target is
+given to every solver in turn, the order rotating), so that a loaded machine slows all alike:
 
-- derive.solve_ik(target, q0=seed)  (IPOPT via CasADi; secondary objective |q - seed|^2)
-- derive.solve_ik(target)           (no seed: secondary objective |q - rest|^2)
-- C ade_ik from generated/c (through derive.native.cbridge), if generated/c exists
+- derive.solve_ik(target, q0=seed, solver="ipopt")      closed-form C seed + one IPOPT solve
+- derive.solve_ik(target, q0=seed, solver="sqpmethod")  closed-form C seed + one SQP (qrqp) solve
+- the multistart alone (the previous solve_ik: q0 + 4 analytic starts, all solved; fallbacks)
+- C ade_ik, the compiled module (derive.native.compiled), one target per call
 - Robotics Toolbox for Python ikine_LM (position mask, tol = 5e-17 = |e|^2/2 at |e| = 1e-8 m,
   joint_limits=True), robot built from our DH table and tool frame
 - ikpy inverse_kinematics (position only), chain built from our DH table and tool frame
 
 Both libraries' models are checked against derive.where at random q before timing.
-Times are wall-clock per target (median and 95th percentile) measured in this run.
+Times are wall-clock per target (median and 95th percentile) measured in this run. The objective
+1/2 |q - seed|^2 of each derive route is compared with the multistart's on every target ("objective
+<= multistart + 1e-6").
 
-    .venv/bin/python bench/bench_ik.py [--n 1000] [--arm left] [--skip-ikpy] [--json out.json]
+    .venv/bin/python bench/bench_ik.py [--n 1000] [--arm left] [--ikpy] [--json out.json]
 """
 
 from __future__ import annotations
@@ -35,11 +39,8 @@ TOL = 1e-8
 
 def _dh_numbers(arm: str) -> list[tuple[float, float, float, float]]:
     """(alpha, a, theta_offset, d) per joint, floats, from the model's DH table."""
-    from derive.symbolic.symbols import DISTANCES
-
     m = derive.load_model(arm)
-    values = {DISTANCES[k]: v for k, v in m.distances.items()}
-    return [(r.alpha, float(r.a.xreplace(values)), r.theta_offset, float(r.d.xreplace(values))) for r in m.dh]
+    return [(r.alpha, r.a.evaluate(m.distances), r.theta_offset, r.d.evaluate(m.distances)) for r in m.dh]
 
 
 def _tool(arm: str) -> np.ndarray:
@@ -122,80 +123,104 @@ def _judge(name: str, q: np.ndarray, times: np.ndarray, targets: np.ndarray, see
     return row
 
 
-def run_derive(targets: np.ndarray, seeds: np.ndarray | None, arm: str) -> tuple[np.ndarray, np.ndarray]:
-    ik.solve_ik(targets[0], arm)  # build the solvers before timing
-    qs, ts = [], []
-    for i, t in enumerate(targets):
-        start = time.perf_counter()
-        r = ik.solve_ik(t, arm, q0=None if seeds is None else seeds[i])
-        ts.append(time.perf_counter() - start)
-        qs.append(r.q)
-    return np.array(qs), np.array(ts)
+Solver = Callable[[np.ndarray, np.ndarray], tuple[np.ndarray, bool | None]]
 
 
-def run_c(targets: np.ndarray, seeds: np.ndarray, arm: str) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
-    try:
-        from derive.native import cbridge
+def derive_solver(solver: str) -> Solver:
+    def run(t: np.ndarray, s: np.ndarray) -> tuple[np.ndarray, bool | None]:
+        return ik.solve_ik(t, _ARM[0], q0=s, solver=solver).q, None
+    return run
 
-        lib = cbridge.load("double")
-    except Exception as exc:  # noqa: BLE001 - the C library is optional here
-        print(f"C ade_ik: skipped ({type(exc).__name__}: {exc})")
+
+def multistart() -> Solver:
+    def run(t: np.ndarray, s: np.ndarray) -> tuple[np.ndarray, bool | None]:
+        return ik._solve_one(t, derive.load_model(_ARM[0]), s, ik.POSITION_TOL, seed=None).q, None
+    return run
+
+
+def c_solver() -> Solver | None:
+    from derive.native import compiled
+
+    if not compiled.available("double"):
+        print("C ade_ik: skipped (the compiled module is not installed)")
         return None
-    qs, ts, st = [], [], []
-    for t, s in zip(targets, seeds):
-        start = time.perf_counter()
-        q, _, status = lib.ik(t[None], s[None], arm)
-        ts.append(time.perf_counter() - start)
-        qs.append(q[0])
-        st.append(status[0] == 0)
-    return np.array(qs), np.array(ts), np.array(st)
+    lib = compiled.library("double")
+
+    def run(t: np.ndarray, s: np.ndarray) -> tuple[np.ndarray, bool | None]:
+        q, _, status = lib.ik(t[None], s[None], _ARM[0])
+        return q[0], bool(status[0] == 0)
+    return run
 
 
-def run_rtb(targets: np.ndarray, seeds: np.ndarray, arm: str) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+def rtb_solver() -> Solver | None:
     try:
-        robot = rtb_robot(arm)
+        robot = rtb_robot(_ARM[0])
         from spatialmath import SE3
     except ImportError as exc:
         print(f"roboticstoolbox: skipped ({exc}); pip install roboticstoolbox-python")
         return None
-    _check_model("roboticstoolbox", lambda q: robot.fkine(q).A, arm)
-    qs, ts, own = [], [], []
-    for t, s in zip(targets, seeds):
-        pose = SE3(*t)
-        start = time.perf_counter()
-        sol = robot.ikine_LM(pose, q0=s, mask=[1, 1, 1, 0, 0, 0], tol=5e-17, joint_limits=True, seed=0)
-        ts.append(time.perf_counter() - start)
-        qs.append(np.asarray(sol.q, dtype=float))
-        own.append(bool(sol.success))
-    return np.array(qs), np.array(ts), np.array(own)
+    _check_model("roboticstoolbox", lambda q: robot.fkine(q).A, _ARM[0])
+
+    def run(t: np.ndarray, s: np.ndarray) -> tuple[np.ndarray, bool | None]:
+        sol = robot.ikine_LM(SE3(*t), q0=s, mask=[1, 1, 1, 0, 0, 0], tol=5e-17, joint_limits=True, seed=0)
+        return np.asarray(sol.q, dtype=float), bool(sol.success)
+    return run
 
 
-def run_ikpy(targets: np.ndarray, seeds: np.ndarray, arm: str) -> tuple[np.ndarray, np.ndarray] | None:
+def ikpy_solver() -> Solver | None:
     try:
-        chain = ikpy_chain(arm)
+        chain = ikpy_chain(_ARM[0])
     except ImportError as exc:
         print(f"ikpy: skipped ({exc}); pip install ikpy")
         return None
-    _check_model("ikpy", lambda q: chain.forward_kinematics(np.r_[0.0, q, 0.0]), arm)
-    qs, ts = [], []
-    for t, s in zip(targets, seeds):
-        start = time.perf_counter()
+    _check_model("ikpy", lambda q: chain.forward_kinematics(np.r_[0.0, q, 0.0]), _ARM[0])
+
+    def run(t: np.ndarray, s: np.ndarray) -> tuple[np.ndarray, bool | None]:
         full = chain.inverse_kinematics(target_position=t, initial_position=np.r_[0.0, s, 0.0])
-        ts.append(time.perf_counter() - start)
-        qs.append(np.asarray(full[1:5], dtype=float))
-    return np.array(qs), np.array(ts)
+        return np.asarray(full[1:5], dtype=float), None
+    return run
+
+
+_ARM = ["left"]
+
+
+def interleaved(solvers: dict[str, Solver], targets: np.ndarray, seeds: np.ndarray) -> dict[str, tuple]:  # type: ignore[type-arg]
+    """Every solver on every (target, seed), target by target, the solver order rotating: name -> (q (N, 4),
+    wall time (N,) s, own success flags (N,) or None)."""
+    names = list(solvers)
+    for name in names:  # build problems / load libraries before timing
+        solvers[name](targets[0], seeds[0])
+    out = {n: ([], [], []) for n in names}
+    for i, (t, s) in enumerate(zip(targets, seeds)):
+        for k in range(len(names)):
+            name = names[(i + k) % len(names)]
+            start = time.perf_counter()
+            q, own = solvers[name](t, s)
+            out[name][1].append(time.perf_counter() - start)
+            out[name][0].append(q)
+            out[name][2].append(own)
+    return {n: (np.array(q), np.array(ts), None if own[0] is None else np.array(own)) for n, (q, ts, own) in out.items()}
+
+
+def objective_vs(q: np.ndarray, ref: np.ndarray, seeds: np.ndarray) -> float:
+    """Fraction of targets where 1/2 |q - seed|^2 <= the reference's + 1e-6 (rad^2)."""
+    f = 0.5 * np.sum((q - seeds) ** 2, axis=1)
+    g = 0.5 * np.sum((ref - seeds) ** 2, axis=1)
+    return float(np.mean(f <= g + 1e-6))
 
 
 def table(rows: list[dict]) -> str:
     head = ("| solver | success (err <= 1e-8 m, in limits) | success at 1e-4 m | median time (ms) | p95 time (ms) "
-            "| median time / derive (q0 = seed) | median err (m) | p95 err (m) | median norm(q - seed) (rad) | own success flag |")
-    lines = [head, "|" + " --- |" * 10]
+            "| median time / first row | median err (m) | p95 err (m) | median norm(q - seed) (rad) | own success flag "
+            "| objective <= multistart + 1e-6 |")
+    lines = [head, "|" + " --- |" * 11]
     ref = rows[0]["time_median_ms"]
     for r in rows:
         own = f"{r['own_success_flag_rate']:.1%}" if "own_success_flag_rate" in r else "-"
         lines.append(f"| {r['solver']} | {r['success_rate']:.1%} | {r['success_rate_0.1mm']:.1%} "
                      f"| {r['time_median_ms']:.3f} | {r['time_p95_ms']:.3f} | {r['time_median_ms'] / ref:.3g} "
-                     f"| {r['err_median_m']:.1e} | {r['err_p95_m']:.1e} | {r['dist_to_seed_median_rad']:.3f} | {own} |")
+                     f"| {r['err_median_m']:.1e} | {r['err_p95_m']:.1e} | {r['dist_to_seed_median_rad']:.3f} | {own} "
+                     f"| {r['objective_le_multistart']:.1%} |")
     return "\n".join(lines)
 
 
@@ -203,28 +228,30 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--n", type=int, default=1000)
     parser.add_argument("--arm", default="left", choices=("left", "right"))
-    parser.add_argument("--skip-ikpy", action="store_true")
+    parser.add_argument("--ikpy", action="store_true", help="also run ikpy (slow)")
     parser.add_argument("--json", help="also write the rows to this JSON file")
     args = parser.parse_args()
+    _ARM[0] = args.arm
     m = derive.load_model(args.arm)
     targets = derive.where(np.random.default_rng(2012).uniform(m.q_min, m.q_max, (args.n, 4)), args.arm)[:, :3, 3]
     seeds = np.random.default_rng(122).uniform(m.q_min, m.q_max, (args.n, 4))
+    solvers: dict[str, Solver | None] = {
+        "derive.solve_ik, solver=ipopt (C seed + 1 solve)": derive_solver("ipopt"),
+        "derive.solve_ik, solver=sqpmethod (C seed + 1 solve)": derive_solver("sqpmethod"),
+        "multistart (the previous solve_ik)": multistart(),
+        "C ade_ik (compiled module), per call": c_solver(),
+        "roboticstoolbox ikine_LM (q0 = seed)": rtb_solver(),
+    }
+    if args.ikpy:
+        solvers["ikpy inverse_kinematics (seed)"] = ikpy_solver()
+    runs = interleaved({k: v for k, v in solvers.items() if v is not None}, targets, seeds)
+    ref = runs["multistart (the previous solve_ik)"][0]
     rows = []
-    q, t = run_derive(targets, seeds, args.arm)
-    rows.append(_judge("derive.solve_ik (q0 = seed)", q, t, targets, seeds, args.arm))
-    q, t = run_derive(targets, None, args.arm)
-    rows.append(_judge("derive.solve_ik (no q0: rest posture)", q, t, targets, seeds, args.arm))
-    out = run_c(targets, seeds, args.arm)
-    if out is not None:
-        rows.append(_judge("C ade_ik (seed), via ctypes", out[0], out[1], targets, seeds, args.arm, out[2]))
-    out = run_rtb(targets, seeds, args.arm)
-    if out is not None:
-        rows.append(_judge("roboticstoolbox ikine_LM (q0 = seed)", out[0], out[1], targets, seeds, args.arm, out[2]))
-    if not args.skip_ikpy:
-        out = run_ikpy(targets, seeds, args.arm)
-        if out is not None:
-            rows.append(_judge("ikpy inverse_kinematics (seed)", out[0], out[1], targets, seeds, args.arm))
-    print(f"\n{args.n} reachable targets, {args.arm} arm (targets seed 2012, IK seeds seed 122)\n")
+    for name, (q, t, own) in runs.items():
+        row = _judge(name, q, t, targets, seeds, args.arm, own)
+        row["objective_le_multistart"] = objective_vs(q, ref, seeds)
+        rows.append(row)
+    print(f"\n{args.n} reachable targets, {args.arm} arm (targets seed 2012, IK seeds seed 122), interleaved\n")
     print(table(rows))
     if args.json:
         with open(args.json, "w", encoding="utf-8") as fh:

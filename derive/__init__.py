@@ -8,14 +8,53 @@ Package stages, imports flowing one way: model (data) -> symbolic -> numeric, na
 -> emit -> cli.
 """
 
-from derive.ik.position import IKResult, solve_ik
-from derive.ik.solve_pose import solve
-from derive.ik.tool_pointing import point_tool
-from derive.model.parse import ArmModel
-from derive.numeric import sensors
-from derive.numeric.api import fk, gravity_torque, jacobian, point, where
-from derive.symbolic.arms import load_model
+from __future__ import annotations
+
+from importlib import import_module
+from typing import TYPE_CHECKING, Any
+
 from derive.version import __version__
+
+#: public name -> the module that defines it. Imported on first use (PEP 562), so ``import derive``
+#: costs nothing and a query imports only what it needs (no SymPy, no CasADi for derive.where).
+_EXPORTS = {
+    "ArmModel": "derive.model.parse",
+    "IKResult": "derive.ik.position",
+    "load_model": "derive.symbolic.arms",
+    "fk": "derive.numeric.api",
+    "where": "derive.numeric.api",
+    "jacobian": "derive.numeric.api",
+    "gravity_torque": "derive.numeric.api",
+    "point": "derive.numeric.api",
+    "point_tool": "derive.ik.tool_pointing",
+    "solve": "derive.ik.solve_pose",
+    "solve_ik": "derive.ik.position",
+}
 
 __all__ = ["ArmModel", "IKResult", "load_model", "fk", "where", "jacobian", "gravity_torque", "point",
            "point_tool", "sensors", "solve", "solve_ik", "__version__"]
+
+if TYPE_CHECKING:
+    from derive.ik.position import IKResult, solve_ik
+    from derive.ik.solve_pose import solve
+    from derive.ik.tool_pointing import point_tool
+    from derive.model.parse import ArmModel
+    from derive.numeric import sensors
+    from derive.numeric.api import fk, gravity_torque, jacobian, point, where
+    from derive.symbolic.arms import load_model
+
+
+def __getattr__(name: str) -> Any:
+    """The public name ``name``, imported from its module on first access (then cached here)."""
+    if name == "sensors":
+        value: Any = import_module("derive.numeric.sensors")
+    elif name in _EXPORTS:
+        value = getattr(import_module(_EXPORTS[name]), name)
+    else:
+        raise AttributeError(f"module 'derive' has no attribute {name!r}")
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))

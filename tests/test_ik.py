@@ -34,7 +34,7 @@ def test_q0_that_reaches_is_returned(arm):
     """The secondary objective 1/2|q - q0|^2 is zero at q0 itself when q0 reaches the target."""
     for q0 in random_q(arm, 5, seed=13):
         r = derive.solve_ik(position(q0, arm), arm, q0=q0)
-        assert r.success and np.abs(r.q - q0).max() < 1e-6 and r.start == "q0"
+        assert r.success and np.abs(r.q - q0).max() < 1e-6 and r.start == "closed-form"
 
 
 def test_solution_is_stationary_for_the_secondary_objective(arm):
@@ -118,7 +118,7 @@ def test_cli_ik(capsys):
     rc, out = run_cli(["ik", "0.1", "nan", "0"], capsys)
     assert rc == 2 and "non-finite" in out.err
     rc, out = run_cli(["ik", *map(str, target), "--arm", "right", "--q0", *map(str, q)], capsys)
-    assert rc == 0 and "start q0" in out.out
+    assert rc == 0 and "start closed-form" in out.out
 
 
 def test_cli_ik_batch_file(tmp_path, capsys):

@@ -17,9 +17,11 @@ def generators() -> list[tuple[str, Generator]]:
     """(name, generator) in the order `derive all` runs them."""
     from derive import verify
     from derive.emit import codegen
+    from derive.emit import numpy_code
     from derive.emit import urdf
 
-    return [("verification", verify.write_reports), ("c", codegen.write_c), ("urdf", urdf.write_urdf)]
+    return [("verification", verify.write_reports), ("c", codegen.write_c), ("python", numpy_code.write_python),
+            ("urdf", urdf.write_urdf)]
 
 
 def generate_all(root: Path, model_path: str | Path | None = None) -> dict[str, list[Path]]:

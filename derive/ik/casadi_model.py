@@ -12,6 +12,9 @@ expressions of :mod:`derive.symbolic.kinematics` and :mod:`derive.symbolic.gravi
 - ``fk_function(arm)``: q -> 0_4T (4x4).
 
 Each function is built once per arm (cached) and is differentiable by CasADi's AD (used by the IK).
+For the shipped model the four functions are built from the committed generated code instead
+(generated/python/ade_model.py: the same SymPy expressions, printed by ``derive all``), evaluated on SX
+symbols, so that building an IK problem imports no SymPy and derives nothing (derive.numeric.generated).
 """
 
 from __future__ import annotations
@@ -19,29 +22,24 @@ from __future__ import annotations
 from functools import lru_cache
 from typing import Callable, Iterable, Sequence
 
+from typing import TYPE_CHECKING
+
 import casadi as ca
-import sympy as sp
 
 from derive.model.parse import ArmModel
+from derive.numeric import generated
 from derive.symbolic.arms import resolve
-from derive.symbolic import gravity as grav
-from derive.symbolic import kinematics as kin
-from derive.symbolic.symbols import PAYLOAD, Q, parameter_values
 
-_UNARY: dict[type, Callable[[ca.SX], ca.SX]] = {
-    sp.sin: ca.sin,
-    sp.cos: ca.cos,
-    sp.tan: ca.tan,
-    sp.asin: ca.asin,
-    sp.acos: ca.acos,
-    sp.atan: ca.atan,
-    sp.exp: ca.exp,
-    sp.log: ca.log,
-    sp.Abs: ca.fabs,
-    sp.sinh: ca.sinh,
-    sp.cosh: ca.cosh,
-    sp.tanh: ca.tanh,
-}
+if TYPE_CHECKING:
+    import sympy as sp
+
+
+@lru_cache(maxsize=None)
+def _unary() -> dict[type, Callable[[ca.SX], ca.SX]]:
+    import sympy as sp
+
+    return {sp.sin: ca.sin, sp.cos: ca.cos, sp.tan: ca.tan, sp.asin: ca.asin, sp.acos: ca.acos, sp.atan: ca.atan,
+            sp.exp: ca.exp, sp.log: ca.log, sp.Abs: ca.fabs, sp.sinh: ca.sinh, sp.cosh: ca.cosh, sp.tanh: ca.tanh}
 
 
 class _Walker:
@@ -58,6 +56,8 @@ class _Walker:
         return hit
 
     def _convert(self, e: sp.Basic) -> ca.SX:
+        import sympy as sp
+
         if e.is_Number or isinstance(e, sp.NumberSymbol):
             return ca.SX(float(e))
         if e.is_Symbol:
@@ -73,12 +73,14 @@ class _Walker:
             return _fold(op, (self(a) for a in e.args))
         if isinstance(e, sp.atan2):
             return ca.atan2(self(e.args[0]), self(e.args[1]))
-        fn = _UNARY.get(type(e))
+        fn = _unary().get(type(e))
         if fn is not None:
             return fn(self(e.args[0]))
         raise ValueError(f"to_casadi: unsupported SymPy node {type(e).__name__}: {e}")
 
     def _pow(self, e: sp.Pow) -> ca.SX:
+        import sympy as sp
+
         base, expo = e.args
         b = self(base)
         if expo == sp.Rational(1, 2):
@@ -121,6 +123,8 @@ def matrix_function(name: str, expr: sp.Matrix, symbols: Sequence[sp.Symbol], ar
 
 def numeric_expr(expr: sp.Matrix, arm: str) -> sp.Matrix:
     """``expr`` with the model numbers of ``arm`` substituted (only joint/payload symbols remain)."""
+    from derive.symbolic.symbols import parameter_values
+
     return expr.xreplace(parameter_values(resolve(arm)))
 
 
@@ -128,7 +132,28 @@ def _q_sx() -> ca.SX:
     return ca.SX.sym("q", 4)
 
 
-def _function(name: str, expr: sp.Matrix, arm: str, with_payload: bool = False) -> ca.Function:
+def _generated_function(name: str, arm: ArmModel, with_payload: bool) -> ca.Function | None:
+    """``name`` from the committed generated code on SX symbols, or None when ``arm`` is not the shipped model."""
+    fn = generated.function(arm, name)
+    if fn is None:
+        return None
+    q = _q_sx()
+    inputs = [q] + ([ca.SX.sym("payload_kg")] if with_payload else [])
+    rows, cols = generated.shape(name)
+    entries = [ca.SX(e) for e in fn(*inputs, ca)]
+    out = ca.reshape(ca.vertcat(*entries), cols, rows).T  # row-major entries
+    return ca.Function(f"{name}_{arm.arm}", inputs, [out], ["q", "payload_kg"][: len(inputs)], [name])
+
+
+def _function(name: str, build: Callable[[ArmModel], sp.Matrix], arm: ArmModel, with_payload: bool = False) -> ca.Function:
+    """q (and payload) -> the matrix ``name``: generated code for the shipped model, else converted from
+    the SymPy expression ``build(arm)``."""
+    fast = _generated_function(name, arm, with_payload)
+    if fast is not None:
+        return fast
+    from derive.symbolic.symbols import PAYLOAD, Q
+
+    expr = build(arm)
     q = _q_sx()
     symbols: list[sp.Symbol] = list(Q)
     scalars = [q[i] for i in range(4)]
@@ -143,34 +168,39 @@ def _function(name: str, expr: sp.Matrix, arm: str, with_payload: bool = False) 
     return ca.Function(f"{name}_{resolve(arm).arm}", inputs, [out], names, [name])
 
 
+def _kin(name: str) -> Callable[[ArmModel], sp.Matrix]:
+    """The derivation of ``name`` (SymPy route only: imported when a model other than the shipped one is used)."""
+    from derive.symbolic import gravity as grav
+    from derive.symbolic import kinematics as kin
+
+    return {"where": kin.where, "fk": kin.fk, "jacobian_base": kin.jacobian_base, "jacobian_tool": kin.jacobian_tool,
+            "gravity": grav.gravity_torque}[name]
+
+
 @lru_cache(maxsize=None)
 def where_function(arm: str | ArmModel = "left") -> ca.Function:
     """Craig's WHERE (station = base): q (rad) -> 0_TT, the tool frame in the base frame (4x4, m)."""
-    arm = resolve(arm)
-    return _function("where", kin.where(arm), arm)
+    return _function("where", lambda m: _kin("where")(m), resolve(arm))
 
 
 @lru_cache(maxsize=None)
 def fk_function(arm: str | ArmModel = "left") -> ca.Function:
     """q (rad) -> 0_4T, frame 4 in the base frame (4x4, m)."""
-    arm = resolve(arm)
-    return _function("fk", kin.fk(arm), arm)
+    return _function("fk", lambda m: _kin("fk")(m), resolve(arm))
 
 
 @lru_cache(maxsize=None)
 def jacobian_function(arm: str | ArmModel = "left", frame: str = "base") -> ca.Function:
     """q (rad) -> 6x4 Jacobian. frame="base": rows (vx, vy, vz, wx, wy, wz), base frame;
     frame="tool": the document's form, rows (wx, wy, wz, vx, vy, vz), tool frame."""
-    arm = resolve(arm)
     if frame not in ("base", "tool"):
         raise ValueError(f"frame must be 'base' or 'tool', got {frame!r}")
-    expr = kin.jacobian_base(arm) if frame == "base" else kin.jacobian_tool(arm)
-    return _function(f"jacobian_{frame}", expr, arm)
+    name = f"jacobian_{frame}"
+    return _function(name, lambda m: _kin(name)(m), resolve(arm))
 
 
 @lru_cache(maxsize=None)
 def gravity_function(arm: str | ArmModel = "left") -> ca.Function:
     """(q rad, payload_kg) -> holding torque tau = dV/dq (4x1, N*m); payload is a point mass at the
     tool origin. The document's M_i is -tau."""
-    arm = resolve(arm)
-    return _function("gravity", grav.gravity_torque(arm), arm, with_payload=True)
+    return _function("gravity", lambda m: _kin("gravity")(m), resolve(arm), with_payload=True)

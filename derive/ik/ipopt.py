@@ -25,6 +25,34 @@ OPTIONS = {
     "ipopt.acceptable_tol": 1e-9,
     "ipopt.max_iter": 100,
 }
+#: The NLP solvers of the seeded one-solve route (derive.ik.position): IPOPT, or CasADi's SQP method
+#: with its dense active-set QP solver qrqp (no interior-point overhead: the problems have 4 variables).
+SOLVERS = ("ipopt", "sqpmethod")
+#: sqpmethod options: silent, exact Hessian, tolerances as tight as IPOPT's above.
+SQP_OPTIONS = {
+    "qpsol": "qrqp",
+    "qpsol_options": {"print_iter": False, "print_header": False, "print_info": False, "error_on_fail": False},
+    "print_header": False,
+    "print_iteration": False,
+    "print_status": False,
+    "print_time": False,
+    "tol_pr": 1e-12,
+    "tol_du": 1e-12,
+    "max_iter": 50,
+    "error_on_fail": False,
+}
+
+
+def check_solver(solver: object) -> str:
+    """``solver`` if it is one of SOLVERS; ValueError naming solver otherwise."""
+    if not isinstance(solver, str) or solver not in SOLVERS:
+        raise ValueError(f"solver must be one of {SOLVERS}, got {solver!r}")
+    return solver
+
+
+def nlp_options(solver: str) -> dict[str, Any]:
+    """CasADi nlpsol options of ``solver`` (one of SOLVERS)."""
+    return dict(OPTIONS) if check_solver(solver) == "ipopt" else dict(SQP_OPTIONS)
 
 
 def limits(arm: str | ArmModel) -> tuple[np.ndarray, np.ndarray]:

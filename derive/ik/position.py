@@ -14,12 +14,21 @@ about the shoulder-tool line). The redundancy is resolved by a secondary objecti
 with q_ref = q0 when given, else the rest posture ``REST_POSTURE`` = (0, 0, 0, 0): the document's
 zero position (arm hanging straight down along -z0), inside every joint limit. The position is an
 equality constraint, which IPOPT meets to ~1e-15 m, and the solution is the member of the family
-closest to q_ref (Euclidean norm of the joint angles in rad, unweighted). IPOPT is warm-started from
-q0 (or the rest posture) and from both elbow branches of the document's simplified analytic IK
-(derive.symbolic.pointing.simplified_ik, clipped to the limits); the best feasible result (smallest secondary
-objective) wins. When no start meets the equality, a second problem minimises 1/2 ||p_T(q) - p*||^2
-within the limits from every start: its result is the closest reachable configuration; if it
-reaches the target after all, the equality-constrained problem is re-solved from it.
+closest to q_ref (Euclidean norm of the joint angles in rad, unweighted).
+
+Seeded route (the shipped model): the compiled closed-form search of the C library (ade_ik, one batch
+call for all targets, derive.native.compiled) returns the in-limit solution closest to q_ref; ONE
+NLP solve (``solver="ipopt"`` or ``"sqpmethod"``, CasADi's SQP with the qrqp QP solver) refines it to
+the local optimum, then a Gauss-Newton polish. When that solve does not reach the target (or the C
+search reports no in-limit solution), the multistart below runs as the fallback.
+
+Multistart (the fallback, and the route for a model other than the shipped one, which the compiled C
+does not know): IPOPT is warm-started from q0 (or the rest posture), from the closed-form seed when
+there is one, and from both elbow branches of the document's simplified analytic IK
+(derive.symbolic.pointing.simplified_ik, clipped to the limits); the best feasible result (smallest
+secondary objective) wins. When no start meets the equality, a second problem minimises
+1/2 ||p_T(q) - p*||^2 within the limits from every start: its result is the closest reachable
+configuration; if it reaches the target after all, the equality-constrained problem is re-solved from it.
 """
 
 from __future__ import annotations
@@ -29,17 +38,20 @@ from dataclasses import asdict, dataclass, field
 from functools import lru_cache
 from typing import Any, Iterator
 
+from typing import TYPE_CHECKING
+
 import casadi as ca
 import numpy as np
-import sympy as sp
 
 from derive.model.parse import ArmModel
 from derive.symbolic.arms import resolve
-from derive.numeric import inputs
-from derive.ik.ipopt import OPTIONS, check_q0, jsonable, limits, run
+from derive.numeric import generated, inputs
+from derive.ik.ipopt import OPTIONS, check_q0, check_solver, jsonable, limits, nlp_options, run
 from derive.ik.casadi_model import matrix_function, where_function
 from derive.numeric.api import as_joint_array, as_target_array
-from derive.symbolic.pointing import TARGET, frame2_offset, pointing, simplified_ik
+
+if TYPE_CHECKING:
+    import sympy as sp
 
 #: Rest posture used as q_ref when no q0 is given (rad): the document's zero position, arm hanging
 #: straight down; inside the joint limits of both arms.
@@ -62,8 +74,9 @@ class IKResult:
 
     success: the tool origin reaches the target within ``tol`` (m). For an unreachable target, q is
     the closest reachable configuration found and position_error_m its distance to the target.
-    start: which warm start produced q ("q0", "rest", "analytic1".."analytic4", "seed<k>", or "closest:<start>"
-    when the result came from the closest-point problem). objective: 1/2 ||q - q_ref||^2 (rad^2).
+    start: which warm start produced q ("closed-form" for the seeded route's one solve, else the
+    multistart's "q0", "rest", "closed-form", "analytic1".."analytic4", "seed<k>", or "closest:<start>"
+    when the result came from the closest-point problem; "closed-form-only" when no NLP ran). objective: 1/2 ||q - q_ref||^2 (rad^2).
     iterations: IPOPT iterations of the winning start; total_iterations: over every start tried.
     status: IPOPT's return status for the winning start; reached: p_T(q) (m).
     """
@@ -105,6 +118,20 @@ class _Problems:
 
 
 @lru_cache(maxsize=None)
+def _seeded_problem(arm: ArmModel, solver: str) -> ca.Function:
+    """The equality problem of :func:`_problems` with the NLP solver ``solver`` (built once per arm and
+    solver): the one solve of the seeded route."""
+    if solver == "ipopt":
+        return _problems(arm).exact
+    q = ca.SX.sym("q", 4)
+    target = ca.SX.sym("target", 3)
+    q_ref = ca.SX.sym("q_ref", 4)
+    pos = where_function(arm)(q)[:3, 3]
+    nlp = {"x": q, "p": ca.vertcat(target, q_ref), "f": 0.5 * ca.sumsqr(q - q_ref), "g": pos - target}
+    return ca.nlpsol(f"ik_exact_{arm.arm}_{solver}", solver, nlp, nlp_options(solver))
+
+
+@lru_cache(maxsize=None)
 def _problems(arm: str) -> _Problems:
     """Build (once per arm) the equality problem min 1/2 |q - q_ref|^2 s.t. p_T(q) = p* (parameters
     p* (m, base frame) then q_ref (rad)), the closest-point problem min 1/2 |p_T(q) - p*|^2 (parameter
@@ -133,6 +160,10 @@ def _problems(arm: str) -> _Problems:
 def _other_shoulder(arm: str, expr: sp.Matrix) -> sp.Matrix:
     """``expr`` (symbolic, in TARGET = (x_a, y_a, z_a), base frame; built on pointing solution 1) rewritten
     on pointing solution 2: the two solutions differ only in the signs of acos(delta / rho) in the pan and of sqrt(rho^2 - delta^2) in the tilt."""
+    import sympy as sp
+
+    from derive.symbolic.pointing import TARGET, frame2_offset, pointing
+
     xa, ya, za = TARGET
     delta = frame2_offset(arm)
     rho = sp.sqrt(xa**2 + ya**2)
@@ -148,19 +179,36 @@ def _other_shoulder(arm: str, expr: sp.Matrix) -> sp.Matrix:
 _BRANCHES = ((1, 1), (1, 2), (2, 1), (2, 2))  # (pointing solution, elbow branch) of analytic1..4
 
 
-@lru_cache(maxsize=None)
-def _analytic(arm: str) -> ca.Function:
-    """target (3,) (base frame, m) -> 4x4 (rad), row k-1 = start "analytic<k>": the document's simplified IK (elbow branch
-    1 or 2) on pointing solution 1 or 2 (_BRANCHES), every acos argument clamped to [-1, 1]: beyond
-    the simplified model's reach it gives the stretched (or folded) arm aimed at the target, not NaN."""
+def analytic_expr(arm: ArmModel) -> sp.Matrix:
+    """4x4 SymPy matrix in TARGET (base frame, m -> rad), row k-1 = start "analytic<k>": the document's
+    simplified IK (elbow branch 1 or 2) on pointing solution 1 or 2 (_BRANCHES), every acos argument
+    clamped to [-1, 1]: beyond the simplified model's reach it gives the stretched (or folded) arm aimed
+    at the target, not NaN. (Emitted into the generated code, derive.emit.numpy_code.)"""
+    import sympy as sp
+
+    from derive.symbolic.pointing import simplified_ik
+
     rows = []
     for shoulder, solution in _BRANCHES:
         expr = sp.Matrix(simplified_ik(arm)[solution])
         if shoulder == 2:
             expr = _other_shoulder(arm, expr)
         rows.append(expr.T)
-    expr = sp.Matrix.vstack(*rows).replace(sp.acos, lambda a: sp.acos(sp.Max(-1, sp.Min(1, a))))
-    return matrix_function("simplified_ik", expr, TARGET, arm)
+    return sp.Matrix.vstack(*rows).replace(sp.acos, lambda a: sp.acos(sp.Max(-1, sp.Min(1, a))))
+
+
+@lru_cache(maxsize=None)
+def _analytic(arm: ArmModel) -> ca.Function:
+    """target (3,) (base frame, m) -> 4x4 (rad): :func:`analytic_expr`, from the generated code for the
+    shipped model, else converted from SymPy."""
+    fn = generated.function(arm, "simplified_ik")
+    if fn is not None:
+        x = ca.SX.sym("x", 3)
+        out = ca.reshape(ca.vertcat(*[ca.SX(e) for e in fn(x, ca)]), 4, 4).T  # row-major entries
+        return ca.Function(f"simplified_ik_{arm.arm}", [x], [out])
+    from derive.symbolic.pointing import TARGET
+
+    return matrix_function("simplified_ik", analytic_expr(arm), TARGET, arm)
 
 
 @lru_cache(maxsize=None)
@@ -211,6 +259,61 @@ def _err(pb: _Problems, q: np.ndarray, target: np.ndarray) -> float:
 
 
 # ---------------------------------------------------------------------------------------------
+# Closed-form seeds (the compiled C search)
+
+
+def closed_form(targets: np.ndarray, arm: ArmModel, seeds: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+    """The compiled C search ade_ik over a batch: targets (N, 3) m (base frame), seeds (N, 4) rad ->
+    (q (N, 4) rad, position error (N,) m, status (N,) ade_status codes: 0 = ADE_OK, an in-limit solution
+    within ADE_IK_TOL_M), in one call. None when ``arm`` is not the shipped model (the C knows only the model
+    it was generated from, which is the model of the committed generated code; derive.numeric.generated)."""
+    if generated.function(arm, "where") is None:
+        return None
+    return _clib().ik(targets, seeds, arm.arm)
+
+
+@lru_cache(maxsize=None)
+def _clib():  # type: ignore[no-untyped-def]
+    """The compiled C library in double (the installed module, else a run-time build; checked once)."""
+    from derive.native import compiled
+
+    return compiled.library("double")
+
+
+def _result(best: tuple, target: np.ndarray, arm: ArmModel, q_ref: np.ndarray, n_starts: int, total: int,  # type: ignore[type-arg]
+            tol: float, elapsed: float, reached: np.ndarray) -> IKResult:
+    q, err, obj, iters, name, status = best
+    return IKResult(q=q, success=bool(err <= tol), position_error_m=err, iterations=iters, solve_time_s=elapsed,
+                    start=name, target=target.copy(), arm=arm.arm, objective=obj, q_ref=np.array(q_ref, dtype=float),
+                    starts_tried=n_starts, status=status, reached=reached, total_iterations=total)
+
+
+def closed_form_ik(targets: object, arm: str | ArmModel = "left", q0: object = None,
+                   tol: float = POSITION_TOL) -> list[IKResult] | None:
+    """The compiled closed-form search alone, no NLP (the fast batch route of ``derive ik --file``):
+    one IKResult per row of ``targets`` (N, 3), base frame, m, q closest to q0 (rad; None, (4,) or
+    (N, 4); default the rest posture) among the in-limit solutions, start "closed-form-only", status
+    "ADE_OK" or the C status name. None when ``arm`` is not the shipped model. ValueError for bad input."""
+    from derive.native.clib import STATUS
+
+    model = resolve(arm)
+    pts, refs, tol = _batch_inputs(targets, q0, tol)
+    t0 = time.perf_counter()
+    found = closed_form(pts, model, refs)
+    if found is None:
+        return None
+    q, _, status = found
+    each = (time.perf_counter() - t0) / max(len(pts), 1)
+    reached = np.asarray(generated.evaluate(generated.function(model, "where"), "where", q.T))[:, :3, 3]
+    out = []
+    for i in range(len(pts)):
+        e = float(np.linalg.norm(reached[i] - pts[i]))
+        best = (q[i], e, 0.5 * float(np.sum((q[i] - refs[i]) ** 2)), 0, "closed-form-only", STATUS[int(status[i])])
+        out.append(_result(best, pts[i], model, refs[i], 1, 0, tol, each, reached[i]))
+    return out
+
+
+# ---------------------------------------------------------------------------------------------
 # Position IK
 
 
@@ -220,6 +323,7 @@ def solve_ik(
     q0: object = None,
     tol: float = POSITION_TOL,
     progress: bool = False,
+    solver: str = "ipopt",
 ) -> IKResult | list[IKResult]:
     """Joint angles (rad) placing the tool origin at ``target_xyz`` (base frame, m).
 
@@ -227,25 +331,29 @@ def solve_ik(
     q0: preferred posture (rad), used as warm start and as q_ref of the secondary objective
     1/2 ||q - q_ref||^2; default q_ref = REST_POSTURE. tol: success threshold on the position
     error (m), within [MIN_TOL, MAX_TOL]: the solver meets the equality to ~1e-15 m, so a target
-    that is reached is never reported as failed. Raises ValueError for a non-finite, non-real or
-    wrongly shaped target or q0, a coordinate beyond inputs.MAX_TARGET_M (1 km, refused before
-    IPOPT runs), a bad tol, or an unknown arm.
+    that is reached is never reported as failed. solver: the NLP solver of the one seeded solve,
+    "ipopt" or "sqpmethod" (module docstring); the fallback multistart always uses IPOPT.
+    Raises ValueError for a non-finite, non-real or wrongly shaped target or q0, a coordinate beyond
+    inputs.MAX_TARGET_M (1 km, refused before IPOPT runs), a bad tol or solver, or an unknown arm.
     """
     arm = resolve(arm)
     targets, single = as_target_array(target_xyz)
     tol = check_tol(tol)
+    solver = check_solver(solver)
     inputs.bounded_targets(targets, "target_xyz")
     if not single:
-        return solve_ik_batch(targets, arm, q0=q0, tol=tol, progress=progress)
-    return _solve_one(targets[0], arm, check_q0(q0), tol)
+        return solve_ik_batch(targets, arm, q0=q0, tol=tol, progress=progress, solver=solver)
+    q_ref = check_q0(q0)
+    return next(_solve_all(targets, arm, None if q_ref is None else q_ref[None, :], q_ref is None, tol, solver))
 
 
 def solve_ik_batch(
-    targets: object, arm: str | ArmModel = "left", q0: object = None, tol: float = POSITION_TOL, progress: bool = False
+    targets: object, arm: str | ArmModel = "left", q0: object = None, tol: float = POSITION_TOL, progress: bool = False,
+    solver: str = "ipopt",
 ) -> list[IKResult]:
     """:func:`solve_ik` for each row of ``targets`` (N, 3), base frame, m; q0 (rad) None, (4,) or (N, 4);
     tol in m. progress=True shows a tqdm progress bar (on stderr). Raises ValueError for bad input."""
-    results = iter_solve_ik(targets, arm, q0=q0, tol=tol)
+    results = iter_solve_ik(targets, arm, q0=q0, tol=tol, solver=solver)
     if progress:
         from tqdm import tqdm
 
@@ -253,51 +361,70 @@ def solve_ik_batch(
     return list(results)
 
 
-def iter_solve_ik(targets: object, arm: str | ArmModel = "left", q0: object = None, tol: float = POSITION_TOL) -> Iterator[IKResult]:
-    """Like :func:`solve_ik_batch`, but yields each IKResult as soon as it is solved (for streaming
-    output). Every input is validated before the first target is solved (ValueError)."""
-    arm = resolve(arm)
+def _batch_inputs(targets: object, q0: object, tol: object) -> tuple[np.ndarray, np.ndarray, float]:
+    """Validated (targets (N, 3) m, q_ref (N, 4) rad: q0 broadcast or the rest posture, tol m)."""
     pts, _ = as_target_array(targets, "targets")
     inputs.bounded_targets(pts, "targets")
     tol = check_tol(tol)
-    seeds: list[np.ndarray | None] = [None] * len(pts)
-    if q0 is not None:
-        a, one = as_joint_array(q0, "q0")
-        if not one and len(a) != len(pts):
-            raise ValueError(f"q0 must have shape (4,) or ({len(pts)}, 4), got {a.shape}")
-        seeds = [a[0] if one else a[i] for i in range(len(pts))]
-    return (_solve_one(pts[i], arm, seeds[i], tol) for i in range(len(pts)))
+    if q0 is None:
+        return pts, np.tile(REST_POSTURE, (len(pts), 1)), tol
+    a, one = as_joint_array(q0, "q0")
+    if not one and len(a) != len(pts):
+        raise ValueError(f"q0 must have shape (4,) or ({len(pts)}, 4), got {a.shape}")
+    return pts, (np.tile(a[0], (len(pts), 1)) if one else a), tol
 
 
-def _solve_one(target: np.ndarray, arm: str, q0: np.ndarray | None, tol: float) -> IKResult:
-    """Position IK of one validated target (3,) (base frame, m), q0 (4,) rad or None, tol in m."""
+def iter_solve_ik(targets: object, arm: str | ArmModel = "left", q0: object = None, tol: float = POSITION_TOL,
+                  solver: str = "ipopt") -> Iterator[IKResult]:
+    """Like :func:`solve_ik_batch`, but yields each IKResult as soon as it is solved (for streaming
+    output). Every input is validated before the first target is solved (ValueError); the closed-form
+    seeds of all targets come from one batch call of the compiled search."""
+    arm = resolve(arm)
+    solver = check_solver(solver)
+    pts, refs, tol = _batch_inputs(targets, q0, tol)
+    return _solve_all(pts, arm, refs, q0 is None, tol, solver)
+
+
+def _solve_all(pts: np.ndarray, arm: ArmModel, refs: np.ndarray | None, rest: bool, tol: float,
+               solver: str) -> Iterator[IKResult]:
+    """Validated targets (N, 3) m and q_ref (N, 4) rad (None: the rest posture): seeds in one batch, then
+    one target at a time."""
+    if refs is None:
+        refs = np.tile(REST_POSTURE, (len(pts), 1))
+    t0 = time.perf_counter()
+    seeds = closed_form(pts, arm, refs)
+    seed_time = (time.perf_counter() - t0) / max(len(pts), 1)
+    for i in range(len(pts)):
+        seed = None if seeds is None else (seeds[0][i], bool(seeds[2][i] == 0))
+        yield _solve_one(pts[i], arm, None if rest else refs[i], tol, solver, seed, seed_time)
+
+
+def _solve_one(target: np.ndarray, arm: ArmModel, q0: np.ndarray | None, tol: float, solver: str = "ipopt",
+               seed: tuple[np.ndarray, bool] | None = None, seed_time: float = 0.0) -> IKResult:
+    """Position IK of one validated target (3,) (base frame, m), q0 (4,) rad or None, tol in m; ``seed``:
+    the closed-form (q rad, found) of the compiled search, None for a model it does not know."""
     pb = _problems(arm)  # built once per arm, outside the timing
-    start_time = time.perf_counter()
+    if seed is not None and seed[1]:
+        _seeded_problem(arm, solver)
+    start_time = time.perf_counter() - seed_time
     q_ref = np.array(REST_POSTURE) if q0 is None else q0
-    starts = [("rest" if q0 is None else "q0", np.clip(q_ref, pb.lb, pb.ub))] + analytic_starts(target, arm)
     params = np.concatenate([target, q_ref])
+    if seed is not None and seed[1]:
+        cand = _exact_from(pb, seed[0], params, target, "closed-form", _seeded_problem(arm, solver))
+        if cand[1] <= tol:
+            return _result(cand, target, arm, q_ref, 1, cand[3], tol, time.perf_counter() - start_time,
+                           np.array(pb.position(cand[0]), dtype=float).ravel())
+    starts = [("rest" if q0 is None else "q0", np.clip(q_ref, pb.lb, pb.ub))]
+    if seed is not None:
+        starts.append(("closed-form", np.clip(seed[0], pb.lb, pb.ub)))
+    starts += analytic_starts(target, arm)
     best, total_iter = _best_exact(pb, starts, params, target, tol)
     n_starts = len(starts)
     if best is None:
         best, extra, n_starts = _fallback(pb, arm, starts, params, target, tol)
         total_iter += extra
-    q, err, obj, iters, name, status = best
-    return IKResult(
-        q=q,
-        success=bool(err <= tol),
-        position_error_m=err,
-        iterations=iters,
-        solve_time_s=time.perf_counter() - start_time,
-        start=name,
-        target=target.copy(),
-        arm=resolve(arm).arm,
-        objective=obj,
-        q_ref=np.array(q_ref, dtype=float),
-        starts_tried=n_starts,
-        status=status,
-        reached=np.array(pb.position(q), dtype=float).ravel(),
-        total_iterations=total_iter,
-    )
+    return _result(best, target, arm, q_ref, n_starts, total_iter, tol, time.perf_counter() - start_time,
+                   np.array(pb.position(best[0]), dtype=float).ravel())
 
 
 def _best_exact(pb: _Problems, starts: list, params: np.ndarray, target: np.ndarray, tol: float) -> tuple:  # type: ignore[type-arg]
@@ -312,10 +439,11 @@ def _best_exact(pb: _Problems, starts: list, params: np.ndarray, target: np.ndar
     return best, total
 
 
-def _exact_from(pb: _Problems, x0: np.ndarray, params: np.ndarray, target: np.ndarray, name: str) -> tuple:  # type: ignore[type-arg]
-    """Equality-constrained solve from x0 (rad), params = (p* m, q_ref rad), polished:
-    (q, error m, objective rad^2, iterations, start name, IPOPT status)."""
-    q, iters, status = run(pb.exact, x0, params, pb.lb, pb.ub, lbg=0.0, ubg=0.0)
+def _exact_from(pb: _Problems, x0: np.ndarray, params: np.ndarray, target: np.ndarray, name: str,
+                nlp: ca.Function | None = None) -> tuple:  # type: ignore[type-arg]
+    """Equality-constrained solve from x0 (rad), params = (p* m, q_ref rad), polished, by ``nlp``
+    (default: the IPOPT problem): (q, error m, objective rad^2, iterations, start name, solver status)."""
+    q, iters, status = run(pb.exact if nlp is None else nlp, x0, params, pb.lb, pb.ub, lbg=0.0, ubg=0.0)
     q = _polish(pb, q, target)
     return q, _err(pb, q, target), 0.5 * float(np.sum((q - params[3:]) ** 2)), iters, name, status
 

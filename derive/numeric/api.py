@@ -1,31 +1,37 @@
 """NumPy evaluation of the symbolic model, vectorised over a batch of joint vectors.
 
-Each function is compiled once per arm from the SymPy expressions (common subexpressions
-eliminated) with the model numbers substituted; nothing here re-types the model.
+Two routes to the same expressions, never re-typed. For the shipped model (an arm name, or a model
+equal to the shipped one) the committed generated code is evaluated (generated/python/ade_model.py,
+written by ``derive all`` from the SymPy expressions, derive.numeric.generated): no SymPy import and no
+derivation at call time. For any other model (another file, a recalibrated copy) each function is
+compiled once per model from the SymPy expressions (common subexpressions eliminated, model numbers
+substituted), SymPy being imported then.
 q: shape (4,) or (N, 4), radians, document DH convention. Bad input (wrong shape, non-finite, complex,
 text, ...): ValueError, checked by :mod:`derive.numeric.inputs`.
 """
 
 from __future__ import annotations
 
-from typing import Callable
+from typing import TYPE_CHECKING, Callable
 
 import numpy as np
-import sympy as sp
 
-from derive.symbolic import gravity as grav
-from derive.symbolic import kinematics as kin
-from derive.symbolic import pointing as pnt
 from derive.model.parse import ArmModel
-from derive.numeric import inputs
+from derive.numeric import generated, inputs
 from derive.symbolic.arms import per_model, resolve
-from derive.symbolic.symbols import PAYLOAD, Q, parameter_values
+
+if TYPE_CHECKING:
+    import sympy as sp
 
 ArrayFn = Callable[..., np.ndarray]
 
 
 def compile_matrix(expr: sp.Matrix, args: tuple[sp.Symbol, ...], arm: str | ArmModel) -> ArrayFn:
     """Compile ``expr`` (model numbers of ``arm`` substituted) to f(*arrays) -> (N, rows, cols)."""
+    import sympy as sp
+
+    from derive.symbolic.symbols import parameter_values
+
     values = parameter_values(resolve(arm))
     flat = [e.xreplace(values) for e in expr]
     f = sp.lambdify(args, flat, modules="numpy", cse=True)
@@ -39,19 +45,33 @@ def compile_matrix(expr: sp.Matrix, args: tuple[sp.Symbol, ...], arm: str | ArmM
     return evaluate
 
 
-_SOURCES = {
-    "fk": lambda arm: kin.fk(arm),
-    "where": lambda arm: kin.where(arm),
-    "jacobian_base": lambda arm: kin.jacobian_base(arm),
-    "jacobian_tool": lambda arm: kin.jacobian_tool(arm),
-    "gravity": lambda arm: grav.gravity_torque(arm),
-}
+def _source(arm: ArmModel, name: str) -> sp.Matrix:
+    """The SymPy expression of ``name`` for ``arm`` (the derivation; SymPy route only)."""
+    import sympy as sp
+
+    from derive.symbolic import gravity as grav
+    from derive.symbolic import kinematics as kin
+    from derive.symbolic import pointing as pnt
+
+    if name.startswith("point"):
+        return sp.Matrix(pnt.pointing(arm)[int(name[-1])])
+    return {"fk": kin.fk, "where": kin.where, "jacobian_base": kin.jacobian_base,
+            "jacobian_tool": kin.jacobian_tool, "gravity": grav.gravity_torque}[name](arm)
 
 
 @per_model
 def _compiled(arm: ArmModel, name: str) -> ArrayFn:
-    args = tuple(Q) + ((PAYLOAD,) if name == "gravity" else ())
-    return compile_matrix(_SOURCES[name](arm), args, arm)
+    """f(*columns) -> (N, rows, cols) for ``name``: the generated code for the shipped model, else the
+    SymPy expression compiled for ``arm``."""
+    fn = generated.function(arm, name)
+    if fn is not None:
+        k = 3 if name.startswith("point") else 4  # input coordinates; a payload (gravity) follows
+        return lambda *cols: generated.evaluate(fn, name, np.asarray(cols[:k], dtype=float), *cols[k:])
+    from derive.symbolic.pointing import TARGET
+    from derive.symbolic.symbols import PAYLOAD, Q
+
+    args = TARGET if name.startswith("point") else tuple(Q) + ((PAYLOAD,) if name == "gravity" else ())
+    return compile_matrix(_source(arm, name), args, arm)
 
 
 def as_joint_array(q: object, name: str = "q") -> tuple[np.ndarray, bool]:
@@ -99,11 +119,6 @@ def gravity_torque(q: object, arm: str = "left", payload_kg: float = 0.0) -> np.
     return _evaluate("gravity", q, arm, p)[..., 0]
 
 
-@per_model
-def _compiled_pointing(arm: ArmModel, solution: int) -> ArrayFn:
-    return compile_matrix(sp.Matrix(pnt.pointing(arm)[solution]), pnt.TARGET, arm)
-
-
 def as_target_array(target: object, name: str = "target_xyz") -> tuple[np.ndarray, bool]:
     """Validate a target: returns (array (N, 3), whether the input was a single (3,) point)."""
     return inputs.batch(target, 3, name)
@@ -119,5 +134,5 @@ def point(target_xyz: object, arm: str = "left", solution: int = 1) -> np.ndarra
     rho = np.hypot(a[:, 0], a[:, 1])
     if np.any(rho <= delta):
         raise ValueError(f"target within {delta} m of the pan axis: the y_2 axis cannot point at it")
-    out = _compiled_pointing(arm, solution)(*a.T)[..., 0]
+    out = _compiled(arm, f"point{solution}")(*a.T)[..., 0]
     return out[0] if single else out

@@ -5,6 +5,11 @@ the left through the robot's sagittal plane. We find, by computation, the reflec
 frame (which axis flips) and the joint sign map s such that every DH frame origin of the right arm
 at s*q is the mirror of the left arm's at q, then the constant axis flips D_i = R'_i^T M R_i of each
 link frame. Points fixed in link i map by D_i; inertias by D_i I D_i.
+
+Two routes to the same map: :func:`numeric_map` (the candidate search and the flips at sample joint
+angles, NumPy only: what completing a model on the query path uses, so loading the right arm needs no
+SymPy) and :func:`derive_map` (the same search, then the survivor proved symbolically on the kinematic
+chains: what ``derive all`` and the tests use, derive.symbolic.arms.mirror_map).
 """
 
 from __future__ import annotations
@@ -13,13 +18,14 @@ import itertools
 from dataclasses import dataclass, replace
 from types import MappingProxyType
 
-import numpy as np
-import sympy as sp
+from typing import TYPE_CHECKING
 
-from derive.symbolic.algebra import canonical, is_zero
+import numpy as np
+
 from derive.model.parse import ArmModel, Body, FixedFrame
-from derive.symbolic.dh import dh_chain
-from derive.symbolic.symbols import Q
+
+if TYPE_CHECKING:
+    import sympy as sp
 
 _AXES = "xyz"
 
@@ -35,6 +41,11 @@ class MirrorMap:
 
 
 def _chains(left: ArmModel, right: ArmModel, signs: tuple[int, ...]) -> tuple[list[sp.Matrix], list[sp.Matrix]]:
+    import sympy as sp  # the symbolic proof only (kept off the query path)
+
+    from derive.symbolic.dh import dh_chain
+    from derive.symbolic.symbols import Q
+
     def accumulate(ts: list[sp.Matrix]) -> list[sp.Matrix]:
         out, acc = [sp.eye(4)], sp.eye(4)
         for t in ts:
@@ -63,35 +74,67 @@ def _numeric_chain(dh: list[tuple[float, float, float, float]], q: np.ndarray) -
     return out
 
 
-def _numeric_residual(left: list, right: list, signs: tuple[int, ...], m: np.ndarray, qs: np.ndarray) -> float:
-    """Worst violation, at the joint samples ``qs``, of: right origin at s*q = M left origin at q, and
-    R'^T M R the same at every q (a constant axis map). ``left``/``right``: float DH tables."""
+def _numeric_residual(left: list, right: list, m: np.ndarray) -> float:
+    """Worst violation, over joint samples, of: right origin at s*q = M left origin at q, and R'^T M R
+    the same at every q (a constant axis map). ``left``/``right``: per sample, the frames 0..4 of the
+    left arm at q and of the right arm at s*q (_numeric_chain)."""
     worst, flips = 0.0, None
-    for q in qs:
+    for chain_l, chain_r in zip(left, right):
         now = []
-        for nl, nr in zip(_numeric_chain(left, q), _numeric_chain(right, np.array(signs) * q)):
+        for nl, nr in zip(chain_l, chain_r):
             worst = max(worst, float(np.abs(nr[:3, 3] - m @ nl[:3, 3]).max()))
             now.append(nr[:3, :3].T @ m @ nl[:3, :3])
         if flips is not None:
             worst = max(worst, max(float(np.abs(a - b).max()) for a, b in zip(now, flips)))
+        if worst >= 1e-12:
+            return worst  # rejected: the other samples cannot bring it back
         flips = now
     return worst
 
 
-def derive_map(left: ArmModel, right: ArmModel) -> MirrorMap:
-    """Search every (reflection axis, joint signs) numerically; prove the unique survivor symbolically."""
+def _search(left: ArmModel, right: ArmModel) -> tuple[int, tuple[int, ...]]:
+    """The unique (reflection axis index, joint signs) that passes the numeric check; ValueError otherwise."""
     qs = np.random.default_rng(0).uniform(-np.pi, np.pi, (3, 4))
     dh_left, dh_right = _dh_floats(left), _dh_floats(right)
+    chains_left = [_numeric_chain(dh_left, q) for q in qs]
     found = []
-    for axis, signs in itertools.product(range(3), itertools.product((1, -1), repeat=4)):
-        m = np.eye(3)
-        m[axis, axis] = -1
-        if _numeric_residual(dh_left, dh_right, signs, m, qs) < 1e-12:
-            found.append((axis, signs))
+    for signs in itertools.product((1, -1), repeat=4):
+        chains_right = [_numeric_chain(dh_right, np.array(signs) * q) for q in qs]
+        for axis in range(3):
+            m = np.eye(3)
+            m[axis, axis] = -1
+            if _numeric_residual(chains_left, chains_right, m) < 1e-12:
+                found.append((axis, signs))
     if len(found) != 1:
         raise ValueError(f"mirror: expected exactly one reflection/joint-sign map, found {len(found)}: "
                          "the right arm's DH table (arms.right.dh) must be the sagittal mirror image of the left's")
-    axis, signs = found[0]
+    return found[0]
+
+
+def numeric_map(left: ArmModel, right: ArmModel) -> MirrorMap:
+    """The mirror map by the numeric search alone: the flips D_i = R'_i^T M R_i at a sample joint vector,
+    rounded to the +-1 diagonal that the search checked constant (to 1e-12) over other samples."""
+    axis, signs = _search(left, right)
+    m = np.eye(3)
+    m[axis, axis] = -1
+    q = np.random.default_rng(1).uniform(-np.pi, np.pi, 4)
+    flips = []
+    for nl, nr in zip(_numeric_chain(_dh_floats(left), q), _numeric_chain(_dh_floats(right), np.array(signs) * q)):
+        d = nr[:3, :3].T @ m @ nl[:3, :3]
+        diag = np.round(np.diag(d))
+        if not np.allclose(d, np.diag(diag), atol=1e-9):
+            raise ValueError(f"mirror: axis map R'^T M R is not a constant diagonal: {d}")
+        flips.append(tuple(int(v) for v in diag))
+    return MirrorMap(_AXES[axis], signs, tuple(flips))  # type: ignore[arg-type]
+
+
+def derive_map(left: ArmModel, right: ArmModel) -> MirrorMap:
+    """Search every (reflection axis, joint signs) numerically; prove the unique survivor symbolically."""
+    import sympy as sp  # the symbolic proof only (kept off the query path)
+
+    from derive.symbolic.algebra import canonical, is_zero
+
+    axis, signs = _search(left, right)
     lt, rt = _chains(left, right, signs)
     m_sym = sp.eye(3)
     m_sym[axis, axis] = -1
@@ -118,8 +161,9 @@ def _fixed_frame_flip(frame: FixedFrame, d4: np.ndarray) -> np.ndarray:
 
 
 def mirror_model(left: ArmModel, right: ArmModel) -> ArmModel:
-    """``right`` (DH table, limits) completed with the mirror of the left arm's frames and bodies."""
-    mm = derive_map(left, right)
+    """``right`` (DH table, limits) completed with the mirror of the left arm's frames and bodies, by the
+    numeric map (:func:`numeric_map`; :func:`derive_map` proves the same map symbolically)."""
+    mm = numeric_map(left, right)
     flips = {str(i): np.diag(f) for i, f in enumerate(mm.frame_flips)}
     frames = {}
     for name, frame in left.frames.items():

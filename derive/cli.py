@@ -262,12 +262,23 @@ def _ik_line(r, args: argparse.Namespace) -> str:  # type: ignore[no-untyped-def
             f"{r.position_error_m:.3e} m, start {r.start}, {r.iterations} iterations, {r.solve_time_s * 1e3:.1f} ms")
 
 
-def _cmd_ik(args: argparse.Namespace) -> int:
-    from derive.ik.position import iter_solve_ik
+def _ik_results(targets: list[list[float]], model: object, args: argparse.Namespace) -> Iterable:  # type: ignore[type-arg]
+    """The IK results of ``targets``: with --file and no --polish, the compiled closed-form search alone
+    (one batch call, shipped model); else solve_ik (closed-form seed + one NLP solve, multistart fallback)."""
+    from derive.ik.position import closed_form_ik, iter_solve_ik
 
+    q0 = _angles_in(args.q0, args)
+    if args.file is not None and not args.polish:
+        fast = closed_form_ik(targets, model, q0=q0)
+        if fast is not None:
+            return fast
+    return iter_solve_ik(targets, model, q0=q0, solver=args.solver)  # inputs checked first
+
+
+def _cmd_ik(args: argparse.Namespace) -> int:
     targets, model = _ik_targets(args), _model(args)
     ok, batch = True, args.file is not None
-    for i, r in enumerate(iter_solve_ik(targets, model, q0=_angles_in(args.q0, args))):  # inputs checked first
+    for i, r in enumerate(_ik_results(targets, model, args)):
         ok &= r.success
         if args.json:
             d = _with_angles(r.to_dict(), ("q", "q_ref"), args)
@@ -437,12 +448,16 @@ def _sub(sub: argparse._SubParsersAction, name: str, text: str) -> argparse.Argu
 
 
 def _add_tool_commands(sub: argparse._SubParsersAction) -> None:
-    p = _sub(sub, "ik", "position IK of the tool origin (IPOPT): derive ik X Y Z, or --file with one X Y Z per line")
+    p = _sub(sub, "ik", "position IK of the tool origin: derive ik X Y Z, or --file with one X Y Z per line")
     p.add_argument("xyz", nargs="*", type=float, metavar="X Y Z", help="target X Y Z, base frame, m (or --file)")
     _common(p)
     p.add_argument("--q0", nargs=4, type=float, metavar=("Q1", "Q2", "Q3", "Q4"), help="preferred posture / warm start")
     p.add_argument("--file", help="batch: text file of targets, one X Y Z (m) per line; one output line per target, as solved")
     p.add_argument("--delimiter", default=None, help="column delimiter of --file (default: whitespace)")
+    p.add_argument("--polish", action="store_true", help="with --file: refine each closed-form solution by one "
+                   "CasADi NLP solve (as for a single target) instead of the compiled search alone")
+    p.add_argument("--solver", choices=("ipopt", "sqpmethod"), default="sqpmethod",
+                   help="NLP solver of the refining solve (default sqpmethod; docs/ik.md)")
     p.set_defaults(func=_cmd_ik)
     p = _sub(sub, "solve", "Craig's SOLVE: joints best matching a 4x4 tool pose (16 numbers or --file)")
     p.add_argument("pose", nargs="*", type=float, metavar="T", help="16 numbers: the 4x4 tool pose, row-major, base frame, m")

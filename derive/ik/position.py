@@ -323,7 +323,7 @@ def solve_ik(
     q0: object = None,
     tol: float = POSITION_TOL,
     progress: bool = False,
-    solver: str = "ipopt",
+    solver: str = "sqpmethod",
 ) -> IKResult | list[IKResult]:
     """Joint angles (rad) placing the tool origin at ``target_xyz`` (base frame, m).
 
@@ -332,7 +332,8 @@ def solve_ik(
     1/2 ||q - q_ref||^2; default q_ref = REST_POSTURE. tol: success threshold on the position
     error (m), within [MIN_TOL, MAX_TOL]: the solver meets the equality to ~1e-15 m, so a target
     that is reached is never reported as failed. solver: the NLP solver of the one seeded solve,
-    "ipopt" or "sqpmethod" (module docstring); the fallback multistart always uses IPOPT.
+    "sqpmethod" (default: same results as IPOPT from the closed-form seed, several times faster;
+    bench/bench_ik.py, docs/ik.md) or "ipopt"; the fallback multistart always uses IPOPT.
     Raises ValueError for a non-finite, non-real or wrongly shaped target or q0, a coordinate beyond
     inputs.MAX_TARGET_M (1 km, refused before IPOPT runs), a bad tol or solver, or an unknown arm.
     """
@@ -349,7 +350,7 @@ def solve_ik(
 
 def solve_ik_batch(
     targets: object, arm: str | ArmModel = "left", q0: object = None, tol: float = POSITION_TOL, progress: bool = False,
-    solver: str = "ipopt",
+    solver: str = "sqpmethod",
 ) -> list[IKResult]:
     """:func:`solve_ik` for each row of ``targets`` (N, 3), base frame, m; q0 (rad) None, (4,) or (N, 4);
     tol in m. progress=True shows a tqdm progress bar (on stderr). Raises ValueError for bad input."""
@@ -375,7 +376,7 @@ def _batch_inputs(targets: object, q0: object, tol: object) -> tuple[np.ndarray,
 
 
 def iter_solve_ik(targets: object, arm: str | ArmModel = "left", q0: object = None, tol: float = POSITION_TOL,
-                  solver: str = "ipopt") -> Iterator[IKResult]:
+                  solver: str = "sqpmethod") -> Iterator[IKResult]:
     """Like :func:`solve_ik_batch`, but yields each IKResult as soon as it is solved (for streaming
     output). Every input is validated before the first target is solved (ValueError); the closed-form
     seeds of all targets come from one batch call of the compiled search."""
@@ -399,7 +400,7 @@ def _solve_all(pts: np.ndarray, arm: ArmModel, refs: np.ndarray | None, rest: bo
         yield _solve_one(pts[i], arm, None if rest else refs[i], tol, solver, seed, seed_time)
 
 
-def _solve_one(target: np.ndarray, arm: ArmModel, q0: np.ndarray | None, tol: float, solver: str = "ipopt",
+def _solve_one(target: np.ndarray, arm: ArmModel, q0: np.ndarray | None, tol: float, solver: str = "sqpmethod",
                seed: tuple[np.ndarray, bool] | None = None, seed_time: float = 0.0) -> IKResult:
     """Position IK of one validated target (3,) (base frame, m), q0 (4,) rad or None, tol in m; ``seed``:
     the closed-form (q rad, found) of the compiled search, None for a model it does not know."""

@@ -12,7 +12,9 @@ minimised within the joint limits is
 phi = the angle of the rotation R*^T R. Defaults w_p = 1 m^-2, w_R = 0.01 (an orientation error
 of 1 rad costs about as much as 0.1 m of position error). Both residuals (m, rad) are reported and
 ``attainable`` says whether both are below their tolerances. Warm starts reuse the position IK's
-(derive.ik.position: rest posture, simplified-IK branches).
+(derive.ik.position): first the closed-form C search for p* (closest to q0, else to the rest posture;
+shipped model only), so that an attainable pose is usually one IPOPT solve; then, only when that does
+not attain the pose, q0, the rest posture, the simplified-IK branches and fixed spread seeds.
 """
 
 from __future__ import annotations
@@ -20,7 +22,7 @@ from __future__ import annotations
 import time
 from dataclasses import asdict, dataclass
 from functools import lru_cache
-from typing import Any
+from typing import Any, Iterator
 
 import casadi as ca
 import numpy as np
@@ -30,7 +32,7 @@ from derive.symbolic.arms import resolve
 from derive.numeric import inputs
 from derive.ik.ipopt import OPTIONS, check_q0, jsonable, limits, run
 from derive.ik.casadi_model import where_function
-from derive.ik.position import REST_POSTURE, analytic_starts
+from derive.ik.position import REST_POSTURE, analytic_starts, closed_form
 
 #: Default SOLVE weights (w_p in m^-2, w_R dimensionless) and attainability tolerances (m, rad).
 SOLVE_WEIGHTS = (1.0, 0.01)
@@ -107,8 +109,9 @@ def solve(
     """Craig's SOLVE: joint angles (rad) whose tool frame best matches ``T_goal`` (4x4, base frame, m).
 
     Minimises w_p ||p - p*||^2 + w_R (3 - trace(R*^T R)) within the joint limits (module docstring),
-    each IPOPT result polished by Gauss-Newton. Starts, in order: q0 (if given), the rest posture, the
-    simplified-IK branches for p*, six fixed spread seeds; the search stops at the first start that
+    each IPOPT result polished by Gauss-Newton. Starts, in order: the closed-form C search for p*
+    (shipped model), q0 (if given), the rest posture, the simplified-IK branches for p*, six fixed
+    spread seeds; the search stops at the first start that
     attains the pose, else the lowest cost wins. attainable: position residual <= tol[0] (m) and
     orientation residual (angle of R*^T R) <= tol[1] (rad). weights = (w_p in m^-2, w_R), both > 0.
     Raises ValueError for a non-finite or non-rigid T_goal (also accepted: 16 numbers, row-major).
@@ -145,18 +148,23 @@ def _pair(v: object, name: str, check) -> tuple[float, float]:  # type: ignore[n
     return check(v[0], f"{name}[0]"), check(v[1], f"{name}[1]")  # type: ignore[index]
 
 
-def _solve_starts(p_star: np.ndarray, arm: str, q0: np.ndarray | None) -> list[tuple[str, np.ndarray]]:
-    """SOLVE's warm starts (name, q (4,) rad), in order: q0 clipped to the limits (if given), the rest
-    posture, the simplified-IK branches for p_star (3,) (base frame, m), six fixed in-limit seeds."""
+def _solve_starts(p_star: np.ndarray, arm: ArmModel, q0: np.ndarray | None) -> Iterator[tuple[str, np.ndarray]]:
+    """SOLVE's warm starts (name, q (4,) rad), in order, each computed only when the previous ones did
+    not attain the pose: the closed-form C search for p_star (3,) (base frame, m) closest to q0 or the
+    rest posture (shipped model, when it finds an in-limit solution), q0 clipped to the limits (if
+    given), the rest posture, the simplified-IK branches for p_star, six fixed in-limit seeds."""
     lb, ub = limits(arm)
-    starts = [("q0", np.clip(q0, lb, ub))] if q0 is not None else []
-    starts.append(("rest", np.array(REST_POSTURE)))
-    for name, x0 in analytic_starts(p_star, arm):
-        starts.append((name, x0))
+    ref = np.array(REST_POSTURE) if q0 is None else q0
+    seed = closed_form(p_star[None, :], arm, ref[None, :])
+    if seed is not None and seed[2][0] == 0:
+        yield "closed-form", seed[0][0]
+    if q0 is not None:
+        yield "q0", np.clip(q0, lb, ub)
+    yield "rest", np.array(REST_POSTURE)
+    yield from analytic_starts(p_star, arm)
     rng = np.random.default_rng(12345)  # fixed, so the result is deterministic
     for k in range(6):
-        starts.append((f"seed{k}", rng.uniform(lb, ub)))
-    return starts
+        yield f"seed{k}", rng.uniform(lb, ub)
 
 
 def _cost(gn: ca.Function, q: np.ndarray, goal: np.ndarray, w: tuple[float, float]) -> float:

@@ -125,8 +125,9 @@ def point_tool(
     the fingertips) at ``target_xyz`` (base frame, m), roll = theta3 and elbow = theta4 held fixed
     (rad, default 0: the straight arm of the document's pointing).
 
-    Warm starts: the document's pan/tilt derive.point(target, arm, s) (the y_2 pointing), clipped to
-    the limits, for s = ``solution`` or, when None, both solutions (the best result wins). Constraints:
+    Warm starts: the document's pan/tilt derive.point(target, arm, s) (the y_2 pointing, closed form),
+    clipped to the limits, for s = ``solution`` or, when None, both solutions in turn: the first that
+    points wins, so a pointable target usually costs one solve. Constraints:
     the target lies on the +x_T ray from the tool origin (y_T.u = z_T.u = 0, x_T.u >= 0, u = target -
     tool origin), pan and tilt within their limits. If that fails, the misalignment 1 - x_T.u/|u| is
     minimised within the limits instead (closest pointing). success: angular error <= POINTING_TOL.
@@ -150,6 +151,8 @@ def point_tool(
             doc_err = pointing_error(np.concatenate([warm_raw, fixed]), tgt[0], arm) if s.startswith("document") else np.nan
             if best is None or (err < best[1] and best[1] > POINTING_TOL):  # the first success is kept
                 best = (q, err, doc_err, f"{phase}{s}")
+            if best[1] <= POINTING_TOL:
+                break  # the first success is kept anyway: the other warm starts cannot change the result
         if best[1] <= POINTING_TOL:
             break
     q, err, doc_err, start = best

@@ -272,7 +272,7 @@ def _ik_results(targets: list[list[float]], model: object, args: argparse.Namesp
         fast = closed_form_ik(targets, model, q0=q0)
         if fast is not None:
             return fast
-    return iter_solve_ik(targets, model, q0=q0, solver=args.solver)  # inputs checked first
+    return iter_solve_ik(targets, model, q0=q0)  # inputs checked first
 
 
 def _cmd_ik(args: argparse.Namespace) -> int:
@@ -456,8 +456,6 @@ def _add_tool_commands(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--delimiter", default=None, help="column delimiter of --file (default: whitespace)")
     p.add_argument("--polish", action="store_true", help="with --file: refine each closed-form solution by one "
                    "CasADi NLP solve (as for a single target) instead of the compiled search alone")
-    p.add_argument("--solver", choices=("ipopt", "sqpmethod"), default="sqpmethod",
-                   help="NLP solver of the refining solve (default sqpmethod; docs/ik.md)")
     p.set_defaults(func=_cmd_ik)
     p = _sub(sub, "solve", "Craig's SOLVE: joints best matching a 4x4 tool pose (16 numbers or --file)")
     p.add_argument("pose", nargs="*", type=float, metavar="T", help="16 numbers: the 4x4 tool pose, row-major, base frame, m")

@@ -221,7 +221,7 @@ def test_ik_file_streams_one_line_per_target(monkeypatch, capsys, tmp_path):
     monkeypatch.setattr(position, "iter_solve_ik", fake)
     f = tmp_path / "t.txt"
     f.write_text("0.3 0.2 -0.2\n0.3 0.2 -0.1\n")
-    code, out, _ = run(["ik", "--file", f, "--json"], capsys)
+    code, out, _ = run(["ik", "--file", f, "--json", "--polish"], capsys)  # the solve_ik route streams
     assert code == 0
     first = seen_before_second[0]
     assert first.count("\n") == 1 and first.startswith("[") and json.loads(first[1:])["success"]

@@ -119,6 +119,11 @@ def gravity_torque(q: object, arm: str = "left", payload_kg: float = 0.0) -> np.
     return _evaluate("gravity", q, arm, p)[..., 0]
 
 
+def _compiled_pointing(arm: str | ArmModel, solution: int) -> ArrayFn:
+    """f(x, y, z) -> (N, 2, 1) pan/tilt of pointing ``solution`` (1 or 2), as :func:`_compiled` gives it."""
+    return _compiled(arm, f"point{solution}")
+
+
 def as_target_array(target: object, name: str = "target_xyz") -> tuple[np.ndarray, bool]:
     """Validate a target: returns (array (N, 3), whether the input was a single (3,) point)."""
     return inputs.batch(target, 3, name)

@@ -6,7 +6,8 @@ exist), ``--rounds`` times, the commands interleaved round by round; the median 
 time per command are printed. ``--compare DIR`` also times another source tree (for example an
 exported older commit: ``git archive <rev> | tar -x -C DIR``, plus the compiled modules copied into
 DIR/derive/native), interleaved with this one in the same rounds, so that a loaded machine slows
-both alike and the ratio stays meaningful. The ``ik --file`` row solves 10^4 reachable targets.
+both alike and the ratio stays meaningful. The ``ik --file`` row solves 10^4 reachable targets (this
+tree only). The floor row (a process that only imports NumPy) shows how loaded the machine is.
 
     .venv/bin/python bench/bench_cli.py [--rounds 5] [--compare /tmp/base] [--skip-file] [--json out.json]
 """
@@ -72,6 +73,19 @@ def first_call(tree: Path, call: str) -> float:
     return float(proc.stdout.split()[-1])
 
 
+def raw_wall(tree: Path, code: str) -> float:
+    """Wall time (s) of ``python -c code`` (the floor every query pays: interpreter + NumPy)."""
+    start = time.perf_counter()
+    subprocess.run([sys.executable, "-c", code], env=_env(tree), cwd=tempfile.gettempdir(), check=True)
+    return time.perf_counter() - start
+
+
+def _job(tree: Path, kind: str, what: object) -> float:
+    if kind == "cli":
+        return cli_wall(tree, what)  # type: ignore[arg-type]
+    return first_call(tree, what) if kind == "api" else raw_wall(tree, what)  # type: ignore[arg-type]
+
+
 def target_file(n: int = 10_000) -> Path:
     """n reachable targets of the left arm (tool origin at uniform in-limit joints, fixed seed), one per line."""
     sys.path.insert(0, str(REPO))
@@ -93,14 +107,15 @@ def main() -> None:
     args = parser.parse_args()
     trees = {"this tree": REPO} | ({"compare": args.compare.resolve()} if args.compare else {})
     jobs = [(label, "cli", argv) for label, argv in QUERIES] + [(label, "api", call) for label, call in FIRST_CALLS.items()]
+    jobs.append(("floor: a process that imports NumPy only", "raw", "import numpy"))
     for tree in trees.values():  # warm: byte-code caches, the run-time C build if any
         for _, kind, what in jobs:
-            cli_wall(tree, what) if kind == "cli" else first_call(tree, what)
+            _job(tree, kind, what)
     times: dict[tuple[str, str], list[float]] = {}
     for r in range(args.rounds):
         for k, (label, kind, what) in enumerate(jobs):
             for name, tree in (list(trees.items()) if (r + k) % 2 == 0 else list(trees.items())[::-1]):
-                t = cli_wall(tree, what) if kind == "cli" else first_call(tree, what)
+                t = _job(tree, kind, what)
                 times.setdefault((label, name), []).append(t)
     if not args.skip_file:
         path = target_file()

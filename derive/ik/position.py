@@ -35,7 +35,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import asdict, dataclass, field
-from functools import lru_cache
+from functools import cached_property, lru_cache
 from typing import Any, Iterator
 
 from typing import TYPE_CHECKING
@@ -105,56 +105,52 @@ class IKResult:
 # Problem construction (once per arm)
 
 
-@dataclass(frozen=True)
 class _Problems:
-    """The IPOPT problems and position functions of one arm (base frame, m; q in rad)."""
+    """The IPOPT problems and position functions of one arm (base frame, m; q in rad). The IPOPT
+    problems are built on first use: the seeded route needs only the position functions."""
 
-    exact: ca.Function  # min 1/2|q - q_ref|^2  s.t. p(q) = p*
-    closest: ca.Function  # min 1/2|p(q) - p*|^2
-    position: ca.Function  # q -> p_T (3x1)
-    position_jac: ca.Function  # q -> d p_T / dq (3x4)
-    lb: np.ndarray
-    ub: np.ndarray
+    def __init__(self, arm: ArmModel) -> None:
+        self.arm = arm
+        self.q = ca.SX.sym("q", 4)
+        self.target = ca.SX.sym("target", 3)
+        self.q_ref = ca.SX.sym("q_ref", 4)
+        self.pos = where_function(arm)(self.q)[:3, 3]
+        self.position = ca.Function("p", [self.q], [self.pos])  # q -> p_T (3x1)
+        self.position_jac = ca.Function("dp", [self.q], [ca.jacobian(self.pos, self.q)])  # q -> d p_T / dq (3x4)
+        self.lb, self.ub = limits(arm)
+
+    def exact_nlp(self, solver: str) -> ca.Function:
+        """min 1/2|q - q_ref|^2  s.t. p(q) = p*, parameters (p* m, q_ref rad), by ``solver``."""
+        nlp = {"x": self.q, "p": ca.vertcat(self.target, self.q_ref), "f": 0.5 * ca.sumsqr(self.q - self.q_ref),
+               "g": self.pos - self.target}
+        return ca.nlpsol(f"ik_exact_{self.arm.arm}_{solver}", solver, nlp, nlp_options(solver))
+
+    @cached_property
+    def exact(self) -> ca.Function:
+        """The equality problem by IPOPT (the multistart's)."""
+        return self.exact_nlp("ipopt")
+
+    @cached_property
+    def closest(self) -> ca.Function:
+        """min 1/2|p(q) - p*|^2 by IPOPT, parameter p* (m)."""
+        return ca.nlpsol(f"ik_closest_{self.arm.arm}", "ipopt",
+                         {"x": self.q, "p": self.target, "f": 0.5 * ca.sumsqr(self.pos - self.target)}, OPTIONS)
 
 
 @lru_cache(maxsize=None)
 def _seeded_problem(arm: ArmModel, solver: str) -> ca.Function:
-    """The equality problem of :func:`_problems` with the NLP solver ``solver`` (built once per arm and
-    solver): the one solve of the seeded route."""
-    if solver == "ipopt":
-        return _problems(arm).exact
-    q = ca.SX.sym("q", 4)
-    target = ca.SX.sym("target", 3)
-    q_ref = ca.SX.sym("q_ref", 4)
-    pos = where_function(arm)(q)[:3, 3]
-    nlp = {"x": q, "p": ca.vertcat(target, q_ref), "f": 0.5 * ca.sumsqr(q - q_ref), "g": pos - target}
-    return ca.nlpsol(f"ik_exact_{arm.arm}_{solver}", solver, nlp, nlp_options(solver))
+    """The equality problem with the NLP solver ``solver`` (built once per arm and solver): the one
+    solve of the seeded route."""
+    pb = _problems(arm)
+    return pb.exact if solver == "ipopt" else pb.exact_nlp(solver)
 
 
 @lru_cache(maxsize=None)
-def _problems(arm: str) -> _Problems:
+def _problems(arm: str | ArmModel) -> _Problems:
     """Build (once per arm) the equality problem min 1/2 |q - q_ref|^2 s.t. p_T(q) = p* (parameters
     p* (m, base frame) then q_ref (rad)), the closest-point problem min 1/2 |p_T(q) - p*|^2 (parameter
     p*), p_T(q) (3x1, m) and dp_T/dq (3x4, m/rad), with the joint limits (rad)."""
-    arm = resolve(arm)
-    q = ca.SX.sym("q", 4)
-    target = ca.SX.sym("target", 3)
-    q_ref = ca.SX.sym("q_ref", 4)
-    pos = where_function(arm)(q)[:3, 3]
-    params = ca.vertcat(target, q_ref)
-    exact = ca.nlpsol(
-        f"ik_exact_{arm.arm}", "ipopt", {"x": q, "p": params, "f": 0.5 * ca.sumsqr(q - q_ref), "g": pos - target}, OPTIONS
-    )
-    closest = ca.nlpsol(f"ik_closest_{arm.arm}", "ipopt", {"x": q, "p": target, "f": 0.5 * ca.sumsqr(pos - target)}, OPTIONS)
-    lb, ub = limits(arm)
-    return _Problems(
-        exact,
-        closest,
-        ca.Function("p", [q], [pos]),
-        ca.Function("dp", [q], [ca.jacobian(pos, q)]),
-        lb,
-        ub,
-    )
+    return _Problems(resolve(arm))
 
 
 def _other_shoulder(arm: str, expr: sp.Matrix) -> sp.Matrix:
@@ -198,9 +194,10 @@ def analytic_expr(arm: ArmModel) -> sp.Matrix:
 
 
 @lru_cache(maxsize=None)
-def _analytic(arm: ArmModel) -> ca.Function:
+def _analytic(arm: str | ArmModel) -> ca.Function:
     """target (3,) (base frame, m) -> 4x4 (rad): :func:`analytic_expr`, from the generated code for the
     shipped model, else converted from SymPy."""
+    arm = resolve(arm)
     fn = generated.function(arm, "simplified_ik")
     if fn is not None:
         x = ca.SX.sym("x", 3)
@@ -267,6 +264,7 @@ def closed_form(targets: np.ndarray, arm: ArmModel, seeds: np.ndarray) -> tuple[
     (q (N, 4) rad, position error (N,) m, status (N,) ade_status codes: 0 = ADE_OK, an in-limit solution
     within ADE_IK_TOL_M), in one call. None when ``arm`` is not the shipped model (the C knows only the model
     it was generated from, which is the model of the committed generated code; derive.numeric.generated)."""
+    arm = resolve(arm)
     if generated.function(arm, "where") is None:
         return None
     return _clib().ik(targets, seeds, arm.arm)

@@ -19,7 +19,7 @@ import numpy as np
 
 from derive.model.parse import ArmModel
 from derive.native.resources import generated_dir
-from derive.symbolic.arms import load_model
+from derive.symbolic.arms import load_model, resolve
 
 #: The math namespace of the generated code over NumPy arrays.
 NUMPY = SimpleNamespace(sin=np.sin, cos=np.cos, tan=np.tan, atan2=np.arctan2, acos=np.arccos, asin=np.arcsin,
@@ -39,15 +39,18 @@ def module() -> ModuleType | None:
     return mod
 
 
-def is_shipped(model: ArmModel) -> bool:
-    """True when ``model`` equals the shipped model of its arm (cheap: a hash check, then equality)."""
+def is_shipped(model: str | ArmModel) -> bool:
+    """True when ``model`` (an arm name or a model) equals the shipped model of its arm (cheap: a hash
+    check, then equality)."""
+    model = resolve(model)
     shipped = load_model(model.arm)
     return model is shipped or (model.data_hash == shipped.data_hash and model == shipped)
 
 
-def function(model: ArmModel, name: str) -> Callable[..., tuple] | None:  # type: ignore[type-arg]
+def function(model: str | ArmModel, name: str) -> Callable[..., tuple] | None:  # type: ignore[type-arg]
     """The generated ``name`` ("fk", "where", "jacobian_base", "jacobian_tool", "gravity", "point1",
     "point2", "simplified_ik") of ``model``'s arm, or None when ``model`` is not the model the code was generated from."""
+    model = resolve(model)
     mod = module()
     if mod is None or not is_shipped(model) or mod.MODEL_SHA256 != model.data_hash:
         return None

@@ -5,7 +5,6 @@ equal by content; another model, which the C does not know, through the multista
 
 from __future__ import annotations
 
-from pathlib import Path
 
 import numpy as np
 import pytest

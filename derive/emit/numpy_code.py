@@ -97,7 +97,7 @@ def render(models: dict[str, ArmModel], model_file: str) -> str:
     sha = models["left"].data_hash
     shapes = {name: tuple(FUNCTIONS[name][0](models["left"]).shape) for name in FUNCTIONS}
     head = [
-        f'"""ade_model.py -- the ADE arms\' numeric model as straight-line Python (fk, where, jacobians, gravity, pointing).',
+        '"""ade_model.py -- the ADE arms\' numeric model as straight-line Python (fk, where, jacobians, gravity, pointing).',
         "",
         "GENERATED FILE -- do not edit. Regenerate with `derive all` (derive/emit/numpy_code.py).",
         f"Model data ({model_file}) sha256: {sha}",

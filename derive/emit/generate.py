@@ -17,9 +17,10 @@ def generators() -> list[tuple[str, Generator]]:
     """(name, generator) in the order `derive all` runs them."""
     from derive import verify
     from derive.emit import codegen
-    from derive.emit import ros, urdf
+    from derive.emit import numpy_code, ros, urdf
 
-    return [("verification", verify.write_reports), ("c", codegen.write_c), ("urdf", urdf.write_urdf), ("ros", ros.write_ros)]
+    return [("verification", verify.write_reports), ("c", codegen.write_c), ("python", numpy_code.write_python),
+            ("urdf", urdf.write_urdf), ("ros", ros.write_ros)]
 
 
 def generate_all(root: Path, model_path: str | Path | None = None) -> dict[str, list[Path]]:

@@ -28,11 +28,16 @@ ArrayFn = Callable[..., np.ndarray]
 
 def compile_matrix(expr: sp.Matrix, args: tuple[sp.Symbol, ...], arm: str | ArmModel) -> ArrayFn:
     """Compile ``expr`` (model numbers of ``arm`` substituted) to f(*arrays) -> (N, rows, cols)."""
-    import sympy as sp
-
     from derive.symbolic.symbols import parameter_values
 
-    values = parameter_values(resolve(arm))
+    return compile_with_values(expr, args, parameter_values(resolve(arm)))
+
+
+def compile_with_values(expr: sp.Matrix, args: tuple[sp.Symbol, ...], values: dict) -> ArrayFn:
+    """Compile ``expr`` with the numbers ``values`` ({symbol: float}) substituted to
+    f(*arrays) -> (N, rows, cols), broadcasting the argument arrays."""
+    import sympy as sp
+
     flat = [e.xreplace(values) for e in expr]
     f = sp.lambdify(args, flat, modules="numpy", cse=True)
     shape = expr.shape

@@ -7,10 +7,10 @@ Bad shapes, non-finite values or a negative payload: ValueError.
 from __future__ import annotations
 
 import numpy as np
-import sympy as sp
 
 from derive.model.parse import ArmModel
-from derive.numeric.api import ArrayFn, as_joint_array
+from derive.numeric.api import ArrayFn, as_joint_array, compile_with_values
+from derive.numeric.inputs import payload as _payload
 from derive.symbolic import dynamics as dyn
 from derive.symbolic.arms import per_model, resolve
 from derive.symbolic.symbols import PAYLOAD, Q
@@ -21,24 +21,7 @@ _ARGS = {"id": Q + dyn.QD + dyn.QDD + (PAYLOAD,), "bias": Q + dyn.QD + (PAYLOAD,
 
 @per_model
 def _compiled(arm: ArmModel, name: str) -> ArrayFn:
-    expr = _SOURCES[name](arm)
-    flat = [e.xreplace(dyn.dynamics_values(arm)) for e in expr]
-    f = sp.lambdify(_ARGS[name], flat, modules="numpy", cse=True)
-    shape = expr.shape
-
-    def evaluate(*arrays: np.ndarray) -> np.ndarray:
-        n = np.broadcast(*arrays).shape
-        cols = [np.broadcast_to(np.asarray(v, dtype=float), n) for v in f(*arrays)]
-        return np.stack(cols, axis=-1).reshape(n + shape)
-
-    return evaluate
-
-
-def _payload(payload_kg: float) -> float:
-    p = float(payload_kg)
-    if not np.isfinite(p) or p < 0:
-        raise ValueError(f"payload_kg must be finite and >= 0, got {payload_kg!r}")
-    return p
+    return compile_with_values(_SOURCES[name](arm), _ARGS[name], dyn.dynamics_values(arm))
 
 
 def _batch(*named: tuple[object, str]) -> tuple[list[np.ndarray], bool]:

@@ -1,14 +1,14 @@
 """ade_model.py -- the ADE arms' numeric model as straight-line Python (fk, where, jacobians, gravity, pointing).
 
 GENERATED FILE -- do not edit. Regenerate with `derive all` (derive/emit/numpy_code.py).
-Model data (derive/model/data/model.toml) sha256: 1456c28af47ea4e53c9011c0e16da318d524f7c506799af10ccfbfb069beecd6
+Model data (derive/model/data/model.toml) sha256: ebaefc23cfe5b312d2d2f5c89bc836944f0d140ca80da9a9e72098f93368a729
 
 Every function takes its inputs and a math namespace m (NumPy-like: sin, cos, atan2, acos, sqrt, pi;
 or casadi) and returns the entries of its matrix row-major (SHAPES). q = (theta1..theta4) in rad,
 lengths in m, torques in N*m (holding torque tau = dV/dq), payload in kg, target in m (base frame).
 """
 
-MODEL_SHA256 = '1456c28af47ea4e53c9011c0e16da318d524f7c506799af10ccfbfb069beecd6'
+MODEL_SHA256 = 'ebaefc23cfe5b312d2d2f5c89bc836944f0d140ca80da9a9e72098f93368a729'
 GENERATOR_VERSION = 'python-1'
 SHAPES = {'fk': (4, 4), 'where': (4, 4), 'jacobian_base': (6, 4), 'jacobian_tool': (6, 4), 'gravity': (4, 1), 'point1': (2, 1), 'point2': (2, 1), 'simplified_ik': (4, 4)}
 

@@ -500,7 +500,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=_cmd_all, arm="left")
     _add_eval_commands(sub)
     _add_tool_commands(sub)
-    from derive.calibrate.command import add_parser as add_identify  # derive identify
+    from derive.calibrate.parser import add_parser as add_identify  # derive identify
 
     add_identify(sub)
     return parser

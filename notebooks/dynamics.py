@@ -15,6 +15,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pinocchio as pin
 
+import nbhelpers  # noqa: F401 - reproducible inline Matplotlib (notebooks/nbhelpers.py)
+
 import derive
 from derive.emit.urdf import render_urdf
 from derive.native import cbridge

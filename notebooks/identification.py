@@ -17,11 +17,10 @@
 # (holding torque τ in N·m; readings converted with the model's torque sign, scale and offsets).
 
 # %%
-import numpy as np
-import matplotlib
-
-matplotlib.use("Agg")
 import matplotlib.pyplot as plt
+import numpy as np
+
+import nbhelpers  # noqa: F401 - reproducible inline Matplotlib (notebooks/nbhelpers.py)
 
 from derive.calibrate import analysis
 from derive.calibrate.calibrated import calibrated_raw, model_from_raw

@@ -216,6 +216,9 @@ def test_generated_makefile_cross_compiles(tmp_path) -> None:
                         "CFLAGS=" + cflags], capture_output=True, text=True)
     assert p.returncode == 0, p.stdout + p.stderr
     members = subprocess.run(["arm-none-eabi-ar", "t", str(d / "libade_arm.a")], capture_output=True, text=True)
-    assert members.stdout.split() == ["ade_arm.o"]
-    undefined = fwbuild._undefined(d / "ade_arm.o")
-    assert "sinf" in undefined and "sin" not in undefined, undefined
+    units = sorted(c.with_suffix(".o").name for c in d.glob("ade_*.c"))
+    assert sorted(members.stdout.split()) == units  # every unit of the library, nothing else
+    for obj in units:
+        undefined = fwbuild._undefined(d / obj)
+        assert "sin" not in undefined and "cos" not in undefined and "sqrt" not in undefined, (obj, undefined)
+    assert "sinf" in fwbuild._undefined(d / "ade_arm.o")

@@ -17,6 +17,7 @@ import pytest
 import sympy as sp
 
 import derive
+from derive.symbolic import inertia
 from derive.model.expr import parse_length
 from derive.model.parse import DATA_FILE, DISTANCE_NAMES, parse_blob, parse_model_data
 from derive.symbolic.dh import length_sympy
@@ -90,6 +91,15 @@ def test_exploit_string_is_refused_and_creates_nothing(tmp_path, monkeypatch):
 
 
 # ----------------------------------------------------------------------------- validation
+def _as_com_tensors(mutate):
+    """``mutate``, in a file whose [inertia] table says the printed tensors are about the COM and hold
+    the tensor's own entries: the printed numbers are then the tensor the parser checks."""
+    def both(raw):
+        raw["inertia"] = {"reference": "com", "products": "tensor"}
+        mutate(raw)
+    return both
+
+
 def _set(path: tuple, value):
     def mutate(r):
         t = r
@@ -119,9 +129,9 @@ BAD_DATA = [
     (_set(("arms", "left", "q_max", 0), -1.5707963267948966), "arms.left.q_min[0]", "below the upper limit"),
     (_set(("gripper", "q_min", 1), 0.3141592653589793), "gripper.q_min[1]", "below the upper limit"),
     (_set(("arms", "right", "q_max", 2), 5.0), "arms.right.q_max[2]", "wider than 2 pi"),
-    (_set(("bodies", "roll", "inertia"), INERTIA_NOT_PD), "bodies.roll.inertia", "not positive definite"),
-    (_set(("bodies", "tilt", "inertia"), INERTIA_TRIANGLE), "bodies.tilt.inertia", "triangle inequality"),
-    (_set(("bodies", "pan", "inertia"), INERTIA_PRINCIPAL), "bodies.pan.inertia", "principal moments"),
+    (_as_com_tensors(_set(("bodies", "roll", "inertia"), INERTIA_NOT_PD)), "bodies.roll.inertia", "not positive definite"),
+    (_as_com_tensors(_set(("bodies", "tilt", "inertia"), INERTIA_TRIANGLE)), "bodies.tilt.inertia", "triangle inequality"),
+    (_as_com_tensors(_set(("bodies", "pan", "inertia"), INERTIA_PRINCIPAL)), "bodies.pan.inertia", "principal moments"),
     (_set(("gravity", "g"), 0.0), "gravity.g", "outside the accepted range"),
     (_set(("gravity", "g"), -9.81), "gravity.g", "outside the accepted range"),
     (_pop(("schema",)), "schema", "missing field"),
@@ -189,8 +199,9 @@ def test_inertia_cases_are_what_they_claim():
 
 def test_every_shipped_inertia_passes_the_eigenvalue_route():
     """The shipped bodies meet the physical conditions, checked with eigenvalues (the parser uses minors)."""
-    for body in derive.load_model("left").bodies.values():
-        e = np.sort(np.linalg.eigvalsh(np.array(body.inertia)))
+    model = derive.load_model("left")
+    for body in model.bodies.values():
+        e = np.sort(np.linalg.eigvalsh(inertia.about_com(body, inertia.declared(model))))
         assert e[0] > 0 and e[0] + e[1] >= e[2], body.name
 
 
@@ -359,7 +370,7 @@ def test_generated_c_and_urdf_carry_the_new_value(other_model):
     for arm in ("left", "right"):
         text = (out / "urdf" / f"ade_{arm}.urdf").read_text(encoding="utf-8")
         assert digest in text
-        roll = ET.fromstring(text).find("joint[@name='roll_joint']/origin")
+        roll = ET.fromstring(text).find(f"joint[@name='{arm}_roll_joint']/origin")
         # row 3 of both DH tables: alpha = +90 deg, a = 0, d = -d3, so the joint-3 origin in frame 2 is
         # RotX(90 deg) applied to (0, 0, -d3) = (0, d3, 0)
         np.testing.assert_allclose([float(v) for v in roll.get("xyz").split()], [0.0, D3_NEW, 0.0], atol=1e-15)

@@ -28,21 +28,6 @@ EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "document_readings.
 DOCUMENT_POSES_DEG = ((0, 0, 0, 0), (0, -90, 0, 0), (0, -90, -90, -80), (0, -90, -90, 0), (0, -90, 0, -80))
 
 
-def add_parser(subparsers: Any) -> None:
-    """Register ``identify`` on an argparse subparsers object."""
-    p = subparsers.add_parser("identify", help="fit gravity parameters and torque offsets to sensor readings "
-                              "(CSV) and write a calibrated model file; --plan N proposes poses")
-    p.add_argument("csv", nargs="?", help="readings: arm,q1_deg..q4_deg,m1_raw..m4_raw (docs/identify.md)")
-    p.add_argument("--out", help="calibrated model file to write (TOML)")
-    p.add_argument("--arm", choices=ARMS, help="the arm to identify (default: the file's only arm)")
-    p.add_argument("--model", help="source model file (default: the shipped model data)")
-    p.add_argument("--json", action="store_true", help="print the report as JSON")
-    p.add_argument("--plan", type=int, metavar="N", help="propose N in-limit poses instead of fitting")
-    p.add_argument("--allow-outside-limits", action="store_true",
-                   help="accept angles beyond the joint limits (the document's own poses need it)")
-    p.set_defaults(func=run)
-
-
 def _models(path: str | None) -> dict[str, ArmModel]:
     return {a: load_model(a, path) for a in ARMS}
 

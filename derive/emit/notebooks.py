@@ -78,8 +78,23 @@ def execute(nb: Any, workdir: Path | None = None) -> Any:
                            resources={"metadata": {"path": str(cwd)}}).execute()
     for cell in nb.cells:
         cell.metadata.pop("execution", None)
+        if cell.cell_type == "code":
+            cell.outputs = _coalesce_streams(cell.outputs)
     nb.metadata.pop("widgets", None)
     return nb
+
+
+def _coalesce_streams(outputs: list) -> list:
+    """Consecutive stdout (or stderr) outputs as one: how the kernel splits a cell's printed text into
+    messages depends on timing, and the committed outputs must not."""
+    out: list = []
+    for o in outputs:
+        if out and o.get("output_type") == "stream" and out[-1].get("output_type") == "stream" \
+                and out[-1].get("name") == o.get("name"):
+            out[-1]["text"] = out[-1]["text"] + o["text"]
+        else:
+            out.append(o)
+    return out
 
 
 def render(nb: Any) -> str:

@@ -310,7 +310,10 @@ def _check_inertias(bodies: Mapping[str, Body], convention: tuple[str, str]) -> 
             cc = sum(x * x for x in c)
             t = [[t[r][k] - b.mass * ((cc if r == k else 0.0) - c[r] * c[k]) for k in range(3)] for r in range(3)]
         comp = dict(zip(_INERTIA_KEYS, (t[0][0], t[0][1], t[0][2], t[1][1], t[1][2], t[2][2])))
-        ck.inertia(comp, b.mass, f"bodies.{name}.inertia (about the COM, read as [inertia] declares)")
+        try:
+            ck.inertia(comp, b.mass, f"bodies.{name}.inertia")
+        except ValueError as exc:
+            raise ValueError(f"{exc} (the tensor about the COM, as the [inertia] table reads the printed numbers)") from None
 
 
 def parse_model_data(raw: Mapping[str, Any], data_hash: str = "") -> dict[str, Any]:

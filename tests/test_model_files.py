@@ -342,7 +342,8 @@ def other_model(tmp_path_factory):
     root = tmp_path_factory.mktemp("other")
     path = _write(root, SHIPPED.replace("d3 = 0.31623 ", f"d3 = {D3_NEW!r} "), "other.toml")
     repo = PACKAGE.parent
-    watched = [repo / "README.md", *sorted((repo / "generated").rglob("*.*"))]
+    # every committed output (a byte-code cache beside generated/python is Python's, not an output)
+    watched = [repo / "README.md", *sorted(p for p in (repo / "generated").rglob("*.*") if "__pycache__" not in p.parts)]
     before = {p: p.read_bytes() for p in watched}
     written = generate_all(root / "out", model_path=path)
     changed = [str(p) for p in watched if p.read_bytes() != before[p]]

@@ -300,15 +300,61 @@ _SPECIAL: dict[str, Callable[[Item], tuple[str, list[Formula], list[str]]]] = {
 }
 
 
+def _sym(name: str) -> sp.Symbol:
+    return sp.Symbol(name)
+
+
+def _relation_formulas(item: Item) -> list[Formula]:
+    """The relations an item without printed matrices rests on, typeset by sympy.latex: the document's
+    relation where it prints one (label, printed, "the same"), and the derived one ("", "", derived)."""
+    i, j, n = sp.symbols("i j n", integer=True)
+    m_i, tau_i, theta_i = _sym("M_i"), _sym("tau_i"), _sym("theta_i")
+    potential = sp.Function("V")(*sp.symbols("theta_1:5"))  # V(q): a partial derivative per joint
+    holding = ("holding torque", "", sp.latex(sp.Eq(tau_i, sp.Derivative(potential, theta_i))) + r",\quad "
+               + sp.latex(sp.Eq(m_i, -tau_i)))
+    k, raw, s, r0 = _sym("k_i"), _sym("r_i"), _sym("s_i"), _sym("r_{0,i}")
+    m, c, e, io, ic = _sym("m"), sp.MatrixSymbol("c", 3, 1), sp.Identity(3), sp.MatrixSymbol("I_O", 3, 3), sp.MatrixSymbol("I_C", 3, 3)
+    mg, cg = sp.symbols("m_GU m_GD"), sp.symbols("c_GU c_GD")
+    ident = item["id"]
+    if ident == "gravity.formula":
+        cross = _sym(r"\left({}^{i}G_{j} \times {}^{i}g\right)")
+        return [("moment", sp.latex(sp.Eq(m_i, sp.Sum(_sym("m_j") * cross, (j, i, n)))), "the same"), holding]
+    if ident == "gravity.table.model":
+        return [holding]
+    if ident == "gravity.table.measured":
+        return [("sensor units", sp.latex(sp.Eq(_sym("M_{iz}"), k * raw)), "the same"), holding]
+    if ident == "mass.gripper_block":
+        return [("mass", sp.latex(sp.Eq(_sym("m_{block}"), mg[0] + mg[1])), "the same"),
+                ("centre of mass", "", sp.latex(sp.Eq(_sym("c_{forearm+block}"), (_sym("m_f") * _sym("c_f") + _sym("m_b") * _sym("c_b")) / (_sym("m_f") + _sym("m_b")))))]
+    if ident == "mass.finger_frames":
+        return [("centre of mass", "", sp.latex(sp.Eq(_sym("c_{block}"), (mg[0] * cg[0] + mg[1] * cg[1]) / (mg[0] + mg[1]))))]
+    if ident == "mass.inertia_reference":
+        return [("reference point", "", sp.latex(sp.Eq(ic, io - m * (_sym(r"\lVert c \rVert^{2}") * e - c * c.T)))),
+                ("products", "", sp.latex(sp.Eq(_sym("I_{xy}"), -_sym(r"\int x y \, dm"))))]
+    if ident == "sensors.torque_sign":
+        return [("holding torque from a reading", "", sp.latex(sp.Eq(tau_i, s * k * (raw - r0))))]
+    if ident == "regressor.base_parameters":
+        arms = item["derived"].get("arms", [])
+        out = []
+        for a in arms[:1]:
+            for bp in a.get("base_parameters", []):
+                expr = sp.parse_expr(bp["expression"], local_dict={}, global_dict={"Symbol": sp.Symbol, "Integer": sp.Integer,
+                                                                                   "Float": sp.Float, "Rational": sp.Rational})
+                out.append((f"{a['arm']} arm", "", sp.latex(sp.Eq(_sym(bp["name"]), expr))))
+        return out
+    return []
+
+
 def describe(item: Item, rng: np.random.Generator) -> dict[str, Any]:
-    """{"cause": one sentence, "formulas": [(label, printed LaTeX, correct LaTeX)], "numbers": [str]}."""
+    """{"cause": one sentence, "formulas": [(label, printed LaTeX, correct LaTeX)], "numbers": [str]}.
+    An empty printed LaTeX marks a derived relation the document does not print."""
     for prefix, fn in _SPECIAL.items():
         if item["id"].startswith(prefix):
             cause, formulas, numbers = fn(item)
-            return {"cause": cause, "formulas": formulas, "numbers": numbers}
-    if not isinstance(item.get("document"), dict):  # a table or a list of readings, not printed formulas
-        cause, formulas, numbers = _generic(item)
-        return {"cause": cause, "formulas": formulas, "numbers": numbers}
+            return {"cause": cause, "formulas": formulas or _relation_formulas(item), "numbers": numbers}
+    if not isinstance(item.get("document"), dict) or item["id"] in ("gravity.formula", "mass.inertia_reference"):
+        cause, formulas, numbers = _generic(item)  # a table, readings or a textual formula: no printed matrices
+        return {"cause": cause, "formulas": formulas or _relation_formulas(item), "numbers": numbers}
     found = matrix_explanations(item, rng)
     numbers = ["exact (symbolic) and numeric (random points) comparisons: " + item["detail"].split("; ")[0]]
     numbers += [c for c in item["detail"].split("; ")[1:] if "printed product" in c or "dx" in c or "DISAGREE" in c]

@@ -11,11 +11,12 @@ from pathlib import Path
 
 import jinja2
 
+from derive.native.resources import templates_dir
 from derive.emit.urdf import urdf_texts
 from derive.symbolic.arms import load_model
 from derive.version import __version__
 
-TEMPLATES = Path(__file__).resolve().parents[2] / "templates" / "ros"
+TEMPLATES = templates_dir() / "ros"
 PACKAGE = "ade_description"
 #: template -> path inside the package
 FILES = {"package.xml.j2": "package.xml", "CMakeLists.txt.j2": "CMakeLists.txt",

@@ -129,15 +129,9 @@ def parse_rows(text: str, name: str, width: int, delimiter: str | None = None) -
 
 def _number(field: str, name: str, lineno: int) -> float:
     """One finite number of line ``lineno`` of file ``name``."""
-    import math
+    from derive.numeric.inputs import finite_number
 
-    try:
-        v = float(field)
-    except ValueError:
-        raise InputError(f"{name}:{lineno}: not a number: {field!r}") from None
-    if not math.isfinite(v):
-        raise InputError(f"{name}:{lineno}: not a finite number: {field!r}")
-    return v
+    return finite_number(field, f"{name}:{lineno}")
 
 
 def read_pose_file(name: str) -> list[list[float]]:

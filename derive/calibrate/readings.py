@@ -16,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
+from derive.numeric.inputs import finite_number
 from derive.model.parse import ARMS, ArmModel
 
 HEADER = ("arm", "q1_deg", "q2_deg", "q3_deg", "q4_deg", "m1_raw", "m2_raw", "m3_raw", "m4_raw")
@@ -44,13 +45,7 @@ def _number(cell: str, where: str, column: str, allow_empty: bool) -> float:
     text = cell.strip()
     if text == "" and allow_empty:
         return math.nan
-    try:
-        v = float(text)
-    except ValueError:
-        raise ValueError(f"{where}: {column}: not a number: {cell!r}") from None
-    if not math.isfinite(v):
-        raise ValueError(f"{where}: {column}: not a finite number: {cell!r}")
-    return v
+    return finite_number(cell, f"{where}: {column}")
 
 
 def _check_limits(q_deg: list[float], model: ArmModel, where: str) -> None:

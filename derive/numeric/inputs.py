@@ -8,6 +8,8 @@ Units are those of the caller (rad, m, kg); the limits below are documented in d
 
 from __future__ import annotations
 
+import math
+
 import numbers
 from collections.abc import Mapping
 
@@ -126,3 +128,15 @@ def bounded_targets(a: np.ndarray, name: str) -> np.ndarray:
         raise ValueError(f"{where} has a coordinate beyond {MAX_TARGET_M:g} m ({a[far[0]].tolist()}): "
                          "far outside any reach, refused before solving")
     return a
+
+
+def finite_number(text: str, where: str) -> float:
+    """A finite number written as ``text`` in a file; ValueError("<where>: not a (finite) number: ...")
+    where ``where`` names the place (file:line, column)."""
+    try:
+        v = float(text)
+    except ValueError:
+        raise ValueError(f"{where}: not a number: {text!r}") from None
+    if not math.isfinite(v):
+        raise ValueError(f"{where}: not a finite number: {text!r}")
+    return v

@@ -1,39 +1,69 @@
 """Everything `derive all` writes into generated/, in one place so the staleness test can replay it.
 
-Each generator takes the output root and returns the paths it wrote. Output must be deterministic:
-sorted keys, fixed float formatting, no timestamps.
+Each generator takes the output root and the model file (None: the shipped model data) and returns
+the paths it wrote. Output must be deterministic: sorted keys, fixed float formatting, no timestamps.
 """
 
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Callable
+from typing import Callable, Optional
 
-Generator = Callable[[Path], list[Path]]
+#: gen(out_root, model_path) -> paths written.
+Generator = Callable[[Path, Optional[Path]], list[Path]]
 
 
 def generators() -> list[tuple[str, Generator]]:
     """(name, generator) in the order `derive all` runs them."""
     from derive import verify
     from derive.emit import codegen
-    from derive.emit import urdf
+    from derive.emit import numpy_code, ros, urdf
 
-    return [("verification", verify.write_reports), ("c", codegen.write_c), ("urdf", urdf.write_urdf)]
+    return [("verification", verify.write_reports), ("c", codegen.write_c), ("python", numpy_code.write_python),
+            ("urdf", urdf.write_urdf), ("ros", ros.write_ros)]
 
 
-def generate_all(root: Path) -> dict[str, list[Path]]:
-    """Run every generator into ``root`` (normally the repository's generated/)."""
+def generate_all(root: Path, model_path: str | Path | None = None) -> dict[str, list[Path]]:
+    """Derive, verify and emit everything for one model file into ``root``.
+
+    ``root``: output folder (created if needed); normally the repository's generated/, any other
+    folder for another model. ``model_path``: a model file of the schema of docs/model-file.md
+    (default None: the shipped derive/model/data/model.toml). Writes ``root``/verification.{json,md}
+    (the document checked against this model), ``root``/c/ (C library: the model's numbers as named
+    constants, its sha256 in the headers) and ``root``/urdf/ade_{left,right}.urdf. Returns
+    {generator name: paths written}.
+
+    The model file is validated before anything is written: bad data raise
+    ``ValueError("model data: <field>: ...")``, an unreadable file OSError. This never touches the
+    README; :func:`sync_readme` is for the shipped model into the repository's generated/ only.
+    """
+    path = None if model_path is None else Path(model_path)
+    if path is not None:
+        from derive.emit.codegen import mirror_spec, models_at
+
+        # Validate, mirror and check the C mirror relations first (all cached for the generators
+        # below): a bad file fails before any output exists.
+        mirror_spec(models_at(path))
+    root = Path(root)
     root.mkdir(parents=True, exist_ok=True)
-    return {name: gen(root) for name, gen in generators()}
+    return {name: gen(root, path) for name, gen in generators()}
 
 
 def sync_readme(root: Path) -> bool:
-    """Rewrite the README's errata and findings blocks from ``root``/verification.json; True when changed."""
+    """Rewrite the generated blocks of README.md and docs/*.md from ``root``/verification.json; True
+    when any changed. Only for the shipped model's report (the README describes the shipped model)."""
     import json
 
-    from derive.emit.readme import findings_markdown, sync_block
-    from derive.verify import errata_markdown
+    from derive.emit.readme import owned_blocks, sync_block
 
     items = json.loads((root / "verification.json").read_text(encoding="utf-8"))
-    changed = sync_block("errata", errata_markdown(items))
-    return sync_block("findings", findings_markdown(items)) or changed
+    changed = [sync_block(name, content) for name, content in owned_blocks(items).items()]
+    return any(changed)
+
+
+def write_notebooks() -> list[Path]:
+    """Execute notebooks/*.py (Jupytext sources) and write notebooks/*.ipynb with outputs; needs the
+    `notebooks` extra and a current generated/verification.json (the notebooks read it)."""
+    from derive.emit.notebooks import write_notebooks as write
+
+    return write()

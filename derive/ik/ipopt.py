@@ -11,7 +11,8 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from derive.symbolic.arms import load_model
+from derive.model.parse import ArmModel
+from derive.symbolic.arms import resolve
 from derive.numeric.api import as_joint_array
 
 #: IPOPT options shared by every problem: silent, tight tolerances (the problems are small and smooth).
@@ -24,11 +25,39 @@ OPTIONS = {
     "ipopt.acceptable_tol": 1e-9,
     "ipopt.max_iter": 100,
 }
+#: The NLP solvers of the seeded one-solve route (derive.ik.position): IPOPT, or CasADi's SQP method
+#: with its dense active-set QP solver qrqp (no interior-point overhead: the problems have 4 variables).
+SOLVERS = ("ipopt", "sqpmethod")
+#: sqpmethod options: silent, exact Hessian, tolerances as tight as IPOPT's above.
+SQP_OPTIONS = {
+    "qpsol": "qrqp",
+    "qpsol_options": {"print_iter": False, "print_header": False, "print_info": False, "error_on_fail": False},
+    "print_header": False,
+    "print_iteration": False,
+    "print_status": False,
+    "print_time": False,
+    "tol_pr": 1e-12,
+    "tol_du": 1e-12,
+    "max_iter": 50,
+    "error_on_fail": False,
+}
 
 
-def limits(arm: str) -> tuple[np.ndarray, np.ndarray]:
+def check_solver(solver: object) -> str:
+    """``solver`` if it is one of SOLVERS; ValueError naming solver otherwise."""
+    if not isinstance(solver, str) or solver not in SOLVERS:
+        raise ValueError(f"solver must be one of {SOLVERS}, got {solver!r}")
+    return solver
+
+
+def nlp_options(solver: str) -> dict[str, Any]:
+    """CasADi nlpsol options of ``solver`` (one of SOLVERS)."""
+    return dict(OPTIONS) if check_solver(solver) == "ipopt" else dict(SQP_OPTIONS)
+
+
+def limits(arm: str | ArmModel) -> tuple[np.ndarray, np.ndarray]:
     """(q_min, q_max) of ``arm`` as float arrays (4,), rad, document DH joint convention."""
-    m = load_model(arm)
+    m = resolve(arm)
     return np.array(m.q_min, dtype=float), np.array(m.q_max, dtype=float)
 
 

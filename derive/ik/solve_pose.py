@@ -12,7 +12,9 @@ minimised within the joint limits is
 phi = the angle of the rotation R*^T R. Defaults w_p = 1 m^-2, w_R = 0.01 (an orientation error
 of 1 rad costs about as much as 0.1 m of position error). Both residuals (m, rad) are reported and
 ``attainable`` says whether both are below their tolerances. Warm starts reuse the position IK's
-(derive.ik.position: rest posture, simplified-IK branches).
+(derive.ik.position): first the closed-form C search for p* (closest to q0, else to the rest posture;
+shipped model only), so that an attainable pose is usually one IPOPT solve; then, only when that does
+not attain the pose, q0, the rest posture, the simplified-IK branches and fixed spread seeds.
 """
 
 from __future__ import annotations
@@ -20,15 +22,17 @@ from __future__ import annotations
 import time
 from dataclasses import asdict, dataclass
 from functools import lru_cache
-from typing import Any
+from typing import Any, Iterator
 
 import casadi as ca
 import numpy as np
 
+from derive.model.parse import ArmModel
+from derive.symbolic.arms import resolve
+from derive.numeric import inputs
 from derive.ik.ipopt import OPTIONS, check_q0, jsonable, limits, run
 from derive.ik.casadi_model import where_function
-from derive.ik.position import REST_POSTURE, analytic_starts
-from derive.model.parse import check_arm
+from derive.ik.position import REST_POSTURE, analytic_starts, closed_form
 
 #: Default SOLVE weights (w_p in m^-2, w_R dimensionless) and attainability tolerances (m, rad).
 SOLVE_WEIGHTS = (1.0, 0.01)
@@ -72,28 +76,17 @@ def _solve_problem(arm: str) -> tuple[ca.Function, ca.Function]:
     dp = t[:3, 3] - goal[9:]
     dr = t[:3, :3] - r_star
     cost = w[0] * ca.sumsqr(dp) + w[1] * 0.5 * ca.sumsqr(dr)
-    solver = ca.nlpsol(f"solve_{arm}", "ipopt", {"x": q, "p": ca.vertcat(goal, w), "f": cost}, OPTIONS)
+    solver = ca.nlpsol(f"solve_{resolve(arm).arm}", "ipopt", {"x": q, "p": ca.vertcat(goal, w), "f": cost}, OPTIONS)
     resid = ca.vertcat(ca.sqrt(w[0]) * dp, ca.sqrt(w[1] / 2) * ca.reshape(dr, 9, 1))
-    gn = ca.Function(f"solve_resid_{arm}", [q, goal, w], [resid, ca.jacobian(resid, q)])
+    gn = ca.Function(f"solve_resid_{resolve(arm).arm}", [q, goal, w], [resid, ca.jacobian(resid, q)])
     return solver, gn
 
 
 def _check_pose(t_goal: object) -> np.ndarray:
-    """``t_goal`` as a float (4, 4) homogeneous transform (base frame, m); 16 numbers are read row-major.
-    Raises ValueError for a wrong shape, non-finite values, a non-rotation (or reflection) R or a last
-    row other than (0, 0, 0, 1)."""
-    t = np.asarray(t_goal, dtype=float)
-    if t.shape == (16,):
-        t = t.reshape(4, 4)
-    if t.shape != (4, 4):
-        raise ValueError(f"T_goal must be a (4, 4) homogeneous transform (or 16 numbers), got shape {t.shape}")
-    if not np.all(np.isfinite(t)):
-        raise ValueError("T_goal contains non-finite values (NaN or inf)")
-    r = t[:3, :3]
-    if not np.allclose(r.T @ r, np.eye(3), atol=1e-6) or np.linalg.det(r) < 0:
-        raise ValueError("T_goal rotation part is not a rotation matrix (R^T R != I or det(R) < 0)")
-    if not np.allclose(t[3], [0, 0, 0, 1]):
-        raise ValueError("T_goal last row must be (0, 0, 0, 1)")
+    """``t_goal`` as a float (4, 4) rigid transform (base frame, m; 16 numbers are read row-major) whose
+    translation is within MAX_TARGET_M. Raises ValueError (naming T_goal) otherwise."""
+    t = inputs.rigid_transform(t_goal, "T_goal")
+    inputs.bounded_targets(t[None, :3, 3], "T_goal translation")
     return t
 
 
@@ -108,7 +101,7 @@ def rotation_angle(r_a: np.ndarray, r_b: np.ndarray) -> float:
 
 def solve(
     T_goal: object,
-    arm: str = "left",
+    arm: str | ArmModel = "left",
     weights: tuple[float, float] = SOLVE_WEIGHTS,
     q0: object = None,
     tol: tuple[float, float] = SOLVE_TOL,
@@ -116,20 +109,20 @@ def solve(
     """Craig's SOLVE: joint angles (rad) whose tool frame best matches ``T_goal`` (4x4, base frame, m).
 
     Minimises w_p ||p - p*||^2 + w_R (3 - trace(R*^T R)) within the joint limits (module docstring),
-    each IPOPT result polished by Gauss-Newton. Starts, in order: q0 (if given), the rest posture, the
-    simplified-IK branches for p*, six fixed spread seeds; the search stops at the first start that
+    each IPOPT result polished by Gauss-Newton. Starts, in order: the closed-form C search for p*
+    (shipped model), q0 (if given), the rest posture, the simplified-IK branches for p*, six fixed
+    spread seeds; the search stops at the first start that
     attains the pose, else the lowest cost wins. attainable: position residual <= tol[0] (m) and
     orientation residual (angle of R*^T R) <= tol[1] (rad). weights = (w_p in m^-2, w_R), both > 0.
     Raises ValueError for a non-finite or non-rigid T_goal (also accepted: 16 numbers, row-major).
     """
-    check_arm(arm)
+    arm = resolve(arm)
+    t = _check_pose(T_goal)  # every input is checked before the problem is built
+    w = _pair(weights, "weights", inputs.positive_scalar)
+    tol = _pair(tol, "tol", inputs.positive_scalar)
+    q_init = check_q0(q0)
     _solve_problem(arm)  # built once per arm, outside the timing
     start_time = time.perf_counter()
-    t = _check_pose(T_goal)
-    w = (float(weights[0]), float(weights[1]))
-    if not all(np.isfinite(w)) or w[0] <= 0 or w[1] <= 0:
-        raise ValueError(f"weights must be two finite positive numbers (w_p, w_R), got {weights!r}")
-    q_init = check_q0(q0)
     solver, gn = _solve_problem(arm)
     goal = np.concatenate([t[:3, :3].ravel(), t[:3, 3]])
     p = np.concatenate([goal, w])
@@ -145,21 +138,33 @@ def solve(
         if best[3] <= tol[0] and best[4] <= tol[1]:
             break
     q, cost, name, pe, oe = best
-    return SolveResult(q, bool(pe <= tol[0] and oe <= tol[1]), pe, oe, cost, w, total, time.perf_counter() - start_time, name, arm, t)
+    return SolveResult(q, bool(pe <= tol[0] and oe <= tol[1]), pe, oe, cost, w, total, time.perf_counter() - start_time, name, arm.arm, t)
 
 
-def _solve_starts(p_star: np.ndarray, arm: str, q0: np.ndarray | None) -> list[tuple[str, np.ndarray]]:
-    """SOLVE's warm starts (name, q (4,) rad), in order: q0 clipped to the limits (if given), the rest
-    posture, the simplified-IK branches for p_star (3,) (base frame, m), six fixed in-limit seeds."""
+def _pair(v: object, name: str, check) -> tuple[float, float]:  # type: ignore[no-untyped-def]
+    """Two numbers (a tuple or list), each checked by ``check(x, name)``; ValueError naming ``name``."""
+    if isinstance(v, (str, bytes)) or not hasattr(v, "__len__") or len(v) != 2:  # type: ignore[arg-type]
+        raise ValueError(f"{name} must be two numbers, got {v!r}")
+    return check(v[0], f"{name}[0]"), check(v[1], f"{name}[1]")  # type: ignore[index]
+
+
+def _solve_starts(p_star: np.ndarray, arm: ArmModel, q0: np.ndarray | None) -> Iterator[tuple[str, np.ndarray]]:
+    """SOLVE's warm starts (name, q (4,) rad), in order, each computed only when the previous ones did
+    not attain the pose: the closed-form C search for p_star (3,) (base frame, m) closest to q0 or the
+    rest posture (shipped model, when it finds an in-limit solution), q0 clipped to the limits (if
+    given), the rest posture, the simplified-IK branches for p_star, six fixed in-limit seeds."""
     lb, ub = limits(arm)
-    starts = [("q0", np.clip(q0, lb, ub))] if q0 is not None else []
-    starts.append(("rest", np.array(REST_POSTURE)))
-    for name, x0 in analytic_starts(p_star, arm):
-        starts.append((name, x0))
+    ref = np.array(REST_POSTURE) if q0 is None else q0
+    seed = closed_form(p_star[None, :], arm, ref[None, :])
+    if seed is not None and seed[2][0] == 0:
+        yield "closed-form", seed[0][0]
+    if q0 is not None:
+        yield "q0", np.clip(q0, lb, ub)
+    yield "rest", np.array(REST_POSTURE)
+    yield from analytic_starts(p_star, arm)
     rng = np.random.default_rng(12345)  # fixed, so the result is deterministic
     for k in range(6):
-        starts.append((f"seed{k}", rng.uniform(lb, ub)))
-    return starts
+        yield f"seed{k}", rng.uniform(lb, ub)
 
 
 def _cost(gn: ca.Function, q: np.ndarray, goal: np.ndarray, w: tuple[float, float]) -> float:

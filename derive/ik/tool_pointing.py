@@ -22,9 +22,11 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
+from derive.model.parse import ArmModel
+from derive.symbolic.arms import resolve
+from derive.numeric import inputs
 from derive.ik.ipopt import OPTIONS, jsonable, limits, run
 from derive.ik.casadi_model import where_function
-from derive.model.parse import check_arm
 from derive.numeric.api import as_joint_array, as_target_array, point
 
 #: Tool pointing counts as achieved when the angle between x_T and the target ray is below this (rad).
@@ -70,11 +72,11 @@ def _pointing_problems(arm: str) -> tuple[ca.Function, ca.Function, ca.Function]
     axes = t[:3, :3]
     g = ca.vertcat(ca.dot(axes[:, 1], u), ca.dot(axes[:, 2], u), ca.dot(axes[:, 0], u))
     exact = ca.nlpsol(
-        f"point_exact_{arm}", "ipopt", {"x": x, "p": par, "f": 0.5 * ca.sumsqr(x - par[5:7]), "g": g}, OPTIONS
+        f"point_exact_{resolve(arm).arm}", "ipopt", {"x": x, "p": par, "f": 0.5 * ca.sumsqr(x - par[5:7]), "g": g}, OPTIONS
     )
     misalign = 1.0 - ca.dot(axes[:, 0], u) / ca.norm_2(u)
-    closest = ca.nlpsol(f"point_closest_{arm}", "ipopt", {"x": x, "p": par, "f": misalign}, OPTIONS)
-    geom = ca.Function(f"point_geom_{arm}", [x, par], [axes[:, 0], u])
+    closest = ca.nlpsol(f"point_closest_{resolve(arm).arm}", "ipopt", {"x": x, "p": par, "f": misalign}, OPTIONS)
+    geom = ca.Function(f"point_geom_{resolve(arm).arm}", [x, par], [axes[:, 0], u])
     return exact, closest, geom
 
 
@@ -91,7 +93,7 @@ def _pointing_warm_starts(target: np.ndarray, arm: str, solution: int | None) ->
         return [(f"grid{k}", np.array([p, t])) for k, (p, t) in enumerate((p, t) for p in pans for t in tilts)]
 
 
-def pointing_error(q: object, target_xyz: object, arm: str = "left") -> float:
+def pointing_error(q: object, target_xyz: object, arm: str | ArmModel = "left") -> float:
     """Angle (rad, unsigned, in [0, pi]) between the tool's x_T axis and the ray from the tool origin to
     ``target_xyz`` (3,) (base frame, m) at joint angles ``q`` (4,) (rad): 0 when x_T points at it."""
     a, _ = as_joint_array(q)
@@ -102,33 +104,40 @@ def pointing_error(q: object, target_xyz: object, arm: str = "left") -> float:
     return float(np.arctan2(np.linalg.norm(np.cross(x, u)), x @ u))
 
 
+def _check_inputs(target_xyz: object, arm: object, roll: object, elbow: object, solution: object) -> tuple:  # type: ignore[type-arg]
+    """Validated (target (1, 3) m, (roll, elbow) rad within their limits, solution None/1/2) of
+    :func:`point_tool`; ValueError naming the argument otherwise."""
+    tgt, single = as_target_array(target_xyz)
+    if not single:
+        raise ValueError(f"target_xyz must have shape (3,), got {np.shape(target_xyz)}")
+    inputs.bounded_targets(tgt, "target_xyz")
+    if solution is not None:
+        solution = inputs.choice(solution, "solution", (1, 2))
+    lb, ub = limits(arm)
+    fixed = np.array([inputs.real_scalar(v, name, lb[i], ub[i]) for name, v, i in (("roll", roll, 2), ("elbow", elbow, 3))])
+    return tgt, fixed, solution
+
+
 def point_tool(
-    target_xyz: object, arm: str = "left", roll: float = 0.0, elbow: float = 0.0, solution: int | None = None
+    target_xyz: object, arm: str | ArmModel = "left", roll: float = 0.0, elbow: float = 0.0, solution: int | None = None
 ) -> PointResult:
     """Pan and tilt (rad) that point the tool's approach axis x_T (= y_4, along the forearm toward
     the fingertips) at ``target_xyz`` (base frame, m), roll = theta3 and elbow = theta4 held fixed
     (rad, default 0: the straight arm of the document's pointing).
 
-    Warm starts: the document's pan/tilt derive.point(target, arm, s) (the y_2 pointing), clipped to
-    the limits, for s = ``solution`` or, when None, both solutions (the best result wins). Constraints:
+    Warm starts: the document's pan/tilt derive.point(target, arm, s) (the y_2 pointing, closed form),
+    clipped to the limits, for s = ``solution`` or, when None, both solutions in turn: the first that
+    points wins, so a pointable target usually costs one solve. Constraints:
     the target lies on the +x_T ray from the tool origin (y_T.u = z_T.u = 0, x_T.u >= 0, u = target -
     tool origin), pan and tilt within their limits. If that fails, the misalignment 1 - x_T.u/|u| is
     minimised within the limits instead (closest pointing). success: angular error <= POINTING_TOL.
     A target within |d2| of the pan axis (no document solution) is started from a pan/tilt grid, and
     document_error_rad is then NaN. Raises ValueError for bad input."""
-    check_arm(arm)
+    arm = resolve(arm)
+    tgt, fixed, solution = _check_inputs(target_xyz, arm, roll, elbow, solution)
     _pointing_problems(arm)  # built once per arm, outside the timing
     start_time = time.perf_counter()
-    tgt, single = as_target_array(target_xyz)
-    if not single:
-        raise ValueError(f"target_xyz must have shape (3,), got {np.shape(target_xyz)}")
-    if solution not in (None, 1, 2):
-        raise ValueError(f"solution must be None, 1 or 2, got {solution!r}")
     lb, ub = limits(arm)
-    for name, v, i in (("roll", roll, 2), ("elbow", elbow, 3)):
-        if not np.isfinite(v) or not lb[i] <= v <= ub[i]:
-            raise ValueError(f"{name} must be finite and within [{lb[i]}, {ub[i]}] rad, got {v!r}")
-    fixed = np.array([roll, elbow], dtype=float)
     warms = _pointing_warm_starts(tgt[0], arm, solution)
     exact, closest, _ = _pointing_problems(arm)
     best, iters = None, 0
@@ -142,7 +151,9 @@ def point_tool(
             doc_err = pointing_error(np.concatenate([warm_raw, fixed]), tgt[0], arm) if s.startswith("document") else np.nan
             if best is None or (err < best[1] and best[1] > POINTING_TOL):  # the first success is kept
                 best = (q, err, doc_err, f"{phase}{s}")
+            if best[1] <= POINTING_TOL:
+                break  # the first success is kept anyway: the other warm starts cannot change the result
         if best[1] <= POINTING_TOL:
             break
     q, err, doc_err, start = best
-    return PointResult(q, bool(err <= POINTING_TOL), err, doc_err, iters, time.perf_counter() - start_time, start, arm, tgt[0].copy())
+    return PointResult(q, bool(err <= POINTING_TOL), err, doc_err, iters, time.perf_counter() - start_time, start, arm.arm, tgt[0].copy())

@@ -11,9 +11,11 @@ from typing import Callable
 import numpy as np
 
 from derive.verify import document as docmod
-from derive.verify import gravity_items, gravity_tables, ik_items, jacobian_items, kinematics_items, mass_items
-from derive.verify import pointing_items, workspace_items
-from derive.verify.common import SEED, Doc
+from derive.verify import (gravity_items, gravity_tables, ik_items, inertia_items, jacobian_items, kinematics_items,
+    mass_items)
+from derive.verify import pointing_items, regressor_items, workspace_items
+from derive.model.parse import ArmModel
+from derive.verify.common import SEED, Doc, using_model
 
 #: The ids of the document items, in the document's order, then the extra items.
 SPEC_IDS = (
@@ -22,7 +24,8 @@ SPEC_IDS = (
     "pointing.solution1", "pointing.solution2", "ik.simplified", "workspace.xmin", "workspace.xmax",
     "gravity.formula", "gravity.table.model", "gravity.table.measured",
 )
-EXTRA_IDS = ("mass.gripper_block", "mass.finger_frames")
+EXTRA_IDS = ("mass.gripper_block", "mass.finger_frames", "mass.inertia_reference", "regressor.base_parameters",
+             "sensors.torque_sign")
 ITEM_IDS = SPEC_IDS + EXTRA_IDS
 
 Check = Callable[[str, Doc, np.random.Generator], dict]
@@ -38,6 +41,9 @@ _BY_ID: dict[str, Check] = {
     "gravity.table.measured": lambda i, d, r: gravity_tables.check_gravity_measured_table(d),
     "mass.gripper_block": lambda i, d, r: mass_items.check_gripper_block(d),
     "mass.finger_frames": lambda i, d, r: mass_items.check_finger_frames(d),
+    "regressor.base_parameters": lambda i, d, r: regressor_items.check_base_parameters(d, r),
+    "sensors.torque_sign": lambda i, d, r: regressor_items.check_torque_sign(d),
+    "mass.inertia_reference": lambda i, d, r: inertia_items.check_inertia_reference(d),
 }
 _BY_PREFIX: dict[str, Check] = {
     "fk.": kinematics_items.check_fk,
@@ -65,7 +71,11 @@ def check(item_id: str, doc: Doc | None = None) -> dict:
     return _check_for(item_id)(item_id, doc, rng)
 
 
-def verify_all(doc: Doc | None = None) -> list[dict]:
-    """All items, in the verification ids of docs/verification.md, in order then the extras."""
+def verify_all(doc: Doc | None = None, model: ArmModel | None = None) -> list[dict]:
+    """All items, in the verification ids of docs/verification.md, in order then the extras, for the
+    left-arm ``model`` (default: the shipped model data)."""
     doc = docmod.load_document() if doc is None else doc
+    if model is not None:
+        with using_model(model):
+            return [check(i, doc) for i in ITEM_IDS]
     return [check(i, doc) for i in ITEM_IDS]

@@ -10,17 +10,17 @@ measured table's N*m cells are checked against raw * factor and compared with ou
 from __future__ import annotations
 
 import json
-from functools import lru_cache
 from typing import Any, Callable, Mapping
 
 import numpy as np
 import sympy as sp
 
+from derive.model.parse import ArmModel
+from derive.symbolic.arms import per_structure
 from derive.verify import document as docmod
 from derive.symbolic import gravity as grav
-from derive.symbolic.arms import load_model
 from derive.symbolic.symbols import COM, MASS, PAYLOAD, G, Q, model_symbols, parameter_values
-from derive.verify.common import ARM, Doc, combine_bodies, make_item, num
+from derive.verify.common import Doc, combine_bodies, left_model, make_item, num
 
 TABLE_TOLERANCE_REL = 1e-5
 LINK4_VARIANTS = {
@@ -32,17 +32,17 @@ LINK4_VARIANTS = {
 
 
 # ----------------------------------------------------------------------------- torques
-@lru_cache(maxsize=None)
-def _tau_function() -> tuple[Callable[..., list], tuple[sp.Symbol, ...]]:
+@per_structure
+def _tau_function(model: ArmModel) -> tuple[Callable[..., list], tuple[sp.Symbol, ...]]:
     syms = tuple(model_symbols()) + (PAYLOAD,)
-    expr = grav.torque_from_potential(ARM)
+    expr = grav.torque_from_potential(model)
     return sp.lambdify((*Q, *syms), list(expr), modules="numpy", cse=True), syms
 
 
 def holding_torque(q: np.ndarray, overrides: Mapping[sp.Symbol, float] | None = None) -> np.ndarray:
     """tau = dV/dq (N*m), (N, 4), with the model numbers of the left arm, some replaced by ``overrides``."""
-    f, syms = _tau_function()
-    values = {**parameter_values(load_model(ARM)), PAYLOAD: 0.0, **(overrides or {})}
+    f, syms = _tau_function(left_model())
+    values = {**parameter_values(left_model()), PAYLOAD: 0.0, **(overrides or {})}
     out = f(*np.asarray(q, float).T, *(values[s] for s in syms))
     return np.column_stack([np.broadcast_to(np.asarray(v, float), (len(q),)) for v in out])
 
@@ -50,8 +50,8 @@ def holding_torque(q: np.ndarray, overrides: Mapping[sp.Symbol, float] | None = 
 def _variant_moments(angles_deg: np.ndarray, link4: str, angle_signs: str, g_sign: float) -> np.ndarray:
     """Document-convention M = -tau (N*m) for one variant of the printed parameters."""
     mass, com = combine_bodies(LINK4_VARIANTS[link4])
-    signs = np.array(load_model(ARM).position_sign) if angle_signs == "sensor" else np.ones(4)
-    over = {MASS["forearm"]: mass, **dict(zip(COM["forearm"], com)), G: g_sign * load_model(ARM).gravity_g}
+    signs = np.array(left_model().position_sign) if angle_signs == "sensor" else np.ones(4)
+    over = {MASS["forearm"]: mass, **dict(zip(COM["forearm"], com)), G: g_sign * left_model().gravity_g}
     return -holding_torque(np.radians(angles_deg) * signs, over)
 
 
@@ -170,8 +170,8 @@ def check_gravity_model_table(doc: Doc) -> dict:
 # ----------------------------------------------------------------------------- measured table
 def _factor_problems(it: Mapping[str, Any], factors: np.ndarray) -> list[str]:
     problems = []
-    if not np.allclose(factors, load_model(ARM).torque_nm_per_unit, rtol=0, atol=0):
-        problems.append(f"factors {factors.tolist()} differ from the model data {list(load_model(ARM).torque_nm_per_unit)}")
+    if not np.allclose(factors, left_model().torque_nm_per_unit, rtol=0, atol=0):
+        problems.append(f"factors {factors.tolist()} differ from the model data {list(left_model().torque_nm_per_unit)}")
     if factors[0] != float(it["conversion_axes_1_2"]) or factors[2] != float(it["conversion_axes_3_4"]):
         problems.append("per-axis factors differ from the printed axis 1-2 / 3-4 factors")
     return problems
@@ -206,22 +206,26 @@ def _axis_fits(conv: np.ndarray, ours: np.ndarray, doc_model: np.ndarray) -> lis
         s_ours, rms_ours, max_ours = _fit_sign(conv[:, k], ours[:, k])
         s_doc, rms_doc, max_doc = _fit_sign(conv[:, k], doc_model[:, k])
         raw_rms = float(np.sqrt(np.nanmean((conv[:, k] - ours[:, k]) ** 2)))
+        flipped = float(np.sqrt(np.nanmean((conv[:, k] + ours[:, k]) ** 2)))
         axes.append({"axis": f"M{k + 1}z", "sign_vs_our_M": s_ours, "rms_vs_our_M": rms_ours, "max_vs_our_M": max_ours,
-                     "rms_vs_our_M_without_sign_fit": raw_rms, "sign_vs_document_model": s_doc,
+                     "rms_vs_our_M_without_sign_fit": raw_rms, "rms_if_sign_plus": raw_rms, "rms_if_sign_minus": flipped,
+                     "sign_vs_document_model": s_doc,
                      "rms_vs_document_model": rms_doc, "max_vs_document_model": max_doc,
                      "cells_used": int(np.sum(np.isfinite(conv[:, k])))})
     return axes
 
 
-def _measured_detail(flagged: list[dict], problems: list[str], unknown: int, axes: list[dict]) -> str:
+def _measured_detail(flagged: list[dict], problems: list[str], unknown: int, axes: list[dict], poses: int) -> str:
     return ((f"{len(flagged)} printed N*m cell(s) differ from raw*factor: "
              + ", ".join(f"row {f['row']} {f['axis']}" for f in flagged) if flagged else
              "every printed N*m cell equals raw*factor (relative tolerance 1e-5)")
             + ("; " + "; ".join(problems) if problems else "")
-            + f"; {unknown} unknown cell(s) '???' excluded; measured vs our M (= -tau), sign fitted per axis "
-            "(+1: the sensor reads M, the torque gravity applies; -1: it reads the holding torque tau; 0: model is "
-            "zero there, sign undetermined): "
-            + ", ".join(f"{a['axis']} sign {a['sign_vs_our_M']:+.0f} rms {a['rms_vs_our_M']:.3f}" for a in axes)
+            + f"; {unknown} unknown cell(s) '???' excluded; the sensor sign per axis is a HYPOTHESIS from "
+            f"{poses} poses: measured vs our M (= -tau), rms residual under each sign choice (+1: the sensor reads M, "
+            "the torque gravity applies; -1: it reads the holding torque tau; 0: model is zero there, sign "
+            "undetermined): "
+            + ", ".join(f"{a['axis']} sign {a['sign_vs_our_M']:+.0f} (rms {a['rms_if_sign_plus']:.3f} if +1, "
+                        f"{a['rms_if_sign_minus']:.3f} if -1)" for a in axes)
             + " N*m; vs the document's model table: "
             + ", ".join(f"{a['axis']} sign {a['sign_vs_document_model']:+.0f} rms {a['rms_vs_document_model']:.3f}"
                         for a in axes)
@@ -252,4 +256,4 @@ def check_gravity_measured_table(doc: Doc) -> dict:
                "our_M_Nm": ours.tolist()}
     document = {k: it[k] for k in ("columns", "rows", "rows_nm", "conversion")}
     return make_item("gravity.table.measured", it, status, document, derived, _measured_detail(flagged, problems,
-                                                                                                  unknown, axes))
+                                                                                                  unknown, axes, len(conv)))

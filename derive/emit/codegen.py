@@ -362,9 +362,13 @@ def jacobian_axes(model: ArmModel) -> sp.Matrix:
     """6x4: column i = [p_T - o_i; z_i] (base frame, m and unit vectors), the ingredients of
     derive.symbolic.kinematics.jacobian_base's column [z_i x (p_T - o_i); z_i]. The C code forms the
     cross products itself, so each joint's sin/cos is computed once and no differentiated body is
-    emitted."""
+    emitted. Joint 1's origin must be the base origin, so that column 0 is p_T itself (ValueError
+    otherwise)."""
     p_t = kin.where(model)[:3, 3]
-    cols = [sp.Matrix.vstack(p_t - t[:3, 3], t[:3, 2]) for t in kin.base_transforms(model)]
+    frames = kin.base_transforms(model)
+    if frames[0][:3, 3] != sp.zeros(3, 1):  # the C IK reads p_T from column 0
+        raise ValueError("codegen: joint 1's origin is not the base origin")
+    cols = [sp.Matrix.vstack(p_t - t[:3, 3], t[:3, 2]) for t in frames]
     return kin.simplify_matrix(sp.Matrix.hstack(*cols))
 
 

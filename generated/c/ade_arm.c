@@ -316,12 +316,11 @@ static void jac_axes_left(const ade_real q[4], ade_real J[24])
     J[23] = t26;
 }
 
-/* base-form Jacobian (derive.symbolic.kinematics.jacobian_base): column i = [z_i x (p_T - o_i); z_i],
- * the cross products formed in place from the FK quantities above (one sin/cos per joint) */
-static void jac_left(const ade_real q[4], ade_real J[24])
+/* J from jac_axes_left turned into the base-form Jacobian (derive.symbolic.kinematics.jacobian_base):
+ * column i = [z_i x (p_T - o_i); z_i], the cross products formed in place */
+static void jac_cross(ade_real J[24])
 {
     int i;
-    jac_axes_left(q, J);
     for (i = 0; i < 4; ++i) {
         const ade_real dx = J[i], dy = J[4 + i], dz = J[8 + i];
         const ade_real zx = J[12 + i], zy = J[16 + i], zz = J[20 + i];
@@ -329,6 +328,13 @@ static void jac_left(const ade_real q[4], ade_real J[24])
         J[4 + i] = zz * dx - zx * dz;
         J[8 + i] = zx * dy - zy * dx;
     }
+}
+
+/* base-form Jacobian from the FK quantities (one sin/cos per joint) */
+static void jac_left(const ade_real q[4], ade_real J[24])
+{
+    jac_axes_left(q, J);
+    jac_cross(J);
 }
 
 /* holding torque tau = dV/dq (derive.symbolic.gravity.gravity_torque) */
@@ -1305,51 +1311,56 @@ static ADE_NOINLINE void ik_search(ik_ctx *c, ik_best *best)
 #endif
 }
 
-static ade_real pos_error(const ik_ctx *c, const ade_real q[4], ade_real e[3])
+/* J[0..11] = the position Jacobian at q (m/rad, row-major 3x4) and J[12..14] = e = target - p_T(q)
+ * (m, left-arm base frame), from one evaluation of jac_axes_left (the rest of J is scratch). Its
+ * column 0 is p_T itself, joint 1's origin being the base origin (derive.emit.codegen.jacobian_axes
+ * checks it). Returns |e| (m). */
+static ade_real pos_jac_error(const ik_ctx *c, const ade_real q[4], ade_real J[24])
 {
-    ade_real p[3];
-    pos_left(q, p);
-    e[0] = c->target[0] - p[0];
-    e[1] = c->target[1] - p[1];
-    e[2] = c->target[2] - p[2];
-    return ADE_SQRT(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
+    ade_real e0, e1, e2;
+    jac_axes_left(q, J);
+    e0 = c->target[0] - J[0];
+    e1 = c->target[1] - J[4];
+    e2 = c->target[2] - J[8];
+    jac_cross(J);
+    J[12] = e0; /* the axis rows are no longer needed */
+    J[13] = e1;
+    J[14] = e2;
+    return ADE_SQRT(e0 * e0 + e1 * e1 + e2 * e2);
 }
 
-/* One damped least-squares step dq = Jf^T (Jf Jf^T + lambda I)^-1 e on the free joints (a joint at a
- * limit whose gradient J^T e pushes it outwards is frozen); the 3x3 system is solved by its adjugate.
- * Returns 0 if it is not positive definite (or not finite). */
-static ADE_NOINLINE int dls_step(const ade_real q[4], const ade_real e[3], ade_real lambda, ade_real dq[4])
+/* One damped least-squares step dq = Jf^T (Jf Jf^T + lambda I)^-1 e (J and e as pos_jac_error leaves
+ * them) on the free joints: a joint at a limit whose gradient J^T e pushes it outwards is frozen (its
+ * column of J is zeroed in place). The 3x3 system is solved by its adjugate, in scalars (no array:
+ * ade_ik's stack budget). Returns 0 if it is not positive definite (or not finite). */
+static ADE_NOINLINE int dls_step(const ade_real q[4], ade_real J[24], ade_real lambda, ade_real dq[4])
 {
-    ade_real J[24], y0, y1, y2; /* J: rows vx vy vz used, the axes rows hold L (stack budget) */
-    ade_real *const L = J + 12;
-    int i, j, r;
-    jac_left(q, J);
+    const ade_real *const e = J + 12; /* see pos_jac_error */
+    ade_real a00 = lambda, a10 = ADE_R(0.0), a11 = lambda, a20 = ADE_R(0.0), a21 = ADE_R(0.0), a22 = lambda;
+    ade_real y0, y1, y2;
+    int j;
     for (j = 0; j < 4; ++j) {
-        const ade_real g = J[j] * e[0] + J[4 + j] * e[1] + J[8 + j] * e[2];
+        ade_real x = J[j], y = J[4 + j], z = J[8 + j];
+        const ade_real g = x * e[0] + y * e[1] + z * e[2];
         if ((q[j] <= ik_lo[j] && g < ADE_R(0.0)) || (q[j] >= ik_hi[j] && g > ADE_R(0.0))) {
-            for (r = 0; r < 3; ++r) {
-                J[4 * r + j] = ADE_R(0.0);
-            }
+            x = y = z = ADE_R(0.0);
+            J[j] = J[4 + j] = J[8 + j] = ADE_R(0.0);
         }
-    }
-    /* A = Jf Jf^T + lambda I, lower triangle packed row by row: a00 a10 a11 a20 a21 a22 */
-    for (i = 0; i < 3; ++i) {
-        for (r = 0; r <= i; ++r) {
-            ade_real s = (i == r) ? lambda : ADE_R(0.0);
-            for (j = 0; j < 4; ++j) {
-                s += J[4 * i + j] * J[4 * r + j];
-            }
-            L[i * (i + 1) / 2 + r] = s;
-        }
+        a00 += x * x;
+        a10 += y * x;
+        a11 += y * y;
+        a20 += z * x;
+        a21 += z * y;
+        a22 += z * z;
     }
     /* y = A^-1 e by the adjugate (symmetric: six cofactors); A must be positive definite, by
-     * Sylvester's criterion its leading minors L[0], m2 and det are > 0 (NaN fails the tests) */
+     * Sylvester's criterion its leading minors a00, m2 and det are > 0 (NaN fails the tests) */
     {
-        const ade_real c00 = L[2] * L[5] - L[4] * L[4], c01 = L[4] * L[3] - L[1] * L[5];
-        const ade_real c02 = L[1] * L[4] - L[2] * L[3], c11 = L[0] * L[5] - L[3] * L[3];
-        const ade_real c12 = L[1] * L[3] - L[0] * L[4], m2 = L[0] * L[2] - L[1] * L[1];
-        const ade_real det = L[0] * c00 + L[1] * c01 + L[3] * c02;
-        if (!(L[0] > ADE_R(0.0)) || !(m2 > ADE_R(0.0)) || !(det > ADE_R(0.0))) {
+        const ade_real c00 = a11 * a22 - a21 * a21, c01 = a21 * a20 - a10 * a22;
+        const ade_real c02 = a10 * a21 - a11 * a20, c11 = a00 * a22 - a20 * a20;
+        const ade_real c12 = a10 * a20 - a00 * a21, m2 = a00 * a11 - a10 * a10;
+        const ade_real det = a00 * c00 + a10 * c01 + a20 * c02;
+        if (!(a00 > ADE_R(0.0)) || !(m2 > ADE_R(0.0)) || !(det > ADE_R(0.0))) {
             return 0;
         }
         y0 = (c00 * e[0] + c01 * e[1] + c02 * e[2]) / det;
@@ -1363,29 +1374,30 @@ static ADE_NOINLINE int dls_step(const ade_real q[4], const ade_real e[3], ade_r
 }
 
 /* Damped least squares within the box limits, from q (in place, clamped first). Accepts only steps
- * that reduce the error, so the result is never worse than the start. Returns the final error (m). */
+ * that reduce the error, so the result is never worse than the start. Each trial point is evaluated
+ * with its Jacobian, which the next step needs if it is accepted. Returns the final error (m). */
 static ade_real ik_refine(const ik_ctx *c, ade_real q[4], int iterations, ade_real lambda)
 {
-    ade_real e[3], trial[4], err, err_t;
+    ade_real J[24], trial[4], err, err_t;
     int it, j;
     for (j = 0; j < 4; ++j) {
         q[j] = clamp_joint(q[j], j);
     }
-    err = pos_error(c, q, e);
+    err = pos_jac_error(c, q, J);
     for (it = 0; it < iterations && err > ADE_R(0.01) * ADE_IK_TOL_M; ++it) {
-        if (!dls_step(q, e, lambda, trial)) { /* trial = dq */
+        if (!dls_step(q, J, lambda, trial)) { /* trial = dq */
             break;
         }
         for (j = 0; j < 4; ++j) {
             trial[j] = clamp_joint(q[j] + trial[j], j);
         }
-        err_t = pos_error(c, trial, e);
+        err_t = pos_jac_error(c, trial, J);
         if (err_t < err) {
             copy_n(q, trial, 4);
             err = err_t;
             lambda = lambda * ADE_R(0.1) > ADE_IK_LAMBDA_MIN ? lambda * ADE_R(0.1) : ADE_IK_LAMBDA_MIN;
         } else {
-            (void)pos_error(c, q, e); /* back to q's error vector (no copy kept: stack budget) */
+            (void)pos_jac_error(c, q, J); /* back to q's error and Jacobian (no copy kept: stack budget) */
             lambda *= ADE_R(10.0);
         }
     }

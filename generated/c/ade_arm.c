@@ -731,10 +731,14 @@ ade_status ade_check_limits(ade_arm arm, const ade_real q[4])
                          * (0: off, -0.8 KiB of .text; closeness to the seed then suffers: docs/c-ik.md) */
 #endif
 #ifndef ADE_IK_FAST_ATAN2
-#define ADE_IK_FAST_ATAN2 0 /* 1: polynomial atan2 in the branch evaluation (fewer instructions, +0.2 KiB) */
+#define ADE_IK_FAST_ATAN2 1 /* 1: polynomial atan2 in the branch evaluation (fewer instructions, +0.2 KiB) */
 #endif
 #ifndef ADE_IK_REFINE
 #define ADE_IK_REFINE 4 /* branches refined (the most promising first) */
+#endif
+#ifndef ADE_IK_REFINE_RATIO
+#define ADE_IK_REFINE_RATIO ADE_R(1.0) /* a further branch is refined only if its best sampled cost is
+                                         * below this many times the best refined cost */
 #endif
 #ifndef ADE_IK_SECANT
 #define ADE_IK_SECANT 0 /* regula falsi steps locating a joint-limit crossing */
@@ -1265,11 +1269,12 @@ static int ik_least(const ik_best *best, ade_real bound, unsigned done)
     return pick;
 }
 
-/* The whole search (see the top of this section) into *best. */
-static ADE_NOINLINE void ik_search(ik_ctx *c, ik_best *best)
+/* The whole search (see the top of this section) into *best; c_local: the cost of the local answer
+ * (ik_descend from the seed), ADE_IK_BIG if there is none. */
+static ADE_NOINLINE void ik_search(ik_ctx *c, ik_best *best, ade_real c_local)
 {
     ik_pan p;
-    ade_real s1 = c->seed[0], h, c0 = ADE_IK_BIG;
+    ade_real s1 = c->seed[0], h, c0 = c_local;
     int b, k;
     unsigned done = 0u;
     for (b = 0; b < 4; ++b) {
@@ -1496,6 +1501,14 @@ static ade_real ik_closest(const ik_ctx *c, ade_real q[4], ade_real err)
     return err;
 }
 
+/* From q (in place): Newton polish onto the solution set, then, if it is reached, Newton steps along
+ * the curve to the local minimum of the seed cost. Returns the distance to the target (m). */
+static ADE_NOINLINE ade_real ik_descend(const ik_ctx *c, ade_real q[4])
+{
+    const ade_real e = ik_refine(c, q, ADE_IK_NEWTON, ADE_IK_LAMBDA_MIN);
+    return e <= ADE_IK_ACCEPT_M ? ik_closest(c, q, e) : e;
+}
+
 /* q of branch b at pan t1 (the closed-form branch, recomputed) */
 static ADE_NOINLINE void ik_recall(const ik_ctx *c, ade_real t1, int b, ade_real q[4])
 {
@@ -1509,18 +1522,25 @@ static ADE_NOINLINE void ik_recall(const ik_ctx *c, ade_real t1, int b, ade_real
  * best branches' best points, each polished by Newton steps and moved along its curve towards the
  * seed (ik_closest), the lowest cost winning; if none reaches the acceptance bound, projected LM from
  * each branch's best or least violating point, least violating first, keeping the closest. */
-static ADE_NOINLINE ade_real ik_finish(const ik_ctx *c, const ik_best *best, ade_real q[4])
+static ADE_NOINLINE ade_real ik_finish(const ik_ctx *c, const ik_best *best, ade_real q[4], ade_real err)
 {
-    ade_real err = ADE_REAL_MAX, e, ct, qb[4], cb = ADE_IK_BIG;
+    ade_real e, ct, qb[4], cb = ADE_IK_BIG;
     int k, cand;
     unsigned done = 0u;
-    copy_n(qb, c->seed, 4); /* kept only if every pan failed to give a finite violation */
+    copy_n(qb, q, 4); /* the local answer (kept only if every pan failed to give a finite violation) */
+    if (err <= ADE_IK_ACCEPT_M) {
+        cb = seed_cost(c, q);
+    } else {
+        err = ADE_REAL_MAX;
+    }
     for (k = 0; k < ADE_IK_REFINE && (cand = ik_least(best, ADE_IK_BIG, done)) >= 0; ++k) {
+        if (!(best->f[cand] < ADE_IK_REFINE_RATIO * cb)) {
+            break; /* the candidates come in cost order: no later one is promising either */
+        }
         done |= 1u << cand;
         ik_recall(c, best->tf[cand], cand, q);
-        e = ik_refine(c, q, ADE_IK_NEWTON, ADE_IK_LAMBDA_MIN);
+        e = ik_descend(c, q);
         if (e <= ADE_IK_ACCEPT_M) {
-            e = ik_closest(c, q, e);
             ct = seed_cost(c, q);
             if (ct < cb) {
                 cb = ct;
@@ -1576,8 +1596,10 @@ ade_status ade_ik(ade_arm arm, const ade_real target[3], const ade_real q_seed[4
     if (arm == ADE_RIGHT) {
         c.target[ADE_MIRROR_AXIS] = -c.target[ADE_MIRROR_AXIS];
     }
-    ik_search(&c, &best);
-    err = ik_finish(&c, &best, q);
+    copy_n(q, c.seed, 4); /* the tracking start: the local answer from the seed bounds the search */
+    err = ik_descend(&c, q);
+    ik_search(&c, &best, err <= ADE_IK_ACCEPT_M ? seed_cost(&c, q) : ADE_IK_BIG);
+    err = ik_finish(&c, &best, q, err);
     if (far > ADE_IK_FAR) {
         err = far_distance(&c, q, far);
     }

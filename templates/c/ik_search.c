@@ -60,6 +60,8 @@
 #define ADE_IK_CG ADE_R(0.3819660112501051) /* golden-section fraction (3 - sqrt 5) / 2 */
 #define ADE_IK_STEP_MAX ADE_R(0.2) /* rad: longest step along the solution curve's tangent */
 #define ADE_IK_BACKTRACK ADE_R(0.25) /* step factor along the curve after a rejected step */
+#define ADE_IK_CURV_MIN ADE_R(0.2) /* trusted range of the cost's second derivative along the curve / 2 */
+#define ADE_IK_CURV_MAX ADE_R(20.0)
 #ifdef ADE_SINGLE_PRECISION
 #define ADE_REAL_MAX ADE_R(3.40282347e38)
 #define ADE_IK_LAMBDA_MIN ADE_R(1e-10)
@@ -342,8 +344,9 @@ static void ik_visit_n2(const ik_ctx *c, ade_real n2, ik_best *best, ik_pan *p)
 /* The closed-form critical pans within the window: theta4 at each limit and at both edges of its
  * domain (|u|^2 = k0 +/- r4: the arm's reach at that pan is extremal), theta3 at each limit (then
  * |p_2|^2 + 2 delta p_2z = |t|^2 - delta^2 is affine in (c4, s4): two theta4, each with two pans).
- * Solutions that are isolated points with joints at limits are exactly here. */
-static ADE_NOINLINE void ik_critical(const ik_ctx *c, ik_best *best, ik_pan *p)
+ * Solutions that are isolated points with joints at limits are exactly here. inside: see ik_search
+ * (the limits' pans are skipped). */
+static ADE_NOINLINE void ik_critical(const ik_ctx *c, ik_best *best, ik_pan *p, int inside)
 {
     ade_real k[4], r4, a[3];
     int i, s;
@@ -351,10 +354,12 @@ static ADE_NOINLINE void ik_critical(const ik_ctx *c, ik_best *best, ik_pan *p)
     r4 = ADE_SQRT(k[1] * k[1] + k[2] * k[2]);
     for (i = 0; i < 2; ++i) {
         const ade_real l4 = i ? ik_hi[3] : ik_lo[3];
-        ik_visit_n2(c, k[0] + k[1] * ADE_COS(l4) + k[2] * ADE_SIN(l4), best, p);
+        if (!inside) {
+            ik_visit_n2(c, k[0] + k[1] * ADE_COS(l4) + k[2] * ADE_SIN(l4), best, p);
+        }
         ik_visit_n2(c, k[0] + (i ? r4 : -r4), best, p);
     }
-    for (i = 0; i < 2; ++i) {
+    for (i = 0; i < 2 && !inside; ++i) {
         const ade_real l3 = i ? ik_hi[2] : ik_lo[2];
         const ade_real t2 = c->target[0] * c->target[0] + c->target[1] * c->target[1] + c->target[2] * c->target[2];
         ade_real ca, cb, cr, n, d;
@@ -569,9 +574,24 @@ static int ik_least(const ik_best *best, ade_real bound, unsigned done)
     return pick;
 }
 
-/* The whole search (see the top of this section) into *best; c_local: the cost of the local answer
- * (ik_descend from the seed), ADE_IK_BIG if there is none. */
-static ADE_NOINLINE void ik_search(ik_ctx *c, ik_best *best, ade_real c_local)
+/* nonzero if every joint of q is more than ``margin`` (rad) inside its limits */
+static ADE_NOINLINE int ik_inside(const ade_real q[4], ade_real margin)
+{
+    int j;
+    for (j = 0; j < 4; ++j) {
+        if (!(q[j] - ik_lo[j] > margin) || !(ik_hi[j] - q[j] > margin)) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* The whole search (see the top of this section) into *best. c_local: the cost of the local answer
+ * (ik_descend from the seed), ADE_IK_BIG if there is none; inside: nonzero if every joint of that
+ * answer is more than 2 sqrt(c_local) from its limits. Any better solution is within sqrt(c_local) of
+ * the seed, so within 2 sqrt(c_local) of the local answer: then no joint of it is at a limit, and the
+ * critical pans of the limits cannot hold it. */
+static ADE_NOINLINE void ik_search(ik_ctx *c, ik_best *best, ade_real c_local, int inside)
 {
     ik_pan p;
     ade_real s1 = c->seed[0], h, c0 = c_local;
@@ -583,9 +603,11 @@ static ADE_NOINLINE void ik_search(ik_ctx *c, ik_best *best, ade_real c_local)
     }
     c->lo = ik_lo[0];
     c->hi = ik_hi[0];
-    (void)ik_visit(c, clamp_joint(s1, 0), best, &p, -1);
-    for (b = 0; b < 4; ++b) {
-        c0 = best->f[b] < c0 ? best->f[b] : c0;
+    if (!(c_local < ADE_IK_BIG)) { /* no local answer: the seed's pan gives the bound */
+        (void)ik_visit(c, clamp_joint(s1, 0), best, &p, -1);
+        for (b = 0; b < 4; ++b) {
+            c0 = best->f[b] < c0 ? best->f[b] : c0;
+        }
     }
     if (c0 < ADE_IK_BIG) { /* only pans within sqrt(c0) of the seed's can do better */
         const ade_real r = ADE_SQRT(c0);
@@ -593,7 +615,7 @@ static ADE_NOINLINE void ik_search(ik_ctx *c, ik_best *best, ade_real c_local)
         c->hi = s1 + r < c->hi ? s1 + r : c->hi;
     }
     h = ik_grid(c, best, ADE_IK_SAMPLES, &p);
-    ik_critical(c, best, &p);
+    ik_critical(c, best, &p, inside);
     if (ik_least(best, ADE_IK_BIG, done) < 0) { /* no in-limit point: narrow feasible pan intervals, look closer */
         h = ik_grid(c, best, ADE_IK_DENSE, &p);
     }
@@ -636,20 +658,22 @@ static ade_real pos_jac_error(const ik_ctx *c, const ade_real q[4], ade_real J[2
 
 /* One damped least-squares step dq = Jf^T (Jf Jf^T + lambda I)^-1 e (J and e as pos_jac_error leaves
  * them) on the free joints: a joint at a limit whose gradient J^T e pushes it outwards is frozen (its
- * column of J is zeroed in place). The 3x3 system is solved by its adjugate, in scalars (no array:
- * ade_ik's stack budget). Returns 0 if it is not positive definite (or not finite). */
-static ADE_NOINLINE int dls_step(const ade_real q[4], ade_real J[24], ade_real lambda, ade_real dq[4])
+ * column counts as zero; J itself is left as it is, for the caller's tangent). The 3x3 system is
+ * solved by its adjugate, in scalars (no array: ade_ik's stack budget). Returns 0 if it is not
+ * positive definite (or not finite). */
+static ADE_NOINLINE int dls_step(const ade_real q[4], const ade_real J[24], ade_real lambda, ade_real dq[4])
 {
     const ade_real *const e = J + 12; /* see pos_jac_error */
     ade_real a00 = lambda, a10 = ADE_R(0.0), a11 = lambda, a20 = ADE_R(0.0), a21 = ADE_R(0.0), a22 = lambda;
     ade_real y0, y1, y2;
+    unsigned frozen = 0u;
     int j;
     for (j = 0; j < 4; ++j) {
-        ade_real x = J[j], y = J[4 + j], z = J[8 + j];
+        const ade_real x = J[j], y = J[4 + j], z = J[8 + j];
         const ade_real g = x * e[0] + y * e[1] + z * e[2];
         if ((q[j] <= ik_lo[j] && g < ADE_R(0.0)) || (q[j] >= ik_hi[j] && g > ADE_R(0.0))) {
-            x = y = z = ADE_R(0.0);
-            J[j] = J[4 + j] = J[8 + j] = ADE_R(0.0);
+            frozen |= 1u << j;
+            continue;
         }
         a00 += x * x;
         a10 += y * x;
@@ -673,17 +697,18 @@ static ADE_NOINLINE int dls_step(const ade_real q[4], ade_real J[24], ade_real l
         y2 = (c02 * e[0] + c12 * e[1] + m2 * e[2]) / det;
     }
     for (j = 0; j < 4; ++j) {
-        dq[j] = J[j] * y0 + J[4 + j] * y1 + J[8 + j] * y2;
+        dq[j] = ((frozen >> j) & 1u) ? ADE_R(0.0) : J[j] * y0 + J[4 + j] * y1 + J[8 + j] * y2;
     }
     return all_finite(dq, 4);
 }
 
 /* Damped least squares within the box limits, from q (in place, clamped first). Accepts only steps
  * that reduce the error, so the result is never worse than the start. Each trial point is evaluated
- * with its Jacobian, which the next step needs if it is accepted. Returns the final error (m). */
-static ade_real ik_refine(const ik_ctx *c, ade_real q[4], int iterations, ade_real lambda)
+ * with its Jacobian, which the next step needs if it is accepted; on return J holds q's (see
+ * pos_jac_error). Returns the final error (m). */
+static ade_real ik_refine(const ik_ctx *c, ade_real q[4], int iterations, ade_real lambda, ade_real J[24])
 {
-    ade_real J[24], trial[4], err, err_t;
+    ade_real trial[4], err, err_t;
     int it, j;
     for (j = 0; j < 4; ++j) {
         q[j] = clamp_joint(q[j], j);
@@ -725,13 +750,13 @@ static ADE_NOINLINE ade_real far_distance(const ik_ctx *c, const ade_real q[4], 
     return d <= ADE_REAL_MAX ? d : ADE_REAL_MAX;
 }
 
-/* The tangent of the solution curve at q: the null vector n of the 3x4 position Jacobian,
- * n_j = (-1)^j det(J without column j). Returns |n|^2. */
-static ADE_NOINLINE ade_real ik_tangent(const ade_real q[4], ade_real n[4])
+/* The unit tangent n of the solution curve at the point whose position Jacobian is J (rows 0..2, see
+ * pos_jac_error): the null vector n_j = (-1)^j det(J without column j), normalised. Its orientation
+ * is continuous along the curve. Returns 0 where J loses rank. */
+static ADE_NOINLINE int ik_tangent(const ade_real J[24], ade_real n[4])
 {
-    ade_real J[24], s = ADE_R(0.0); /* rows vx vy vz used */
+    ade_real s = ADE_R(0.0);
     int j;
-    jac_left(q, J);
     { /* the 2x2 minors of the rows vy, vz, then the cofactor expansion along vx */
         const ade_real *const x = J, *const y = J + 4, *const z = J + 8;
         const ade_real m01 = y[0] * z[1] - y[1] * z[0], m02 = y[0] * z[2] - y[2] * z[0];
@@ -745,50 +770,59 @@ static ADE_NOINLINE ade_real ik_tangent(const ade_real q[4], ade_real n[4])
     for (j = 0; j < 4; ++j) {
         s += n[j] * n[j];
     }
-    return s;
+    if (!(s > ADE_R(0.0)) || !(s <= ADE_REAL_MAX)) {
+        return 0;
+    }
+    s = ADE_R(1.0) / ADE_SQRT(s);
+    for (j = 0; j < 4; ++j) {
+        n[j] *= s;
+    }
+    return 1;
 }
 
-/* Newton steps on the seed cost along the solution curve from the accepted solution q (error err):
- * a step along the tangent to the cost's minimum on the tangent line, clamped into the limits, then
- * back onto the curve by the Newton polish; kept only if it stays a solution and the cost drops.
- * This makes the answer a local minimum of the cost in joint space, whatever the pan search's
+/* Newton steps on the seed cost along the solution curve from the accepted solution q (error err;
+ * J: its Jacobian, as ik_refine leaves it). With g = (seed - q).n the cost's slope along the unit
+ * tangent n (times -1/2), the step is g / a, a = 1 + (q - seed).(curvature vector), the cost's second
+ * derivative along the curve over 2: a = 1 on the first step (a straight curve), then the secant of g
+ * between accepted steps. The step is clamped into the limits, then the point goes back onto the curve
+ * by the Newton polish; it is kept only if it stays a solution and the cost drops, otherwise retried
+ * shorter. This makes the answer a local minimum of the cost in joint space, whatever the pan search's
  * resolution (the curve can turn fast in the pan parameter, near the folds of the branches). */
-static ade_real ik_closest(const ik_ctx *c, ade_real q[4], ade_real err)
+static ade_real ik_closest(const ik_ctx *c, ade_real q[4], ade_real err, ade_real J[24])
 {
-    ade_real n[4], cost = seed_cost(c, q), shrink = ADE_R(1.0); /* n: tangent, then trial point */
+    ade_real n[4], cost = seed_cost(c, q), shrink = ADE_R(1.0), a = ADE_R(1.0), g_prev = ADE_R(0.0),
+             s_prev = ADE_R(0.0); /* n: tangent, then trial point */
     int it, j;
-    for (it = 0; it < ADE_IK_CLOSEST; ++it) {
-        const ade_real nn = ik_tangent(q, n);
+    for (it = 0; it < ADE_IK_CLOSEST && ik_tangent(J, n); ++it) {
         ade_real g = ADE_R(0.0), step, e, ct;
-        if (!(nn > ADE_R(0.0))) {
-            break;
-        }
         for (j = 0; j < 4; ++j) {
             g += n[j] * (c->seed[j] - q[j]);
         }
-        step = shrink * g / nn; /* along n: d = step n */
-        {
-            const ade_real len = ADE_FABS(step) * ADE_SQRT(nn);
-            if (len > ADE_IK_STEP_MAX) {
-                step *= ADE_IK_STEP_MAX / len;
-            }
+        if (s_prev != ADE_R(0.0)) { /* the secant of the slope, trusted within [A_MIN, A_MAX] */
+            a = (g_prev - g) / s_prev;
+            a = a < ADE_IK_CURV_MIN ? ADE_IK_CURV_MIN : (a > ADE_IK_CURV_MAX ? ADE_IK_CURV_MAX : a);
         }
+        step = shrink * g / a;
+        step = step > ADE_IK_STEP_MAX ? ADE_IK_STEP_MAX : (step < -ADE_IK_STEP_MAX ? -ADE_IK_STEP_MAX : step);
         for (j = 0; j < 4; ++j) { /* stop at the first limit on the way: the curve's end there */
             const ade_real x = q[j] + step * n[j];
             if (x < ik_lo[j] || x > ik_hi[j]) {
                 step = ((x < ik_lo[j] ? ik_lo[j] : ik_hi[j]) - q[j]) / n[j];
             }
         }
-        if (ADE_FABS(step) * ADE_SQRT(nn) < ADE_IK_PAN_TOL) {
+        if (ADE_FABS(step) < ADE_IK_PAN_TOL) {
             break; /* at a limit, the cost falling beyond it: the constrained minimum */
         }
         for (j = 0; j < 4; ++j) {
             n[j] = q[j] + step * n[j];
         }
-        e = ik_refine(c, n, ADE_IK_NEWTON, ADE_IK_LAMBDA_MIN);
+        e = ik_refine(c, n, ADE_IK_NEWTON, ADE_IK_LAMBDA_MIN, J);
         ct = seed_cost(c, n);
         if (!(e <= ADE_IK_ACCEPT_M) || !(ct < cost)) {
             shrink *= ADE_IK_BACKTRACK; /* the curve turned away from its tangent: a shorter step */
+            s_prev = ADE_R(0.0);
+            a = ADE_R(1.0);
+            (void)pos_jac_error(c, q, J); /* back to q's Jacobian */
             continue;
         }
         copy_n(q, n, 4);
@@ -797,6 +831,9 @@ static ade_real ik_closest(const ik_ctx *c, ade_real q[4], ade_real err)
             break;
         }
         cost = ct;
+        g_prev = g;
+        s_prev = step;
+        shrink = ADE_R(1.0);
     }
     return err;
 }
@@ -805,8 +842,16 @@ static ade_real ik_closest(const ik_ctx *c, ade_real q[4], ade_real err)
  * the curve to the local minimum of the seed cost. Returns the distance to the target (m). */
 static ADE_NOINLINE ade_real ik_descend(const ik_ctx *c, ade_real q[4])
 {
-    const ade_real e = ik_refine(c, q, ADE_IK_NEWTON, ADE_IK_LAMBDA_MIN);
-    return e <= ADE_IK_ACCEPT_M ? ik_closest(c, q, e) : e;
+    ade_real J[24];
+    const ade_real e = ik_refine(c, q, ADE_IK_NEWTON, ADE_IK_LAMBDA_MIN, J);
+    return e <= ADE_IK_ACCEPT_M ? ik_closest(c, q, e, J) : e;
+}
+
+/* Projected Levenberg-Marquardt from q (in place; the fallback). Returns the distance (m). */
+static ADE_NOINLINE ade_real ik_lm(const ik_ctx *c, ade_real q[4])
+{
+    ade_real J[24];
+    return ik_refine(c, q, ADE_IK_LM, ADE_IK_LAMBDA0, J);
 }
 
 /* q of branch b at pan t1 (the closed-form branch, recomputed) */
@@ -852,7 +897,7 @@ static ADE_NOINLINE ade_real ik_finish(const ik_ctx *c, const ik_best *best, ade
     for (done = 0u; cb >= ADE_IK_BIG && (cand = ik_least(best, ADE_REAL_MAX, done)) >= 0;) {
         done |= 1u << cand;
         ik_recall(c, best->tf[cand], cand, q);
-        e = ik_refine(c, q, ADE_IK_LM, ADE_IK_LAMBDA0);
+        e = ik_lm(c, q);
         if (e < err) {
             err = e;
             copy_n(qb, q, 4);
@@ -862,7 +907,7 @@ static ADE_NOINLINE ade_real ik_finish(const ik_ctx *c, const ik_best *best, ade
         }
     }
     copy_n(q, qb, 4);
-    return err < ADE_REAL_MAX ? err : ik_refine(c, q, ADE_IK_LM, ADE_IK_LAMBDA0);
+    return err < ADE_REAL_MAX ? err : ik_lm(c, q);
 }
 
 ade_status ade_ik(ade_arm arm, const ade_real target[3], const ade_real q_seed[4],
@@ -898,7 +943,10 @@ ade_status ade_ik(ade_arm arm, const ade_real target[3], const ade_real q_seed[4
     }
     copy_n(q, c.seed, 4); /* the tracking start: the local answer from the seed bounds the search */
     err = ik_descend(&c, q);
-    ik_search(&c, &best, err <= ADE_IK_ACCEPT_M ? seed_cost(&c, q) : ADE_IK_BIG);
+    {
+        const ade_real c_local = err <= ADE_IK_ACCEPT_M ? seed_cost(&c, q) : ADE_IK_BIG;
+        ik_search(&c, &best, c_local, c_local < ADE_IK_BIG && ik_inside(q, ADE_R(2.0) * ADE_SQRT(c_local)));
+    }
     err = ik_finish(&c, &best, q, err);
     if (far > ADE_IK_FAR) {
         err = far_distance(&c, q, far);

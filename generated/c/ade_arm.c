@@ -730,8 +730,19 @@ ade_status ade_check_limits(ade_arm arm, const ade_real q[4])
 #define ADE_IK_BRENT 0 /* evaluations of the Brent minimisation in the pan, per refined branch
                          * (0: off, -0.8 KiB of .text; closeness to the seed then suffers: docs/c-ik.md) */
 #endif
+/* Size-optimised builds (-Os: GCC and Clang define __OPTIMIZE_SIZE__) take the compact variants: libm
+ * atan2 in the search, and the small helpers of the branch evaluation out of line. */
 #ifndef ADE_IK_FAST_ATAN2
+#if defined(__OPTIMIZE_SIZE__)
+#define ADE_IK_FAST_ATAN2 0
+#else
 #define ADE_IK_FAST_ATAN2 1 /* 1: polynomial atan2 in the branch evaluation (fewer instructions, +0.2 KiB) */
+#endif
+#endif
+#if defined(__OPTIMIZE_SIZE__)
+#define IK_SMALL ADE_NOINLINE
+#else
+#define IK_SMALL
 #endif
 #ifndef ADE_IK_REFINE
 #define ADE_IK_REFINE 4 /* branches refined (the most promising first) */
@@ -832,7 +843,7 @@ typedef struct {
 
 #define IK_FEASIBLE(v) ((v) <= ADE_IK_FEAS_EPS)
 
-static ADE_NOINLINE ade_real limit_excess(ade_real x, ade_real lo, ade_real hi)
+static IK_SMALL ade_real limit_excess(ade_real x, ade_real lo, ade_real hi)
 {
     if (x < lo) {
         return lo - x;
@@ -845,7 +856,7 @@ static ADE_NOINLINE ade_real limit_excess(ade_real x, ade_real lo, ade_real hi)
 
 /* x (an atan2 result, in [-pi, pi]) or x -/+ 2 pi: the in-limit one (every joint range is narrower
  * than 2 pi, so there is at most one), else the one nearest the limits. */
-static ADE_NOINLINE ade_real wrap_joint(ade_real x, ade_real lo, ade_real hi)
+static IK_SMALL ade_real wrap_joint(ade_real x, ade_real lo, ade_real hi)
 {
     const ade_real y = x < lo ? x + ADE_TWO_PI : x - ADE_TWO_PI;
     return limit_excess(y, lo, hi) < limit_excess(x, lo, hi) ? y : x;
@@ -877,7 +888,7 @@ static ade_real ik_atan2(ade_real y, ade_real x)
 #endif
 
 /* Clamp *a to [-1, 1]; return the excess. */
-static ADE_NOINLINE ade_real clamp_unit(ade_real *a)
+static IK_SMALL ade_real clamp_unit(ade_real *a)
 {
     if (*a > ADE_R(1.0)) {
         const ade_real e = *a - ADE_R(1.0);
@@ -892,7 +903,7 @@ static ADE_NOINLINE ade_real clamp_unit(ade_real *a)
     return ADE_R(0.0);
 }
 
-static ADE_NOINLINE ade_real clamp_joint(ade_real x, int j)
+static IK_SMALL ade_real clamp_joint(ade_real x, int j)
 {
     return x < ik_lo[j] ? ik_lo[j] : (x > ik_hi[j] ? ik_hi[j] : x);
 }

@@ -221,13 +221,24 @@ static void ik_pz_affine(ade_real c3, ade_real s3, ade_real a[3])
     a[2] = p[0] * c3 + p[1] * s3 + p[2] - a[0];
 }
 
+/* Branch b of a pan whose theta4 (or theta3) is out of its limits: infeasible, so the remaining
+ * angles are not computed (their atan2 are most of a pan's cost); the seed's stand in for them, and
+ * the violation v counts the excesses known (a lower bound, which only orders the fallback's starts). */
+static void ik_skip(const ik_ctx *c, ik_pan *p, int b, ade_real th4, ade_real v)
+{
+    p->q[b][0] = c->seed[1];
+    p->q[b][1] = c->seed[2];
+    p->q[b][2] = th4;
+    p->v[b] = v;
+}
+
 /* All four closed-form branches (bit 0: theta4 sign, bit 1: theta3 sign) at pan t1 (cos c1, sin s1),
  * sharing theta4 and, by pairs, theta3. cos/sin of theta4 and theta3 follow algebraically from the
  * acos arguments (cos(beta -/+ alpha) with cos alpha = a). */
 static void ik_eval_pan(const ik_ctx *c, ade_real c1, ade_real s1, ik_pan *p)
 {
     ade_real k[4];
-    int i4, i3, j;
+    int i4, i3;
     ik_const_left(k); /* model constants only: folded by the compiler */
     {
         const ade_real r4 = ADE_SQRT(k[1] * k[1] + k[2] * k[2]); /* |(k1, k2)| */
@@ -244,7 +255,14 @@ static void ik_eval_pan(const ik_ctx *c, ade_real c1, ade_real s1, ik_pan *p)
             const ade_real c4 = cb4 * a4 - sb4 * sa;
             const ade_real s4 = sb4 * a4 + cb4 * sa;
             const ade_real th4 = wrap_joint(ik_atan2(s4, c4), ik_lo[3], ik_hi[3]);
+            const ade_real x4 = limit_excess(th4, ik_lo[3], ik_hi[3]);
             ade_real plane[3], a3, v3, sa3, cg = ADE_R(1.0), sg = ADE_R(0.0);
+            if (!IK_FEASIBLE(x4)) { /* theta4 out of its limits: the pair is infeasible whatever theta2, theta3 */
+                for (i3 = 0; i3 < 2; ++i3) {
+                    ik_skip(c, p, i4 | (i3 << 1), th4, v4 + x4);
+                }
+                continue;
+            }
             ik_plane_left(c4, s4, plane);
             {
                 const ade_real r3 = ADE_SQRT(plane[0] * plane[0] + plane[1] * plane[1]);
@@ -265,15 +283,19 @@ static void ik_eval_pan(const ik_ctx *c, ade_real c1, ade_real s1, ik_pan *p)
                 const ade_real c3 = cg * a3 - sg * sb;
                 const ade_real s3 = sg * a3 + cg * sb;
                 ade_real p2[2], v = v4 + v3;
+                const ade_real th3 = wrap_joint(ik_atan2(s3, c3), ik_lo[2], ik_hi[2]);
+                const ade_real x3 = limit_excess(th3, ik_lo[2], ik_hi[2]);
+                if (!IK_FEASIBLE(x3)) {
+                    ik_skip(c, p, b, th4, v + x4 + x3);
+                    p->q[b][1] = th3;
+                    continue;
+                }
                 ik_p2xy_left(c3, s3, c4, s4, p2);
                 /* theta2 = angle from (p_2x, p_2y) to (u_x, -u_z) */
                 p->q[b][0] = wrap_joint(ik_atan2(p2[0] * (-uz) - p2[1] * ux, p2[0] * ux - p2[1] * uz), ik_lo[1], ik_hi[1]);
-                p->q[b][1] = wrap_joint(ik_atan2(s3, c3), ik_lo[2], ik_hi[2]);
+                p->q[b][1] = th3;
                 p->q[b][2] = th4;
-                for (j = 1; j < 4; ++j) {
-                    v += limit_excess(p->q[b][j - 1], ik_lo[j], ik_hi[j]);
-                }
-                p->v[b] = v;
+                p->v[b] = v + x4 + x3 + limit_excess(p->q[b][0], ik_lo[1], ik_hi[1]);
             }
         }
     }

@@ -1074,12 +1074,20 @@ static void ik_visit_n2(const ik_ctx *c, ade_real n2, ik_best *best, ik_pan *p)
     }
 }
 
+/* nonzero if a solution with joint j at limit l could cost less than bound: (seed_j - l)^2 < bound */
+static int ik_limit_near(const ik_ctx *c, int j, ade_real l, ade_real bound)
+{
+    const ade_real d = c->seed[j] - l;
+    return d * d < bound;
+}
+
 /* The closed-form critical pans within the window: theta4 at each limit and at both edges of its
  * domain (|u|^2 = k0 +/- r4: the arm's reach at that pan is extremal), theta3 at each limit (then
  * |p_2|^2 + 2 delta p_2z = |t|^2 - delta^2 is affine in (c4, s4): two theta4, each with two pans).
- * Solutions that are isolated points with joints at limits are exactly here. inside: see ik_search
- * (the limits' pans are skipped). */
-static ADE_NOINLINE void ik_critical(const ik_ctx *c, ik_best *best, ik_pan *p, int inside)
+ * Solutions that are isolated points with joints at limits are exactly here. A solution with joint j
+ * at limit l costs at least (seed_j - l)^2, so a limit's pans are skipped when that is no less than
+ * ``bound``, the least cost found so far. */
+static ADE_NOINLINE void ik_critical(const ik_ctx *c, ik_best *best, ik_pan *p, ade_real bound)
 {
     ade_real k[4], r4, a[3];
     int i, s;
@@ -1087,15 +1095,18 @@ static ADE_NOINLINE void ik_critical(const ik_ctx *c, ik_best *best, ik_pan *p, 
     r4 = ADE_SQRT(k[1] * k[1] + k[2] * k[2]);
     for (i = 0; i < 2; ++i) {
         const ade_real l4 = i ? ik_hi[3] : ik_lo[3];
-        if (!inside) {
+        if (ik_limit_near(c, 3, l4, bound)) {
             ik_visit_n2(c, k[0] + k[1] * ADE_COS(l4) + k[2] * ADE_SIN(l4), best, p);
         }
         ik_visit_n2(c, k[0] + (i ? r4 : -r4), best, p);
     }
-    for (i = 0; i < 2 && !inside; ++i) {
+    for (i = 0; i < 2; ++i) {
         const ade_real l3 = i ? ik_hi[2] : ik_lo[2];
         const ade_real t2 = c->target[0] * c->target[0] + c->target[1] * c->target[1] + c->target[2] * c->target[2];
         ade_real ca, cb, cr, n, d;
+        if (!ik_limit_near(c, 2, l3, bound)) {
+            continue;
+        }
         ik_pz_affine(ADE_COS(l3), ADE_SIN(l3), a);
         /* ca c4 + cb s4 = cr */
         ca = k[1] + ADE_R(2.0) * k[3] * a[1];
@@ -1307,24 +1318,19 @@ static int ik_least(const ik_best *best, ade_real bound, unsigned done)
     return pick;
 }
 
-/* nonzero if every joint of q is more than ``margin`` (rad) inside its limits */
-static ADE_NOINLINE int ik_inside(const ade_real q[4], ade_real margin)
+/* the least of c0 and the branches' objectives */
+static ade_real ik_least_cost(const ik_best *best, ade_real c0)
 {
-    int j;
-    for (j = 0; j < 4; ++j) {
-        if (!(q[j] - ik_lo[j] > margin) || !(ik_hi[j] - q[j] > margin)) {
-            return 0;
-        }
+    int b;
+    for (b = 0; b < 4; ++b) {
+        c0 = best->f[b] < c0 ? best->f[b] : c0;
     }
-    return 1;
+    return c0;
 }
 
 /* The whole search (see the top of this section) into *best. c_local: the cost of the local answer
- * (ik_descend from the seed), ADE_IK_BIG if there is none; inside: nonzero if every joint of that
- * answer is more than 2 sqrt(c_local) from its limits. Any better solution is within sqrt(c_local) of
- * the seed, so within 2 sqrt(c_local) of the local answer: then no joint of it is at a limit, and the
- * critical pans of the limits cannot hold it. */
-static ADE_NOINLINE void ik_search(ik_ctx *c, ik_best *best, ade_real c_local, int inside)
+ * (ik_descend from the seed), ADE_IK_BIG if there is none. */
+static ADE_NOINLINE void ik_search(ik_ctx *c, ik_best *best, ade_real c_local)
 {
     ik_pan p;
     ade_real s1 = c->seed[0], h, c0 = c_local;
@@ -1338,9 +1344,7 @@ static ADE_NOINLINE void ik_search(ik_ctx *c, ik_best *best, ade_real c_local, i
     c->hi = ik_hi[0];
     if (!(c_local < ADE_IK_BIG)) { /* no local answer: the seed's pan gives the bound */
         (void)ik_visit(c, clamp_joint(s1, 0), best, &p, -1);
-        for (b = 0; b < 4; ++b) {
-            c0 = best->f[b] < c0 ? best->f[b] : c0;
-        }
+        c0 = ik_least_cost(best, c0);
     }
     if (c0 < ADE_IK_BIG) { /* only pans within sqrt(c0) of the seed's can do better */
         const ade_real r = ADE_SQRT(c0);
@@ -1348,7 +1352,7 @@ static ADE_NOINLINE void ik_search(ik_ctx *c, ik_best *best, ade_real c_local, i
         c->hi = s1 + r < c->hi ? s1 + r : c->hi;
     }
     h = ik_grid(c, best, ADE_IK_SAMPLES, &p);
-    ik_critical(c, best, &p, inside);
+    ik_critical(c, best, &p, ik_least_cost(best, c0));
     if (ik_least(best, ADE_IK_BIG, done) < 0) { /* no in-limit point: narrow feasible pan intervals, look closer */
         h = ik_grid(c, best, ADE_IK_DENSE, &p);
     }
@@ -1678,7 +1682,7 @@ ade_status ade_ik(ade_arm arm, const ade_real target[3], const ade_real q_seed[4
     err = ik_descend(&c, q);
     {
         const ade_real c_local = err <= ADE_IK_ACCEPT_M ? seed_cost(&c, q) : ADE_IK_BIG;
-        ik_search(&c, &best, c_local, c_local < ADE_IK_BIG && ik_inside(q, ADE_R(2.0) * ADE_SQRT(c_local)));
+        ik_search(&c, &best, c_local);
     }
     err = ik_finish(&c, &best, q, err);
     if (far > ADE_IK_FAR) {

@@ -1208,7 +1208,7 @@ static ADE_NOINLINE ade_real ik_grid(const ik_ctx *c, ik_best *best, int samples
     int n = (int)(width / hmax) + 2, k;
     ade_real h, t = c->lo;
     unsigned prev;
-    n = n < 3 ? 3 : (n > samples ? samples : n);
+    n = n < 2 ? 2 : (n > samples ? samples : n);
     h = width / (ade_real)(n - 1);
     (void)ik_visit(c, t, best, p, -1);
     prev = ik_feasible_mask(p);

@@ -705,18 +705,24 @@ ade_status ade_check_limits(ade_arm arm, const ade_real q[4])
  * theta4: k0 + k1 c4 + k2 s4 = |u|^2 (branch bit 0), theta3: P c3 + S s3 + R = u_y (branch bit 1),
  * theta2: (u_x, -u_z) = RotZ(theta2) (p_2x, p_2y). The in-limit solutions form four curves q_b(t1);
  * the one closest to the seed (sum of squared joint differences, the "cost") is searched:
- *   1. the seed's pan: the best cost c0 found there bounds the search to the pan window
- *      |t1 - seed_1| < sqrt(c0) (the cost of any q is at least (t1 - seed_1)^2). A seed next to a
- *      solution (tracking) thus only searches a narrow window: that is the fast path, and the bound
- *      is its fallback criterion (a wider window is searched whenever c0 is larger);
+ *   0. the tracking start: Newton (damped least squares) steps from the seed itself onto the curve,
+ *      then steps along it (step 4) to a local minimum of the cost, c_local;
+ *   1. the window: any q costs at least (t1 - seed_1)^2, so only pans with |t1 - seed_1| < sqrt(c0)
+ *      can do better, c0 being c_local, or else the best cost at the seed's pan. A seed next to a
+ *      solution thus searches a narrow window (sampled at its two ends): that is the fast path, and
+ *      the bound is its fallback criterion (a wider window is searched whenever c0 is larger);
  *   2. a pan grid over the window, the four branches of a pan evaluated together (shared theta4 and,
- *      by pairs, theta3), plus the closed-form pans where theta4 or theta3 sits exactly at a limit or
- *      theta4 at the edge of its domain (isolated solutions with joints at limits live there), plus
- *      the crossings of a joint limit between grid samples, located by regula falsi;
- *   3. Brent's minimisation (parabolic steps, golden fallback) of the best branches' cost around
- *      their best point;
- *   4. the answer, snapped into the limits, polished by Newton (damped least squares) steps and
- *      accepted if its error is within ADE_IK_TOL_M less the rounding bound of the error itself.
+ *      by pairs, theta3; a branch whose theta4 or theta3 leaves the limits is not evaluated further),
+ *      plus the closed-form pans where theta4 or theta3 sits exactly at a limit (isolated solutions
+ *      with joints at limits live there; a limit whose (seed_j - limit)^2 is above the best cost so
+ *      far is skipped) or theta4 at the edge of its domain; optionally the crossings of a joint limit
+ *      between grid samples (regula falsi) and Brent's minimisation in the pan;
+ *   3. the candidates: the best sample of each branch, in cost order, while its cost is below
+ *      ADE_IK_REFINE_RATIO times the best refined cost (c_local to begin with);
+ *   4. each candidate polished onto the curve by Newton steps, then moved along the curve's tangent
+ *      (the null vector of the position Jacobian) by Newton steps on the cost, with the curve's
+ *      curvature estimated by secants; the lowest cost wins, accepted if its error is within
+ *      ADE_IK_TOL_M less the rounding bound of the error itself.
  * With no in-limit solution at all, projected Levenberg-Marquardt from each branch's least violating
  * point gives the closest configuration (ADE_E_UNREACHABLE). */
 

@@ -84,9 +84,10 @@ ade_status ade_point(ade_arm arm, const ade_real target[3], int solution, ade_re
  * q_seed: current joint angles (rad, finite; may be outside the limits). Among the solutions within
  * the joint limits (4 joints, 3 equations: a one-parameter family, parametrised by the pan angle,
  * with 4 closed-form branches per pan angle) returns the one closest to q_seed (sum of squared joint
- * differences): a bounded search over the pan window that can hold a closer solution (|pan - seed pan|
- * < sqrt(cost at the seed's pan): narrow when tracking), including the pans where a joint sits
- * exactly at a limit, then Newton steps along the solution curve towards the seed (a local minimum
+ * differences): Newton steps from q_seed onto the solution curve and along it give a local answer;
+ * its cost bounds the pan window that can hold a closer solution (|pan - seed pan| < sqrt(cost):
+ * narrow when tracking), which is searched, including the pans where a joint sits exactly at a
+ * limit; the best candidates are moved along the solution curve towards the seed (a local minimum
  * of that distance; docs/c-ik.md).
  *   ADE_OK: q_out within the limits, *pos_err_m = |p_T(q_out) - target| <= ADE_IK_TOL_M less the
  *     rounding bound of that error (so in float, the error measured in double is within ADE_IK_TOL_M too).

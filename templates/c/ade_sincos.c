@@ -1,0 +1,102 @@
+/* ==== Fused sine and cosine (hand-written C: templates/c/ade_sincos.c, included verbatim by
+ * ade_arm.c.j2 and ade_dynamics.c.j2; the error bound is proven in docs/kernels.md) ====
+ *
+ * ade_sincos(x, &s, &c) computes sin x and cos x with one range reduction and no libm call for
+ * |x| <= ADE_SC_MAX (every joint angle; that is the hot path of each generated body):
+ *   1. quadrant k = nearest integer of x 2/pi;
+ *   2. r = x - k pi/2, |r| <= pi/4 (plus a rounding sliver), with pi/2 split Cody-Waite style into
+ *      parts whose products with k are exact up to ADE_SC_MAX, so r is accurate to about one ulp;
+ *   3. sin r and cos r by their Taylor polynomials (terms up to r^15 / r^16 in double, r^9 / r^10
+ *      in float), evaluated by Horner's rule in r^2;
+ *   4. (sin x, cos x) = (sin r, cos r), (cos r, -sin r), (-sin r, -cos r), (-cos r, sin r) for
+ *      k mod 4 = 0, 1, 2, 3.
+ * Beyond ADE_SC_MAX (or for a NaN), where the split is no longer exact, it falls back to libm.
+ * Absolute error, any finite x: <= 4e-16 in double, <= 3e-7 in float on the polynomial path
+ * (docs/kernels.md; tests/test_c_sincos.py checks it). Constants only: no table, no .data/.bss. */
+
+#define ADE_SC_TWO_OVER_PI ADE_R(0.6366197723675814) /* 2/pi, rounded: k may be off by one only
+                                                        * where |r| is pi/4 to a rounding sliver */
+#define ADE_SC_HALF ADE_R(0.5)
+#ifdef ADE_SINGLE_PRECISION
+/* pi/2 = PIO2_1 + PIO2_2 + PIO2_3 (+5.1e-14): PIO2_1 and PIO2_2 have 8 significant bits each, so
+ * k PIO2_1 and k PIO2_2 are exact for |k| < 2^16; |x| <= ADE_SC_MAX keeps |k| <= 20861. */
+#define ADE_SC_MAX ADE_R(32768.0)
+#define ADE_SC_PIO2_1 ADE_R(1.5703125)
+#define ADE_SC_PIO2_2 ADE_R(0.0004825592041015625)
+#define ADE_SC_PIO2_3 ADE_R(1.2675908465098473e-06)
+#define ADE_SC_REDUCE(x, kf) ((((x) - (kf) * ADE_SC_PIO2_1) - (kf) * ADE_SC_PIO2_2) - (kf) * ADE_SC_PIO2_3)
+/* Taylor coefficients (-1)^n / (2n+1)! and (-1)^n / (2n)!, rounded to float */
+#define ADE_SC_S3 ADE_R(-0.16666666666666666)   /* -1/3! */
+#define ADE_SC_S5 ADE_R(0.008333333333333333)   /* +1/5! */
+#define ADE_SC_S7 ADE_R(-0.0001984126984126984) /* -1/7! */
+#define ADE_SC_S9 ADE_R(2.7557319223985893e-06) /* +1/9!; first term left out: r^11/11! <= 2e-9 */
+#define ADE_SC_C4 ADE_R(0.041666666666666664)   /* +1/4! */
+#define ADE_SC_C6 ADE_R(-0.001388888888888889)  /* -1/6! */
+#define ADE_SC_C8 ADE_R(2.48015873015873e-05)   /* +1/8! */
+#define ADE_SC_C10 ADE_R(-2.755731922398589e-07) /* -1/10!; first term left out: r^12/12! <= 2e-10 */
+/* sin r = r + r^3 SIN_POLY(r^2), cos r = 1 - r^2/2 + r^4 COS_POLY(r^2) */
+#define ADE_SC_SIN_POLY(z) (ADE_SC_S3 + (z) * (ADE_SC_S5 + (z) * (ADE_SC_S7 + (z) * ADE_SC_S9)))
+#define ADE_SC_COS_POLY(z) (ADE_SC_C4 + (z) * (ADE_SC_C6 + (z) * (ADE_SC_C8 + (z) * ADE_SC_C10)))
+#else
+/* pi/2 = PIO2_1 + PIO2_2 (+3.5e-27): PIO2_1 has 33 significant bits, so k PIO2_1 is exact for
+ * |k| < 2^20; |x| <= ADE_SC_MAX keeps |k| <= 333774. */
+#define ADE_SC_MAX ADE_R(524288.0)
+#define ADE_SC_PIO2_1 ADE_R(1.5707963267341256)
+#define ADE_SC_PIO2_2 ADE_R(6.077100506506192e-11)
+#define ADE_SC_REDUCE(x, kf) (((x) - (kf) * ADE_SC_PIO2_1) - (kf) * ADE_SC_PIO2_2)
+/* Taylor coefficients (-1)^n / (2n+1)! and (-1)^n / (2n)!, rounded to double */
+#define ADE_SC_S3 ADE_R(-0.16666666666666666)    /* -1/3! */
+#define ADE_SC_S5 ADE_R(0.008333333333333333)    /* +1/5! */
+#define ADE_SC_S7 ADE_R(-0.0001984126984126984)  /* -1/7! */
+#define ADE_SC_S9 ADE_R(2.7557319223985893e-06)  /* +1/9! */
+#define ADE_SC_S11 ADE_R(-2.505210838544172e-08) /* -1/11! */
+#define ADE_SC_S13 ADE_R(1.6059043836821613e-10) /* +1/13! */
+#define ADE_SC_S15 ADE_R(-7.647163731819816e-13) /* -1/15!; first term left out: r^17/17! <= 5e-17 */
+#define ADE_SC_C4 ADE_R(0.041666666666666664)    /* +1/4! */
+#define ADE_SC_C6 ADE_R(-0.001388888888888889)   /* -1/6! */
+#define ADE_SC_C8 ADE_R(2.48015873015873e-05)    /* +1/8! */
+#define ADE_SC_C10 ADE_R(-2.755731922398589e-07) /* -1/10! */
+#define ADE_SC_C12 ADE_R(2.08767569878681e-09)   /* +1/12! */
+#define ADE_SC_C14 ADE_R(-1.1470745597729725e-11) /* -1/14! */
+#define ADE_SC_C16 ADE_R(4.779477332387385e-14)  /* +1/16!; first term left out: r^18/18! <= 3e-18 */
+#define ADE_SC_SIN_POLY(z) (ADE_SC_S3 + (z) * (ADE_SC_S5 + (z) * (ADE_SC_S7 + (z) * (ADE_SC_S9 + \
+                            (z) * (ADE_SC_S11 + (z) * (ADE_SC_S13 + (z) * ADE_SC_S15))))))
+#define ADE_SC_COS_POLY(z) (ADE_SC_C4 + (z) * (ADE_SC_C6 + (z) * (ADE_SC_C8 + (z) * (ADE_SC_C10 + \
+                            (z) * (ADE_SC_C12 + (z) * (ADE_SC_C14 + (z) * ADE_SC_C16))))))
+#endif
+
+/* *s = sin x, *c = cos x (x in rad; any x, finite or not: a NaN or an infinity gives NaNs) */
+static void ade_sincos(ade_real x, ade_real *s, ade_real *c)
+{
+    if (x >= -ADE_SC_MAX && x <= ADE_SC_MAX) {
+        const ade_real y = x * ADE_SC_TWO_OVER_PI;
+        /* round half away from zero (the conversion truncates); |k| <= 333774 fits an int32_t */
+        const int32_t k = (int32_t)(y >= ADE_R(0.0) ? y + ADE_SC_HALF : y - ADE_SC_HALF);
+        const ade_real kf = (ade_real)k;
+        const ade_real r = ADE_SC_REDUCE(x, kf);
+        const ade_real z = r * r;
+        const ade_real sr = r + (r * z) * ADE_SC_SIN_POLY(z);
+        const ade_real cr = (ADE_R(1.0) - ADE_SC_HALF * z) + (z * z) * ADE_SC_COS_POLY(z);
+        switch ((uint32_t)k & 3u) { /* k mod 4, also for k < 0 (conversion to unsigned is modular) */
+        case 0u:
+            *s = sr;
+            *c = cr;
+            break;
+        case 1u:
+            *s = cr;
+            *c = -sr;
+            break;
+        case 2u:
+            *s = -sr;
+            *c = -cr;
+            break;
+        default:
+            *s = -cr;
+            *c = sr;
+            break;
+        }
+    } else {
+        *s = ADE_SIN(x); /* rare path: |x| beyond the exact split */
+        *c = ADE_COS(x);
+    }
+}

@@ -18,8 +18,9 @@ from typing import Mapping
 
 import sympy as sp
 
-from derive.emit.cprinter import AdePrinter
+from derive.emit.cprinter import AdePrinter, fuse_joint_trig
 from derive.model.parse import ArmModel
+from derive.native.resources import templates_dir
 from derive.symbolic import dynamics as dyn
 from derive.symbolic.arms import mirror_map_of
 from derive.symbolic.inertia import link_bodies
@@ -59,15 +60,17 @@ def _source(sym: sp.Symbol, model: ArmModel) -> str:
 
 def _body(exprs: list[sp.Expr], outputs: list[str], inputs: list[tuple[sp.Symbol, str]], names: dict) -> dict:
     """CSE the expressions (model symbols as named constants) into a straight-line C body.
-    ``names`` maps a zero-valued model number to 0: C may not drop 0.0 * x (IEEE), SymPy may."""
-    flat = [sp.sympify(e).xreplace(names) for e in exprs]
+    ``names`` maps a zero-valued model number to 0: C may not drop 0.0 * x (IEEE), SymPy may.
+    Each joint's sine and cosine come from one ade_sincos call (cprinter.fuse_joint_trig)."""
+    inits = dict(inputs)
+    flat, trig = fuse_joint_trig([sp.sympify(e).xreplace(names) for e in exprs], [(q, inits[q]) for q in Q])
     temps, reduced = sp.cse(flat, symbols=sp.numbered_symbols("t"), order="canonical")
     used: set = set()
     for _, e in temps:
         used |= e.free_symbols
     for e in reduced:
         used |= e.free_symbols
-    return {"inputs": [(str(s), init) for s, init in inputs if s in used],
+    return {"trig": list(trig), "inputs": [(str(s), init) for s, init in inputs if s in used],
             "temps": [(str(t), _PRINTER.doprint(e)) for t, e in temps],
             "outputs": [(o, _PRINTER.doprint(e)) for o, e in zip(outputs, reduced)]}
 
@@ -100,7 +103,8 @@ def _context(left: ArmModel, right: ArmModel) -> dict[str, object]:
     constants = [{"name": const_name(s), "value": f"ADE_R({values[s]!r})", "comment": _source(s, model)}
                  for s in symbols if s in used]
     mm = mirror_map_of(left, right)
-    return {"dyn": {"constants": constants, **bodies, "signs": [int(v) for v in mm.joint_signs],
+    return {"ade_sincos_c": (templates_dir() / "c" / "ade_sincos.c").read_text(encoding="utf-8"),
+            "dyn": {"constants": constants, **bodies, "signs": [int(v) for v in mm.joint_signs],
                     "qneg": [i for i, v in enumerate(mm.joint_signs) if v < 0],
                     "mneg": [4 * r + c for r in range(4) for c in range(4)
                              if mm.joint_signs[r] * mm.joint_signs[c] < 0],

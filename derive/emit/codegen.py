@@ -32,7 +32,7 @@ import sympy as sp
 
 from derive.version import __version__
 from derive.emit.c_dynamics import dynamics_context
-from derive.emit.cprinter import AdePrinter
+from derive.emit.cprinter import AdePrinter, SinCos, fuse_joint_trig
 from derive.symbolic import gravity as grav
 from derive.symbolic import kinematics as kin
 from derive.numeric import api as numeric
@@ -44,7 +44,7 @@ from derive.emit.c_sensors import sensors_context
 from derive.symbolic.symbols import COM, DISTANCES, FRAME_ORIGIN, G, LINK_NAMES, MASS, PAYLOAD, Q, model_symbols, parameter_values
 
 #: Bump when the generated C changes for a reason other than the model data.
-GENERATOR_VERSION = f"derive {__version__} / codegen c-3"
+GENERATOR_VERSION = f"derive {__version__} / codegen c-4"
 TEMPLATE_DIR = templates_dir() / "c"
 #: How generated files name the shipped model data.
 SHIPPED_FILE = "derive/model/data/model.toml"
@@ -53,7 +53,7 @@ SHIPPED_FILE = "derive/model/data/model.toml"
 OUTPUT_FILES = ("ade_arm.h", "ade_arm.c", "CMakeLists.txt", "Makefile", "ade_armConfig.cmake.in", "ade_arm.pc.in")
 #: Hand-written C that ade_arm.c.j2 includes verbatim (context key: the file name with '.' -> '_'):
 #: plain C files, so that editors, formatters and analyzers see C; the template keeps what it generates.
-HAND_WRITTEN_C = ("ik_search.c",)
+HAND_WRITTEN_C = ("ik_search.c", "ade_sincos.c")
 #: Further translation units of the same library, each rendered from templates/c/<name>.j2 with the
 #: context its function returns (merged over the main spec), and declared in ade_arm.h through a
 #: header fragment templates/c/<stem>.h.j2. Separate units keep the firmware budget of ade_arm.o
@@ -135,11 +135,13 @@ def constants(arm: str | ArmModel) -> list[Constant]:
 
 @dataclass(frozen=True)
 class Body:
-    """A straight-line C body: local inputs, CSE temporaries, and output assignments."""
+    """A straight-line C body: fused joint sines/cosines (ade_sincos calls), local inputs, CSE
+    temporaries, and output assignments."""
 
     inputs: tuple[tuple[str, str], ...]
     temps: tuple[tuple[str, str], ...]
     outputs: tuple[tuple[str, str], ...]
+    trig: tuple[SinCos, ...] = ()
 
 
 def _to_c_symbols(arm: str, exprs: list[sp.Expr]) -> list[sp.Expr]:
@@ -148,8 +150,10 @@ def _to_c_symbols(arm: str, exprs: list[sp.Expr]) -> list[sp.Expr]:
 
 
 def make_body(arm: str, exprs: list[sp.Expr], outputs: list[str], inputs: list[tuple[sp.Symbol, str]]) -> Body:
-    """CSE the expressions (model numbers as named constants) into a C body."""
-    flat = _to_c_symbols(arm, exprs)
+    """CSE the expressions (model numbers as named constants) into a C body; the sine and cosine of
+    each joint angle among ``inputs`` come from one ade_sincos call (cprinter.fuse_joint_trig)."""
+    inits = dict(inputs)
+    flat, trig = fuse_joint_trig(_to_c_symbols(arm, exprs), [(q, inits[q]) for q in Q if q in inits])
     temps, reduced = sp.cse(flat, symbols=sp.numbered_symbols("t"), order="canonical")
     used: set[sp.Symbol] = set()
     for _, e in temps:
@@ -157,7 +161,7 @@ def make_body(arm: str, exprs: list[sp.Expr], outputs: list[str], inputs: list[t
     for e in reduced:
         used |= e.free_symbols
     ins = tuple((str(s), init) for s, init in inputs if s in used and str(s) != init)
-    return Body(ins, tuple((str(t), c_code(e)) for t, e in temps), tuple((o, c_code(e)) for o, e in zip(outputs, reduced)))
+    return Body(ins, tuple((str(t), c_code(e)) for t, e in temps), tuple((o, c_code(e)) for o, e in zip(outputs, reduced)), trig)
 
 
 def nested_trig(m: sp.Matrix, extra: tuple[sp.Symbol, ...] = ()) -> sp.Matrix:

@@ -2,17 +2,19 @@
  * ade_arm.c -- kinematics, gravity, pointing and IK of the two 4-DOF ADE arms (IntRoLab Johnny-0).
  *
  * GENERATED FILE -- do not edit. Regenerate with `derive all` (templates/c/ade_arm.c.j2).
- * Generator: derive 0.1.0 / codegen c-3
+ * Generator: derive 0.1.0 / codegen c-4
  * Model data (derive/model/data/model.toml) sha256: ebaefc23cfe5b312d2d2f5c89bc836944f0d140ca80da9a9e72098f93368a729
  *
  * Expression bodies: the SymPy expressions of derive.symbolic.kinematics, derive.symbolic.gravity and derive.symbolic.pointing
- * after common-subexpression elimination (sympy.cse); t<n> are the shared subexpressions.
+ * after common-subexpression elimination (sympy.cse); t<n> are the shared subexpressions, s<i> / c<i>
+ * the sine / cosine of joint i, computed together by one ade_sincos call (below).
  * See ade_arm.h for the contract of every public function.
  */
 #include "ade_arm.h"
 
 #include <math.h>
 #include <stddef.h>
+#include <stdint.h>
 
 #ifdef ADE_SINGLE_PRECISION
 #define ADE_R(x) x##f
@@ -152,47 +154,144 @@
  *   (the joint limits map onto each other). */
 #define ADE_MIRROR_AXIS 1
 
+/* ==== Fused sine and cosine (hand-written C: templates/c/ade_sincos.c, included verbatim by
+ * ade_arm.c.j2 and ade_dynamics.c.j2; the error bound is proven in docs/kernels.md) ====
+ *
+ * ade_sincos(x, &s, &c) computes sin x and cos x with one range reduction and no libm call for
+ * |x| <= ADE_SC_MAX (every joint angle; that is the hot path of each generated body):
+ *   1. quadrant k = nearest integer of x 2/pi;
+ *   2. r = x - k pi/2, |r| <= pi/4 (plus a rounding sliver), with pi/2 split Cody-Waite style into
+ *      parts whose products with k are exact up to ADE_SC_MAX, so r is accurate to about one ulp;
+ *   3. sin r and cos r by their Taylor polynomials (terms up to r^15 / r^16 in double, r^9 / r^10
+ *      in float), evaluated by Horner's rule in r^2;
+ *   4. (sin x, cos x) = (sin r, cos r), (cos r, -sin r), (-sin r, -cos r), (-cos r, sin r) for
+ *      k mod 4 = 0, 1, 2, 3.
+ * Beyond ADE_SC_MAX (or for a NaN), where the split is no longer exact, it falls back to libm.
+ * Absolute error, any finite x: <= 4e-16 in double, <= 3e-7 in float on the polynomial path
+ * (docs/kernels.md; tests/test_c_sincos.py checks it). Constants only: no table, no .data/.bss. */
+
+#define ADE_SC_TWO_OVER_PI ADE_R(0.6366197723675814) /* 2/pi, rounded: k may be off by one only
+                                                        * where |r| is pi/4 to a rounding sliver */
+#define ADE_SC_HALF ADE_R(0.5)
+#ifdef ADE_SINGLE_PRECISION
+/* pi/2 = PIO2_1 + PIO2_2 + PIO2_3 (+5.1e-14): PIO2_1 and PIO2_2 have 8 significant bits each, so
+ * k PIO2_1 and k PIO2_2 are exact for |k| < 2^16; |x| <= ADE_SC_MAX keeps |k| <= 20861. */
+#define ADE_SC_MAX ADE_R(32768.0)
+#define ADE_SC_PIO2_1 ADE_R(1.5703125)
+#define ADE_SC_PIO2_2 ADE_R(0.0004825592041015625)
+#define ADE_SC_PIO2_3 ADE_R(1.2675908465098473e-06)
+#define ADE_SC_REDUCE(x, kf) ((((x) - (kf) * ADE_SC_PIO2_1) - (kf) * ADE_SC_PIO2_2) - (kf) * ADE_SC_PIO2_3)
+/* Taylor coefficients (-1)^n / (2n+1)! and (-1)^n / (2n)!, rounded to float */
+#define ADE_SC_S3 ADE_R(-0.16666666666666666)   /* -1/3! */
+#define ADE_SC_S5 ADE_R(0.008333333333333333)   /* +1/5! */
+#define ADE_SC_S7 ADE_R(-0.0001984126984126984) /* -1/7! */
+#define ADE_SC_S9 ADE_R(2.7557319223985893e-06) /* +1/9!; first term left out: r^11/11! <= 2e-9 */
+#define ADE_SC_C4 ADE_R(0.041666666666666664)   /* +1/4! */
+#define ADE_SC_C6 ADE_R(-0.001388888888888889)  /* -1/6! */
+#define ADE_SC_C8 ADE_R(2.48015873015873e-05)   /* +1/8! */
+#define ADE_SC_C10 ADE_R(-2.755731922398589e-07) /* -1/10!; first term left out: r^12/12! <= 2e-10 */
+/* sin r = r + r^3 SIN_POLY(r^2), cos r = 1 - r^2/2 + r^4 COS_POLY(r^2) */
+#define ADE_SC_SIN_POLY(z) (ADE_SC_S3 + (z) * (ADE_SC_S5 + (z) * (ADE_SC_S7 + (z) * ADE_SC_S9)))
+#define ADE_SC_COS_POLY(z) (ADE_SC_C4 + (z) * (ADE_SC_C6 + (z) * (ADE_SC_C8 + (z) * ADE_SC_C10)))
+#else
+/* pi/2 = PIO2_1 + PIO2_2 (+3.5e-27): PIO2_1 has 33 significant bits, so k PIO2_1 is exact for
+ * |k| < 2^20; |x| <= ADE_SC_MAX keeps |k| <= 333774. */
+#define ADE_SC_MAX ADE_R(524288.0)
+#define ADE_SC_PIO2_1 ADE_R(1.5707963267341256)
+#define ADE_SC_PIO2_2 ADE_R(6.077100506506192e-11)
+#define ADE_SC_REDUCE(x, kf) (((x) - (kf) * ADE_SC_PIO2_1) - (kf) * ADE_SC_PIO2_2)
+/* Taylor coefficients (-1)^n / (2n+1)! and (-1)^n / (2n)!, rounded to double */
+#define ADE_SC_S3 ADE_R(-0.16666666666666666)    /* -1/3! */
+#define ADE_SC_S5 ADE_R(0.008333333333333333)    /* +1/5! */
+#define ADE_SC_S7 ADE_R(-0.0001984126984126984)  /* -1/7! */
+#define ADE_SC_S9 ADE_R(2.7557319223985893e-06)  /* +1/9! */
+#define ADE_SC_S11 ADE_R(-2.505210838544172e-08) /* -1/11! */
+#define ADE_SC_S13 ADE_R(1.6059043836821613e-10) /* +1/13! */
+#define ADE_SC_S15 ADE_R(-7.647163731819816e-13) /* -1/15!; first term left out: r^17/17! <= 5e-17 */
+#define ADE_SC_C4 ADE_R(0.041666666666666664)    /* +1/4! */
+#define ADE_SC_C6 ADE_R(-0.001388888888888889)   /* -1/6! */
+#define ADE_SC_C8 ADE_R(2.48015873015873e-05)    /* +1/8! */
+#define ADE_SC_C10 ADE_R(-2.755731922398589e-07) /* -1/10! */
+#define ADE_SC_C12 ADE_R(2.08767569878681e-09)   /* +1/12! */
+#define ADE_SC_C14 ADE_R(-1.1470745597729725e-11) /* -1/14! */
+#define ADE_SC_C16 ADE_R(4.779477332387385e-14)  /* +1/16!; first term left out: r^18/18! <= 3e-18 */
+#define ADE_SC_SIN_POLY(z) (ADE_SC_S3 + (z) * (ADE_SC_S5 + (z) * (ADE_SC_S7 + (z) * (ADE_SC_S9 + \
+                            (z) * (ADE_SC_S11 + (z) * (ADE_SC_S13 + (z) * ADE_SC_S15))))))
+#define ADE_SC_COS_POLY(z) (ADE_SC_C4 + (z) * (ADE_SC_C6 + (z) * (ADE_SC_C8 + (z) * (ADE_SC_C10 + \
+                            (z) * (ADE_SC_C12 + (z) * (ADE_SC_C14 + (z) * ADE_SC_C16))))))
+#endif
+
+/* *s = sin x, *c = cos x (x in rad; any x, finite or not: a NaN or an infinity gives NaNs) */
+static void ade_sincos(ade_real x, ade_real *s, ade_real *c)
+{
+    if (x >= -ADE_SC_MAX && x <= ADE_SC_MAX) {
+        const ade_real y = x * ADE_SC_TWO_OVER_PI;
+        /* round half away from zero (the conversion truncates); |k| <= 333774 fits an int32_t */
+        const int32_t k = (int32_t)(y >= ADE_R(0.0) ? y + ADE_SC_HALF : y - ADE_SC_HALF);
+        const ade_real kf = (ade_real)k;
+        const ade_real r = ADE_SC_REDUCE(x, kf);
+        const ade_real z = r * r;
+        const ade_real sr = r + (r * z) * ADE_SC_SIN_POLY(z);
+        const ade_real cr = (ADE_R(1.0) - ADE_SC_HALF * z) + (z * z) * ADE_SC_COS_POLY(z);
+        switch ((uint32_t)k & 3u) { /* k mod 4, also for k < 0 (conversion to unsigned is modular) */
+        case 0u:
+            *s = sr;
+            *c = cr;
+            break;
+        case 1u:
+            *s = cr;
+            *c = -sr;
+            break;
+        case 2u:
+            *s = -sr;
+            *c = -cr;
+            break;
+        default:
+            *s = -cr;
+            *c = sr;
+            break;
+        }
+    } else {
+        *s = ADE_SIN(x); /* rare path: |x| beyond the exact split */
+        *c = ADE_COS(x);
+    }
+}
+
 /* ==== Generated bodies, left arm ==== */
 
 /* 0_4T(q), top three rows, row-major (derive.symbolic.kinematics.fk) */
 static void fk_left(const ade_real q[4], ade_real T[12])
 {
-    const ade_real theta1 = q[0];
-    const ade_real theta2 = q[1];
-    const ade_real theta3 = q[2];
-    const ade_real theta4 = q[3];
-    const ade_real t0 = ADE_COS(theta4);
-    const ade_real t1 = ADE_SIN(theta1);
-    const ade_real t2 = ADE_SIN(theta3);
-    const ade_real t3 = t1*t2;
-    const ade_real t4 = ADE_SIN(theta4);
-    const ade_real t5 = ADE_COS(theta1);
-    const ade_real t6 = ADE_SIN(theta2);
-    const ade_real t7 = t5*t6;
-    const ade_real t8 = ADE_COS(theta2);
-    const ade_real t9 = ADE_COS(theta3);
-    const ade_real t10 = t5*t9;
-    const ade_real t11 = t4*t8;
-    const ade_real t12 = t1*t9;
-    const ade_real t13 = t2*t5;
-    const ade_real t14 = t13*t8;
-    const ade_real t15 = ADE_LEFT_A3*t8;
-    const ade_real t16 = t1*t6;
-    const ade_real t17 = t0*t8;
-    const ade_real t18 = t6*t9;
-    const ade_real t19 = t2*t6;
-    T[0] = -t0*t3 + t0*t5*t8*t9 - t4*t7;
-    T[1] = -t0*t7 + t1*t2*t4 - t10*t11;
-    T[2] = -t12 - t14;
-    T[3] = ADE_LEFT_A3*t3 - ADE_LEFT_D2*t1 - ADE_LEFT_D3*t7 + ADE_LEFT_D4*t12 + ADE_LEFT_D4*t14 - t10*t15;
-    T[4] = t0*t13 + t12*t17 - t16*t4;
-    T[5] = -t0*t16 - t11*t12 - t13*t4;
-    T[6] = -t3*t8 + t5*t9;
-    T[7] = -ADE_LEFT_A3*t13 + ADE_LEFT_D2*t5 - ADE_LEFT_D3*t16 + ADE_LEFT_D4*t1*t2*t8 - ADE_LEFT_D4*t10 - t12*t15;
-    T[8] = -t0*t18 - t11;
-    T[9] = -t17 + t18*t4;
-    T[10] = t19;
-    T[11] = ADE_LEFT_A3*t6*t9 - ADE_LEFT_D3*t8 - ADE_LEFT_D4*t19;
+    ade_real s1, c1;
+    ade_real s2, c2;
+    ade_real s3, c3;
+    ade_real s4, c4;
+    ade_sincos(q[0], &s1, &c1);
+    ade_sincos(q[1], &s2, &c2);
+    ade_sincos(q[2], &s3, &c3);
+    ade_sincos(q[3], &s4, &c4);
+    const ade_real t0 = c1*s2;
+    const ade_real t1 = s1*s3;
+    const ade_real t2 = c1*c3;
+    const ade_real t3 = c2*s4;
+    const ade_real t4 = c3*s1;
+    const ade_real t5 = c1*s3;
+    const ade_real t6 = ADE_LEFT_A3*c2;
+    const ade_real t7 = s1*s2;
+    const ade_real t8 = c2*c4;
+    const ade_real t9 = s2*s3;
+    T[0] = c1*c2*c3*c4 - c4*t1 - s4*t0;
+    T[1] = -c4*t0 + s1*s3*s4 - t2*t3;
+    T[2] = -c2*t5 - t4;
+    T[3] = ADE_LEFT_A3*s1*s3 - ADE_LEFT_D2*s1 - ADE_LEFT_D3*t0 + ADE_LEFT_D4*c1*c2*s3 + ADE_LEFT_D4*c3*s1 - t2*t6;
+    T[4] = c4*t5 - s4*t7 + t4*t8;
+    T[5] = -c4*t7 - s4*t5 - t3*t4;
+    T[6] = -c2*t1 + t2;
+    T[7] = -ADE_LEFT_A3*t5 + ADE_LEFT_D2*c1 - ADE_LEFT_D3*t7 + ADE_LEFT_D4*c2*s1*s3 - ADE_LEFT_D4*t2 - t4*t6;
+    T[8] = -c3*c4*s2 - t3;
+    T[9] = c3*s2*s4 - t8;
+    T[10] = t9;
+    T[11] = ADE_LEFT_A3*c3*s2 - ADE_LEFT_D3*c2 - ADE_LEFT_D4*t9;
 }
 
 /* top rows of A 4_TT for a homogeneous A (top rows given): 0_TT = 0_4T 4_TT (derive.symbolic.kinematics.where) */
@@ -256,64 +355,60 @@ static void pos_left(const ade_real q[4], ade_real p[3])
  * seen from frame i's origin, and J[12 + 4 r + i] = (z_i)_r, joint i's axis, both in the base frame */
 static void jac_axes_left(const ade_real q[4], ade_real J[24])
 {
-    const ade_real theta1 = q[0];
-    const ade_real theta2 = q[1];
-    const ade_real theta3 = q[2];
-    const ade_real theta4 = q[3];
-    const ade_real t0 = ADE_SIN(theta1);
-    const ade_real t1 = ADE_SIN(theta2);
-    const ade_real t2 = ADE_COS(theta1);
-    const ade_real t3 = t1*t2;
-    const ade_real t4 = ADE_SIN(theta3);
-    const ade_real t5 = ADE_COS(theta3);
-    const ade_real t6 = t2*t5;
-    const ade_real t7 = ADE_COS(theta2);
-    const ade_real t8 = ADE_LEFT_A3*t7;
-    const ade_real t9 = t0*t5;
-    const ade_real t10 = ADE_COS(theta4);
-    const ade_real t11 = ADE_LEFT_TOOL_X*t10;
-    const ade_real t12 = ADE_SIN(theta4);
-    const ade_real t13 = ADE_LEFT_TOOL_X*t12;
-    const ade_real t14 = ADE_LEFT_TOOL_Y*t10;
-    const ade_real t15 = t4*t7;
-    const ade_real t16 = t15*t2;
-    const ade_real t17 = ADE_LEFT_TOOL_Y*t12;
-    const ade_real t18 = -ADE_LEFT_TOOL_X*t10*t2*t5*t7 - ADE_LEFT_TOOL_Y*t0*t12*t4 + ADE_LEFT_TOOL_Z*t16 + ADE_LEFT_TOOL_Z*t9 + t0*t11*t4 + t13*t3 + t14*t3 + t17*t6*t7;
-    const ade_real t19 = -ADE_LEFT_A3*t0*t4 - ADE_LEFT_D4*t0*t5 - ADE_LEFT_D4*t2*t4*t7 + t18 + t6*t8;
-    const ade_real t20 = ADE_LEFT_D3*t3 + t19;
-    const ade_real t21 = t0*t1;
-    const ade_real t22 = t0*t15;
-    const ade_real t23 = -ADE_LEFT_TOOL_X*t0*t10*t5*t7 - ADE_LEFT_TOOL_X*t10*t2*t4 - ADE_LEFT_TOOL_Z*t2*t5 + ADE_LEFT_TOOL_Z*t22 + t13*t21 + t14*t21 + t17*t2*t4 + t17*t7*t9;
-    const ade_real t24 = ADE_LEFT_A3*t2*t4 - ADE_LEFT_D4*t0*t4*t7 + ADE_LEFT_D4*t6 + t23 + t8*t9;
-    const ade_real t25 = ADE_LEFT_D3*t21 + t24;
-    const ade_real t26 = t1*t4;
-    const ade_real t27 = -ADE_LEFT_TOOL_Y*t1*t12*t5 - ADE_LEFT_TOOL_Z*t1*t4 + t1*t11*t5 + t13*t7 + t14*t7;
-    const ade_real t28 = -ADE_LEFT_A3*t1*t5 + ADE_LEFT_D4*t26 + t27;
-    const ade_real t29 = -ADE_LEFT_D3*t7 - t28;
-    J[0] = -ADE_LEFT_D2*t0 - t20;
-    J[1] = -t20;
-    J[2] = -t19;
-    J[3] = -t18;
-    J[4] = ADE_LEFT_D2*t2 - t25;
-    J[5] = -t25;
-    J[6] = -t24;
-    J[7] = -t23;
-    J[8] = t29;
-    J[9] = t29;
-    J[10] = -t28;
-    J[11] = -t27;
+    ade_real s1, c1;
+    ade_real s2, c2;
+    ade_real s3, c3;
+    ade_real s4, c4;
+    ade_sincos(q[0], &s1, &c1);
+    ade_sincos(q[1], &s2, &c2);
+    ade_sincos(q[2], &s3, &c3);
+    ade_sincos(q[3], &s4, &c4);
+    const ade_real t0 = c1*s2;
+    const ade_real t1 = c1*c3;
+    const ade_real t2 = ADE_LEFT_A3*c2;
+    const ade_real t3 = c3*s1;
+    const ade_real t4 = ADE_LEFT_TOOL_X*s4;
+    const ade_real t5 = ADE_LEFT_TOOL_X*c4;
+    const ade_real t6 = ADE_LEFT_TOOL_Y*c4;
+    const ade_real t7 = c2*s3;
+    const ade_real t8 = c1*t7;
+    const ade_real t9 = ADE_LEFT_TOOL_Y*s4;
+    const ade_real t10 = -ADE_LEFT_TOOL_X*c1*c2*c3*c4 - ADE_LEFT_TOOL_Y*s1*s3*s4 + ADE_LEFT_TOOL_Z*t3 + ADE_LEFT_TOOL_Z*t8 + c2*t1*t9 + s1*s3*t5 + t0*t4 + t0*t6;
+    const ade_real t11 = -ADE_LEFT_A3*s1*s3 - ADE_LEFT_D4*c1*c2*s3 - ADE_LEFT_D4*c3*s1 + t1*t2 + t10;
+    const ade_real t12 = ADE_LEFT_D3*t0 + t11;
+    const ade_real t13 = s1*s2;
+    const ade_real t14 = s1*t7;
+    const ade_real t15 = -ADE_LEFT_TOOL_X*c1*c4*s3 - ADE_LEFT_TOOL_X*c2*c3*c4*s1 - ADE_LEFT_TOOL_Z*c1*c3 + ADE_LEFT_TOOL_Z*t14 + c1*s3*t9 + c2*t3*t9 + t13*t4 + t13*t6;
+    const ade_real t16 = ADE_LEFT_A3*c1*s3 - ADE_LEFT_D4*c2*s1*s3 + ADE_LEFT_D4*t1 + t15 + t2*t3;
+    const ade_real t17 = ADE_LEFT_D3*t13 + t16;
+    const ade_real t18 = s2*s3;
+    const ade_real t19 = -ADE_LEFT_TOOL_Y*c3*s2*s4 - ADE_LEFT_TOOL_Z*s2*s3 + c2*t4 + c2*t6 + c3*s2*t5;
+    const ade_real t20 = -ADE_LEFT_A3*c3*s2 + ADE_LEFT_D4*t18 + t19;
+    const ade_real t21 = -ADE_LEFT_D3*c2 - t20;
+    J[0] = -ADE_LEFT_D2*s1 - t12;
+    J[1] = -t12;
+    J[2] = -t11;
+    J[3] = -t10;
+    J[4] = ADE_LEFT_D2*c1 - t17;
+    J[5] = -t17;
+    J[6] = -t16;
+    J[7] = -t15;
+    J[8] = t21;
+    J[9] = t21;
+    J[10] = -t20;
+    J[11] = -t19;
     J[12] = ADE_R(0.0);
-    J[13] = -t0;
-    J[14] = t3;
-    J[15] = -t16 - t9;
+    J[13] = -s1;
+    J[14] = t0;
+    J[15] = -t3 - t8;
     J[16] = ADE_R(0.0);
-    J[17] = t2;
-    J[18] = t21;
-    J[19] = t2*t5 - t22;
+    J[17] = c1;
+    J[18] = t13;
+    J[19] = t1 - t14;
     J[20] = ADE_R(1.0);
     J[21] = ADE_R(0.0);
-    J[22] = t7;
-    J[23] = t26;
+    J[22] = c2;
+    J[23] = t18;
 }
 
 /* base-form Jacobian (derive.symbolic.kinematics.jacobian_base): column i = [z_i x (p_T - o_i); z_i],
@@ -334,31 +429,28 @@ static void jac_left(const ade_real q[4], ade_real J[24])
 /* holding torque tau = dV/dq (derive.symbolic.gravity.gravity_torque) */
 static void gravity_left(const ade_real q[4], ade_real payload_kg, ade_real tau[4])
 {
-    const ade_real theta2 = q[1];
-    const ade_real theta3 = q[2];
-    const ade_real theta4 = q[3];
+    ade_real s2, c2;
+    ade_real s3, c3;
+    ade_real s4, c4;
+    ade_sincos(q[1], &s2, &c2);
+    ade_sincos(q[2], &s3, &c3);
+    ade_sincos(q[3], &s4, &c4);
     const ade_real m_payload = payload_kg;
-    const ade_real t0 = ADE_SIN(theta2);
-    const ade_real t1 = ADE_LEFT_G*ADE_LEFT_M_TILT;
-    const ade_real t2 = ADE_LEFT_G*ADE_LEFT_M_FOREARM;
-    const ade_real t3 = ADE_LEFT_G*ADE_LEFT_M_ROLL;
-    const ade_real t4 = ADE_LEFT_G*m_payload;
-    const ade_real t5 = ADE_SIN(theta4);
-    const ade_real t6 = ADE_LEFT_C_FOREARM_X*t2 + ADE_LEFT_TOOL_X*t4;
-    const ade_real t7 = ADE_COS(theta4);
-    const ade_real t8 = ADE_LEFT_C_FOREARM_Y*t2 + ADE_LEFT_TOOL_Y*t4;
-    const ade_real t9 = t5*t6 + t7*t8;
-    const ade_real t10 = ADE_COS(theta2);
-    const ade_real t11 = ADE_SIN(theta3);
-    const ade_real t12 = ADE_LEFT_D4*ADE_LEFT_G;
-    const ade_real t13 = ADE_LEFT_C_FOREARM_Z*t2 - ADE_LEFT_C_ROLL_Y*t3 - ADE_LEFT_M_FOREARM*t12 + m_payload*(ADE_LEFT_G*ADE_LEFT_TOOL_Z - t12);
-    const ade_real t14 = ADE_COS(theta3);
-    const ade_real t15 = t5*t8 - t6*t7;
-    const ade_real t16 = ADE_LEFT_A3*t2 + ADE_LEFT_A3*t4 + ADE_LEFT_C_ROLL_X*t3;
+    const ade_real t0 = ADE_LEFT_G*ADE_LEFT_M_TILT;
+    const ade_real t1 = ADE_LEFT_G*ADE_LEFT_M_FOREARM;
+    const ade_real t2 = ADE_LEFT_G*ADE_LEFT_M_ROLL;
+    const ade_real t3 = ADE_LEFT_G*m_payload;
+    const ade_real t4 = ADE_LEFT_C_FOREARM_Y*t1 + ADE_LEFT_TOOL_Y*t3;
+    const ade_real t5 = ADE_LEFT_C_FOREARM_X*t1 + ADE_LEFT_TOOL_X*t3;
+    const ade_real t6 = c4*t4 + s4*t5;
+    const ade_real t7 = ADE_LEFT_D4*ADE_LEFT_G;
+    const ade_real t8 = ADE_LEFT_C_FOREARM_Z*t1 - ADE_LEFT_C_ROLL_Y*t2 - ADE_LEFT_M_FOREARM*t7 + m_payload*(ADE_LEFT_G*ADE_LEFT_TOOL_Z - t7);
+    const ade_real t9 = -c4*t5 + s4*t4;
+    const ade_real t10 = ADE_LEFT_A3*t1 + ADE_LEFT_A3*t3 + ADE_LEFT_C_ROLL_X*t2;
     tau[0] = ADE_R(0.0);
-    tau[1] = t0*(-ADE_LEFT_C_ROLL_Z*t3 + ADE_LEFT_C_TILT_Y*t1 + ADE_LEFT_D3*t2 + ADE_LEFT_D3*t3 + ADE_LEFT_D3*t4 + t9) + t10*(-ADE_LEFT_C_TILT_X*t1 + t11*t13 + t14*(t15 + t16));
-    tau[2] = t0*(t11*(-t16 - t5*t8 + t6*t7) + t13*t14);
-    tau[3] = t0*t14*t9 + t10*t15;
+    tau[1] = c2*(-ADE_LEFT_C_TILT_X*t0 + c3*(t10 + t9) + s3*t8) + s2*(-ADE_LEFT_C_ROLL_Z*t2 + ADE_LEFT_C_TILT_Y*t0 + ADE_LEFT_D3*t1 + ADE_LEFT_D3*t2 + ADE_LEFT_D3*t3 + t6);
+    tau[2] = s2*(c3*t8 + s3*(c4*t5 - s4*t4 - t10));
+    tau[3] = c2*t9 + c3*s2*t6;
 }
 
 /* pointing, solution 1 (derive.symbolic.pointing.pointing) */

@@ -2,7 +2,7 @@
  * ade_arm.h -- kinematics, gravity, pointing and IK of the two 4-DOF ADE arms (IntRoLab Johnny-0).
  *
  * GENERATED FILE -- do not edit. Regenerate with `derive all` (templates/c/ade_arm.h.j2).
- * Generator: derive 0.1.0 / codegen c-3
+ * Generator: derive 0.1.0 / codegen c-4
  * Model data (derive/model/data/model.toml) sha256: ebaefc23cfe5b312d2d2f5c89bc836944f0d140ca80da9a9e72098f93368a729
  *
  * C99; needs only <math.h> (libm). No heap, no I/O, no global mutable state, re-entrant,

@@ -2,11 +2,12 @@
  * ade_dynamics.c -- rigid-body dynamics of the two 4-DOF ADE arms (IntRoLab Johnny-0).
  *
  * GENERATED FILE -- do not edit. Regenerate with `derive all` (templates/c/ade_dynamics.c.j2).
- * Generator: derive 0.1.0 / codegen c-3
+ * Generator: derive 0.1.0 / codegen c-4
  * Model data (derive/data/model.toml) sha256: ebaefc23cfe5b312d2d2f5c89bc836944f0d140ca80da9a9e72098f93368a729
  *
  * Bodies: the left arm's recursive Newton-Euler expressions (derive/symbolic/dynamics.py) after
- * common-subexpression elimination (t<n>: shared subexpressions, 294 in all). The right arm
+ * common-subexpression elimination (t<n>: shared subexpressions, 276 in all; s<i> / c<i>: the
+ * sine / cosine of joint i, from one ade_sincos call). The right arm
  * goes through the sagittal mirror: with S = diag(-1, 1, -1, 1),
  * tau_right(q, qd, qdd) = S tau_left(S q, S qd, S qdd), M_right(q) = S M_left(S q) S.
  * See ade_arm.h for the contract of every public function; docs/dynamics.md for the model.
@@ -15,6 +16,7 @@
 
 #include <math.h>
 #include <stddef.h>
+#include <stdint.h>
 
 #ifdef ADE_SINGLE_PRECISION
 #define ADE_R(x) x##f
@@ -110,13 +112,119 @@ static void to_left(ade_arm arm, const ade_real *src, ade_real dst[4])
     mirror_vec(arm, dst);
 }
 
+/* ==== Fused sine and cosine (hand-written C: templates/c/ade_sincos.c, included verbatim by
+ * ade_arm.c.j2 and ade_dynamics.c.j2; the error bound is proven in docs/kernels.md) ====
+ *
+ * ade_sincos(x, &s, &c) computes sin x and cos x with one range reduction and no libm call for
+ * |x| <= ADE_SC_MAX (every joint angle; that is the hot path of each generated body):
+ *   1. quadrant k = nearest integer of x 2/pi;
+ *   2. r = x - k pi/2, |r| <= pi/4 (plus a rounding sliver), with pi/2 split Cody-Waite style into
+ *      parts whose products with k are exact up to ADE_SC_MAX, so r is accurate to about one ulp;
+ *   3. sin r and cos r by their Taylor polynomials (terms up to r^15 / r^16 in double, r^9 / r^10
+ *      in float), evaluated by Horner's rule in r^2;
+ *   4. (sin x, cos x) = (sin r, cos r), (cos r, -sin r), (-sin r, -cos r), (-cos r, sin r) for
+ *      k mod 4 = 0, 1, 2, 3.
+ * Beyond ADE_SC_MAX (or for a NaN), where the split is no longer exact, it falls back to libm.
+ * Absolute error, any finite x: <= 4e-16 in double, <= 3e-7 in float on the polynomial path
+ * (docs/kernels.md; tests/test_c_sincos.py checks it). Constants only: no table, no .data/.bss. */
+
+#define ADE_SC_TWO_OVER_PI ADE_R(0.6366197723675814) /* 2/pi, rounded: k may be off by one only
+                                                        * where |r| is pi/4 to a rounding sliver */
+#define ADE_SC_HALF ADE_R(0.5)
+#ifdef ADE_SINGLE_PRECISION
+/* pi/2 = PIO2_1 + PIO2_2 + PIO2_3 (+5.1e-14): PIO2_1 and PIO2_2 have 8 significant bits each, so
+ * k PIO2_1 and k PIO2_2 are exact for |k| < 2^16; |x| <= ADE_SC_MAX keeps |k| <= 20861. */
+#define ADE_SC_MAX ADE_R(32768.0)
+#define ADE_SC_PIO2_1 ADE_R(1.5703125)
+#define ADE_SC_PIO2_2 ADE_R(0.0004825592041015625)
+#define ADE_SC_PIO2_3 ADE_R(1.2675908465098473e-06)
+#define ADE_SC_REDUCE(x, kf) ((((x) - (kf) * ADE_SC_PIO2_1) - (kf) * ADE_SC_PIO2_2) - (kf) * ADE_SC_PIO2_3)
+/* Taylor coefficients (-1)^n / (2n+1)! and (-1)^n / (2n)!, rounded to float */
+#define ADE_SC_S3 ADE_R(-0.16666666666666666)   /* -1/3! */
+#define ADE_SC_S5 ADE_R(0.008333333333333333)   /* +1/5! */
+#define ADE_SC_S7 ADE_R(-0.0001984126984126984) /* -1/7! */
+#define ADE_SC_S9 ADE_R(2.7557319223985893e-06) /* +1/9!; first term left out: r^11/11! <= 2e-9 */
+#define ADE_SC_C4 ADE_R(0.041666666666666664)   /* +1/4! */
+#define ADE_SC_C6 ADE_R(-0.001388888888888889)  /* -1/6! */
+#define ADE_SC_C8 ADE_R(2.48015873015873e-05)   /* +1/8! */
+#define ADE_SC_C10 ADE_R(-2.755731922398589e-07) /* -1/10!; first term left out: r^12/12! <= 2e-10 */
+/* sin r = r + r^3 SIN_POLY(r^2), cos r = 1 - r^2/2 + r^4 COS_POLY(r^2) */
+#define ADE_SC_SIN_POLY(z) (ADE_SC_S3 + (z) * (ADE_SC_S5 + (z) * (ADE_SC_S7 + (z) * ADE_SC_S9)))
+#define ADE_SC_COS_POLY(z) (ADE_SC_C4 + (z) * (ADE_SC_C6 + (z) * (ADE_SC_C8 + (z) * ADE_SC_C10)))
+#else
+/* pi/2 = PIO2_1 + PIO2_2 (+3.5e-27): PIO2_1 has 33 significant bits, so k PIO2_1 is exact for
+ * |k| < 2^20; |x| <= ADE_SC_MAX keeps |k| <= 333774. */
+#define ADE_SC_MAX ADE_R(524288.0)
+#define ADE_SC_PIO2_1 ADE_R(1.5707963267341256)
+#define ADE_SC_PIO2_2 ADE_R(6.077100506506192e-11)
+#define ADE_SC_REDUCE(x, kf) (((x) - (kf) * ADE_SC_PIO2_1) - (kf) * ADE_SC_PIO2_2)
+/* Taylor coefficients (-1)^n / (2n+1)! and (-1)^n / (2n)!, rounded to double */
+#define ADE_SC_S3 ADE_R(-0.16666666666666666)    /* -1/3! */
+#define ADE_SC_S5 ADE_R(0.008333333333333333)    /* +1/5! */
+#define ADE_SC_S7 ADE_R(-0.0001984126984126984)  /* -1/7! */
+#define ADE_SC_S9 ADE_R(2.7557319223985893e-06)  /* +1/9! */
+#define ADE_SC_S11 ADE_R(-2.505210838544172e-08) /* -1/11! */
+#define ADE_SC_S13 ADE_R(1.6059043836821613e-10) /* +1/13! */
+#define ADE_SC_S15 ADE_R(-7.647163731819816e-13) /* -1/15!; first term left out: r^17/17! <= 5e-17 */
+#define ADE_SC_C4 ADE_R(0.041666666666666664)    /* +1/4! */
+#define ADE_SC_C6 ADE_R(-0.001388888888888889)   /* -1/6! */
+#define ADE_SC_C8 ADE_R(2.48015873015873e-05)    /* +1/8! */
+#define ADE_SC_C10 ADE_R(-2.755731922398589e-07) /* -1/10! */
+#define ADE_SC_C12 ADE_R(2.08767569878681e-09)   /* +1/12! */
+#define ADE_SC_C14 ADE_R(-1.1470745597729725e-11) /* -1/14! */
+#define ADE_SC_C16 ADE_R(4.779477332387385e-14)  /* +1/16!; first term left out: r^18/18! <= 3e-18 */
+#define ADE_SC_SIN_POLY(z) (ADE_SC_S3 + (z) * (ADE_SC_S5 + (z) * (ADE_SC_S7 + (z) * (ADE_SC_S9 + \
+                            (z) * (ADE_SC_S11 + (z) * (ADE_SC_S13 + (z) * ADE_SC_S15))))))
+#define ADE_SC_COS_POLY(z) (ADE_SC_C4 + (z) * (ADE_SC_C6 + (z) * (ADE_SC_C8 + (z) * (ADE_SC_C10 + \
+                            (z) * (ADE_SC_C12 + (z) * (ADE_SC_C14 + (z) * ADE_SC_C16))))))
+#endif
+
+/* *s = sin x, *c = cos x (x in rad; any x, finite or not: a NaN or an infinity gives NaNs) */
+static void ade_sincos(ade_real x, ade_real *s, ade_real *c)
+{
+    if (x >= -ADE_SC_MAX && x <= ADE_SC_MAX) {
+        const ade_real y = x * ADE_SC_TWO_OVER_PI;
+        /* round half away from zero (the conversion truncates); |k| <= 333774 fits an int32_t */
+        const int32_t k = (int32_t)(y >= ADE_R(0.0) ? y + ADE_SC_HALF : y - ADE_SC_HALF);
+        const ade_real kf = (ade_real)k;
+        const ade_real r = ADE_SC_REDUCE(x, kf);
+        const ade_real z = r * r;
+        const ade_real sr = r + (r * z) * ADE_SC_SIN_POLY(z);
+        const ade_real cr = (ADE_R(1.0) - ADE_SC_HALF * z) + (z * z) * ADE_SC_COS_POLY(z);
+        switch ((uint32_t)k & 3u) { /* k mod 4, also for k < 0 (conversion to unsigned is modular) */
+        case 0u:
+            *s = sr;
+            *c = cr;
+            break;
+        case 1u:
+            *s = cr;
+            *c = -sr;
+            break;
+        case 2u:
+            *s = -sr;
+            *c = -cr;
+            break;
+        default:
+            *s = -cr;
+            *c = sr;
+            break;
+        }
+    } else {
+        *s = ADE_SIN(x); /* rare path: |x| beyond the exact split */
+        *c = ADE_COS(x);
+    }
+}
+
 /* ---- expression bodies (left arm) ---- */
 static void inverse_dynamics_left(const ade_real q[4], const ade_real qd[4], const ade_real qdd[4],
                                   ade_real payload_kg, ade_real tau[4])
 {
-    const ade_real theta2 = q[1];
-    const ade_real theta3 = q[2];
-    const ade_real theta4 = q[3];
+    ade_real s2, c2;
+    ade_real s3, c3;
+    ade_real s4, c4;
+    ade_sincos(q[1], &s2, &c2);
+    ade_sincos(q[2], &s3, &c3);
+    ade_sincos(q[3], &s4, &c4);
     const ade_real dtheta1 = qd[0];
     const ade_real dtheta2 = qd[1];
     const ade_real dtheta3 = qd[2];
@@ -126,340 +234,328 @@ static void inverse_dynamics_left(const ade_real q[4], const ade_real qd[4], con
     const ade_real ddtheta3 = qdd[2];
     const ade_real ddtheta4 = qdd[3];
     const ade_real m_payload = payload_kg;
-    const ade_real t0 = ADE_SIN(theta2);
-    const ade_real t1 = ADE_COS(theta2);
-    const ade_real t2 = ADE_DYN_G*t1;
-    const ade_real t3 = ddtheta1*t0;
-    const ade_real t4 = ADE_DYN_D2*t3;
-    const ade_real t5 = ADE_DYN_M_TILT*(-t2 + t4);
-    const ade_real t6 = ADE_DYN_M_TILT*dtheta2;
-    const ade_real t7 = dtheta1*t1;
-    const ade_real t8 = ADE_DYN_C_TILT_Z*ADE_DYN_M_TILT;
-    const ade_real t9 = ADE_COS(theta3);
-    const ade_real t10 = ADE_SIN(theta3);
-    const ade_real t11 = dtheta1*t0;
-    const ade_real t12 = dtheta2*t9 + t10*t11;
-    const ade_real t13 = -t12;
-    const ade_real t14 = dtheta3 + t7;
-    const ade_real t15 = ADE_DYN_C_ROLL_Y*ADE_DYN_M_ROLL;
-    const ade_real t16 = ADE_DYN_C_ROLL_Z*ADE_DYN_M_ROLL*t13 - t14*t15;
-    const ade_real t17 = (dtheta1*dtheta1);
-    const ade_real t18 = ADE_DYN_D3*(dtheta2*dtheta2) + ADE_DYN_D3*(t0*t0)*t17 + t2 - t4;
-    const ade_real t19 = ADE_DYN_M_ROLL*t18;
-    const ade_real t20 = -dtheta2*t10 + t11*t9;
-    const ade_real t21 = ADE_DYN_C_ROLL_X*ADE_DYN_M_ROLL;
-    const ade_real t22 = ADE_DYN_C_ROLL_Z*ADE_DYN_M_ROLL;
-    const ade_real t23 = t14*t21 - t20*t22;
-    const ade_real t24 = dtheta2*t7;
-    const ade_real t25 = -t24 - t3;
-    const ade_real t26 = ddtheta2*t9 + dtheta3*t20 - t10*t25;
-    const ade_real t27 = -t26;
-    const ade_real t28 = ADE_DYN_M_TILT*ddtheta2;
-    const ade_real t29 = ADE_DYN_C_TILT_X*ADE_DYN_M_TILT;
-    const ade_real t30 = ADE_DYN_C_TILT_Y*ADE_DYN_M_TILT;
-    const ade_real t31 = -t11*t30 + t29*t7;
-    const ade_real t32 = -ddtheta2*t10 + dtheta3*t13 - t25*t9;
-    const ade_real t33 = ADE_COS(theta4);
-    const ade_real t34 = ddtheta4 + t26;
-    const ade_real t35 = ADE_DYN_C_FOREARM_X*ADE_DYN_M_FOREARM;
-    const ade_real t36 = dtheta4 + t12;
-    const ade_real t37 = ADE_DYN_C_FOREARM_Y*ADE_DYN_M_FOREARM + ADE_DYN_TOOL_Y*m_payload;
-    const ade_real t38 = ADE_DYN_TOOL_Z*m_payload;
-    const ade_real t39 = ADE_DYN_C_FOREARM_Z*ADE_DYN_M_FOREARM + t38;
-    const ade_real t40 = ADE_SIN(theta4);
-    const ade_real t41 = -t14*t33 + t20*t40;
-    const ade_real t42 = -t36*t37 + t39*t41;
-    const ade_real t43 = ddtheta1*t1;
-    const ade_real t44 = -dtheta2*t11 + t43;
-    const ade_real t45 = ddtheta3 + t44;
-    const ade_real t46 = dtheta4*t41 - t32*t33 - t40*t45;
-    const ade_real t47 = -t14*t40 - t20*t33;
-    const ade_real t48 = -t35*t41 + t37*t47;
-    const ade_real t49 = ADE_DYN_M_FOREARM + m_payload;
-    const ade_real t50 = (t14*t14);
-    const ade_real t51 = -ADE_DYN_A3*t13 + ADE_DYN_D4*t20;
-    const ade_real t52 = ADE_DYN_D2*t43 + ADE_DYN_G*t0;
-    const ade_real t53 = -ADE_DYN_D3*ddtheta2 + ADE_DYN_D3*t0*t1*t17 - t52;
-    const ade_real t54 = ADE_DYN_D2*t17;
-    const ade_real t55 = -ADE_DYN_D3*t24 + ADE_DYN_D3*t25 - t54;
-    const ade_real t56 = t10*t55 + t53*t9;
-    const ade_real t57 = -ADE_DYN_A3*t50 - ADE_DYN_D4*t45 + t13*t51 - t56;
-    const ade_real t58 = ADE_DYN_A3*t14*t20 - ADE_DYN_A3*t27 + ADE_DYN_D4*t13*t14 + ADE_DYN_D4*t32 + t18;
-    const ade_real t59 = -t33*t58 + t40*t57;
-    const ade_real t60 = t34*t35 + t36*t42 - t39*t46 - t47*t48 + t49*t59;
-    const ade_real t61 = t35*t36 - t39*t47;
-    const ade_real t62 = -dtheta4*t47 + t32*t40 - t33*t45;
-    const ade_real t63 = -t33*t57 - t40*t58;
-    const ade_real t64 = -t34*t37 - t36*t61 + t39*t62 + t41*t48 + t49*t63;
-    const ade_real t65 = t33*t60 + t40*t64;
-    const ade_real t66 = -t52;
-    const ade_real t67 = -t44;
-    const ade_real t68 = -ADE_DYN_C_ROLL_X*ADE_DYN_M_ROLL*t13 + ADE_DYN_C_ROLL_Y*ADE_DYN_M_ROLL*t20;
-    const ade_real t69 = -t10*t53 + t55*t9;
-    const ade_real t70 = -ADE_DYN_M_ROLL*t69;
-    const ade_real t71 = t47*t61;
-    const ade_real t72 = t37*t46;
-    const ade_real t73 = -ADE_DYN_A3*t45 + ADE_DYN_D4*t50 + t20*t51 + t69;
-    const ade_real t74 = t49*t73;
-    const ade_real t75 = t14*t16 - t20*t68 + t21*t45 - t22*t32 + t35*t62 + t41*t42 + t70 - t71 - t72 - t74;
-    const ade_real t76 = -t56;
-    const ade_real t77 = ADE_DYN_M_ROLL*t76;
-    const ade_real t78 = t33*t64;
-    const ade_real t79 = t13*t68 - t14*t23 - t15*t45 + t22*t27 + t40*t60 + t77 - t78;
-    const ade_real t80 = -t10*t75 + t79*t9;
-    const ade_real t81 = ADE_DYN_I_ROLL_ZZ*t45;
-    const ade_real t82 = ADE_DYN_M_TILT*t66;
-    const ade_real t83 = -ADE_DYN_I_TILT_XX*t11 - ADE_DYN_I_TILT_XY*t7 + ADE_DYN_I_TILT_XZ*dtheta2;
-    const ade_real t84 = -ADE_DYN_I_TILT_XZ*t11 - ADE_DYN_I_TILT_YZ*t7 + ADE_DYN_I_TILT_ZZ*dtheta2;
-    const ade_real t85 = ADE_DYN_I_ROLL_YZ*t27;
-    const ade_real t86 = ADE_DYN_I_ROLL_XZ*t32;
-    const ade_real t87 = ADE_DYN_I_ROLL_XX*t20 + ADE_DYN_I_ROLL_XY*t13 + ADE_DYN_I_ROLL_XZ*t14;
-    const ade_real t88 = t13*t87;
-    const ade_real t89 = ADE_DYN_I_ROLL_XY*t20 + ADE_DYN_I_ROLL_YY*t13 + ADE_DYN_I_ROLL_YZ*t14;
-    const ade_real t90 = t20*t89;
-    const ade_real t91 = ADE_DYN_C_ROLL_X*t70;
-    const ade_real t92 = ADE_DYN_C_ROLL_Y*t77;
-    const ade_real t93 = ADE_DYN_A3*(ADE_DYN_C_FOREARM_X*ADE_DYN_M_FOREARM*t62 + t41*t42 - t71 - t72 - t74);
-    const ade_real t94 = ADE_DYN_I_FOREARM_YZ - ADE_DYN_TOOL_Y*t38;
-    const ade_real t95 = (ADE_DYN_TOOL_Z*ADE_DYN_TOOL_Z)*m_payload;
-    const ade_real t96 = ADE_DYN_I_FOREARM_YY + t95;
-    const ade_real t97 = (ADE_DYN_TOOL_Y*ADE_DYN_TOOL_Y)*m_payload;
-    const ade_real t98 = ADE_DYN_I_FOREARM_XX + t95 + t97;
-    const ade_real t99 = ADE_DYN_I_FOREARM_XY*t41 + ADE_DYN_I_FOREARM_XZ*t36 + t47*t98;
-    const ade_real t100 = ADE_DYN_I_FOREARM_ZZ + t97;
-    const ade_real t101 = ADE_DYN_I_FOREARM_XZ*t47 + t100*t36 + t41*t94;
-    const ade_real t102 = ADE_DYN_I_FOREARM_XY*t46 - t101*t47 + t34*t94 - t35*t73 + t36*t99 + t39*t63 + t62*t96;
-    const ade_real t103 = t102*t33;
-    const ade_real t104 = ADE_DYN_I_FOREARM_XY*t47 + t36*t94 + t41*t96;
-    const ade_real t105 = ADE_DYN_I_FOREARM_XY*t62 + ADE_DYN_I_FOREARM_XZ*t34 + t101*t41 - t104*t36 + t37*t73 - t39*t59 + t46*t98;
-    const ade_real t106 = t105*t40;
-    const ade_real t107 = ADE_DYN_D4*(t40*t60 - t78);
-    const ade_real t108 = -ADE_DYN_I_TILT_XY*t11 - ADE_DYN_I_TILT_YY*t7 + ADE_DYN_I_TILT_YZ*dtheta2;
-    const ade_real t109 = -t65;
-    const ade_real t110 = ADE_DYN_I_ROLL_XZ*t20 + ADE_DYN_I_ROLL_YZ*t13 + ADE_DYN_I_ROLL_ZZ*t14;
-    const ade_real t111 = ADE_DYN_I_FOREARM_XZ*t46 + t100*t34 + t104*t47 + t35*t59 - t37*t63 - t41*t99 + t62*t94;
-    const ade_real t112 = -ADE_DYN_A3*t109 - ADE_DYN_C_ROLL_X*t19 + ADE_DYN_C_ROLL_Z*ADE_DYN_M_ROLL*t76 + ADE_DYN_I_ROLL_XY*t32 + ADE_DYN_I_ROLL_YY*t27 + ADE_DYN_I_ROLL_YZ*t45 - t110*t20 - t111 + t14*t87;
-    const ade_real t113 = ADE_DYN_C_ROLL_Y*t19 - ADE_DYN_C_ROLL_Z*t70 + ADE_DYN_D4*t109 + ADE_DYN_I_ROLL_XX*t32 + ADE_DYN_I_ROLL_XY*t27 + ADE_DYN_I_ROLL_XZ*t45 + t102*t40 - t105*t33 + t110*t13 - t14*t89;
-    tau[0] = -ADE_DYN_D2*(-t0*(ADE_DYN_C_TILT_X*t28 + dtheta2*(-ADE_DYN_C_TILT_Y*t6 - t7*t8) + t11*t31 + t13*t16 - t15*t32 - t19 - t20*t23 + t21*t27 - t25*t8 + t5 + t65) + t1*(-ADE_DYN_C_TILT_Y*t28 + ADE_DYN_C_TILT_Z*ADE_DYN_M_TILT*t67 + ADE_DYN_M_TILT*t66 - dtheta2*(ADE_DYN_C_TILT_X*t6 + t11*t8) - t31*t7 - t80)) + ADE_DYN_I_PAN_ZZ*ddtheta1 - t0*(-ADE_DYN_C_TILT_Z*t5 + ADE_DYN_D3*(-t10*t79 - t75*t9) + ADE_DYN_I_TILT_XX*t25 + ADE_DYN_I_TILT_XY*t67 + ADE_DYN_I_TILT_XZ*ddtheta2 - dtheta2*t108 + t10*t112 - t113*t9 - t30*t54 - t7*t84) - t1*(ADE_DYN_C_TILT_Z*t82 + ADE_DYN_I_TILT_XY*t25 + ADE_DYN_I_TILT_YY*t67 + ADE_DYN_I_TILT_YZ*ddtheta2 + dtheta2*t83 + t103 + t106 + t107 + t11*t84 + t29*t54 - t81 - t85 - t86 + t88 - t90 - t91 + t92 - t93);
-    tau[1] = ADE_DYN_C_TILT_X*t5 - ADE_DYN_C_TILT_Y*t82 + ADE_DYN_D3*t80 + ADE_DYN_I_TILT_XZ*t25 + ADE_DYN_I_TILT_YZ*t67 + ADE_DYN_I_TILT_ZZ*ddtheta2 - t10*t113 - t108*t11 - t112*t9 + t7*t83;
-    tau[2] = -t103 - t106 - t107 + t81 + t85 + t86 - t88 + t90 + t91 - t92 + t93;
-    tau[3] = t111;
+    const ade_real t0 = ADE_DYN_G*c2;
+    const ade_real t1 = ddtheta1*s2;
+    const ade_real t2 = ADE_DYN_D2*t1;
+    const ade_real t3 = ADE_DYN_M_TILT*(-t0 + t2);
+    const ade_real t4 = ADE_DYN_M_TILT*dtheta2;
+    const ade_real t5 = c2*dtheta1;
+    const ade_real t6 = ADE_DYN_C_TILT_Z*ADE_DYN_M_TILT;
+    const ade_real t7 = dtheta1*s2;
+    const ade_real t8 = c3*dtheta2 + s3*t7;
+    const ade_real t9 = -t8;
+    const ade_real t10 = dtheta3 + t5;
+    const ade_real t11 = ADE_DYN_C_ROLL_Y*ADE_DYN_M_ROLL;
+    const ade_real t12 = ADE_DYN_C_ROLL_Z*ADE_DYN_M_ROLL*t9 - t10*t11;
+    const ade_real t13 = (dtheta1*dtheta1);
+    const ade_real t14 = ADE_DYN_D3*(dtheta2*dtheta2) + ADE_DYN_D3*(s2*s2)*t13 + t0 - t2;
+    const ade_real t15 = ADE_DYN_M_ROLL*t14;
+    const ade_real t16 = c3*t7 - dtheta2*s3;
+    const ade_real t17 = ADE_DYN_C_ROLL_X*ADE_DYN_M_ROLL;
+    const ade_real t18 = ADE_DYN_C_ROLL_Z*ADE_DYN_M_ROLL;
+    const ade_real t19 = t10*t17 - t16*t18;
+    const ade_real t20 = dtheta2*t5;
+    const ade_real t21 = -t1 - t20;
+    const ade_real t22 = c3*ddtheta2 + dtheta3*t16 - s3*t21;
+    const ade_real t23 = -t22;
+    const ade_real t24 = ADE_DYN_M_TILT*ddtheta2;
+    const ade_real t25 = ADE_DYN_C_TILT_X*ADE_DYN_M_TILT;
+    const ade_real t26 = ADE_DYN_C_TILT_Y*ADE_DYN_M_TILT;
+    const ade_real t27 = t25*t5 - t26*t7;
+    const ade_real t28 = -c3*t21 - ddtheta2*s3 + dtheta3*t9;
+    const ade_real t29 = ddtheta4 + t22;
+    const ade_real t30 = ADE_DYN_C_FOREARM_X*ADE_DYN_M_FOREARM;
+    const ade_real t31 = dtheta4 + t8;
+    const ade_real t32 = ADE_DYN_C_FOREARM_Y*ADE_DYN_M_FOREARM + ADE_DYN_TOOL_Y*m_payload;
+    const ade_real t33 = ADE_DYN_TOOL_Z*m_payload;
+    const ade_real t34 = ADE_DYN_C_FOREARM_Z*ADE_DYN_M_FOREARM + t33;
+    const ade_real t35 = -c4*t10 + s4*t16;
+    const ade_real t36 = -t31*t32 + t34*t35;
+    const ade_real t37 = -c4*t16 - s4*t10;
+    const ade_real t38 = -t30*t35 + t32*t37;
+    const ade_real t39 = c2*ddtheta1;
+    const ade_real t40 = -dtheta2*t7 + t39;
+    const ade_real t41 = ddtheta3 + t40;
+    const ade_real t42 = -c4*t28 + dtheta4*t35 - s4*t41;
+    const ade_real t43 = ADE_DYN_M_FOREARM + m_payload;
+    const ade_real t44 = (t10*t10);
+    const ade_real t45 = -ADE_DYN_A3*t9 + ADE_DYN_D4*t16;
+    const ade_real t46 = ADE_DYN_D2*t39 + ADE_DYN_G*s2;
+    const ade_real t47 = ADE_DYN_D3*c2*s2*t13 - ADE_DYN_D3*ddtheta2 - t46;
+    const ade_real t48 = ADE_DYN_D2*t13;
+    const ade_real t49 = -ADE_DYN_D3*t20 + ADE_DYN_D3*t21 - t48;
+    const ade_real t50 = c3*t47 + s3*t49;
+    const ade_real t51 = -ADE_DYN_A3*t44 - ADE_DYN_D4*t41 + t45*t9 - t50;
+    const ade_real t52 = ADE_DYN_A3*t10*t16 - ADE_DYN_A3*t23 + ADE_DYN_D4*t10*t9 + ADE_DYN_D4*t28 + t14;
+    const ade_real t53 = -c4*t52 + s4*t51;
+    const ade_real t54 = t29*t30 + t31*t36 - t34*t42 - t37*t38 + t43*t53;
+    const ade_real t55 = t30*t31 - t34*t37;
+    const ade_real t56 = -c4*t41 - dtheta4*t37 + s4*t28;
+    const ade_real t57 = -c4*t51 - s4*t52;
+    const ade_real t58 = -t29*t32 - t31*t55 + t34*t56 + t35*t38 + t43*t57;
+    const ade_real t59 = c4*t54 + s4*t58;
+    const ade_real t60 = -t46;
+    const ade_real t61 = -t40;
+    const ade_real t62 = -ADE_DYN_C_ROLL_X*ADE_DYN_M_ROLL*t9 + ADE_DYN_C_ROLL_Y*ADE_DYN_M_ROLL*t16;
+    const ade_real t63 = c3*t49 - s3*t47;
+    const ade_real t64 = -ADE_DYN_M_ROLL*t63;
+    const ade_real t65 = t37*t55;
+    const ade_real t66 = t32*t42;
+    const ade_real t67 = -ADE_DYN_A3*t41 + ADE_DYN_D4*t44 + t16*t45 + t63;
+    const ade_real t68 = t43*t67;
+    const ade_real t69 = t10*t12 - t16*t62 + t17*t41 - t18*t28 + t30*t56 + t35*t36 + t64 - t65 - t66 - t68;
+    const ade_real t70 = -t50;
+    const ade_real t71 = ADE_DYN_M_ROLL*t70;
+    const ade_real t72 = c4*t58;
+    const ade_real t73 = s4*t54 - t10*t19 - t11*t41 + t18*t23 + t62*t9 + t71 - t72;
+    const ade_real t74 = c3*t73 - s3*t69;
+    const ade_real t75 = ADE_DYN_I_ROLL_ZZ*t41;
+    const ade_real t76 = ADE_DYN_M_TILT*t60;
+    const ade_real t77 = -ADE_DYN_I_TILT_XX*t7 - ADE_DYN_I_TILT_XY*t5 + ADE_DYN_I_TILT_XZ*dtheta2;
+    const ade_real t78 = -ADE_DYN_I_TILT_XZ*t7 - ADE_DYN_I_TILT_YZ*t5 + ADE_DYN_I_TILT_ZZ*dtheta2;
+    const ade_real t79 = ADE_DYN_I_ROLL_YZ*t23;
+    const ade_real t80 = ADE_DYN_I_ROLL_XZ*t28;
+    const ade_real t81 = ADE_DYN_I_ROLL_XX*t16 + ADE_DYN_I_ROLL_XY*t9 + ADE_DYN_I_ROLL_XZ*t10;
+    const ade_real t82 = t81*t9;
+    const ade_real t83 = ADE_DYN_I_ROLL_XY*t16 + ADE_DYN_I_ROLL_YY*t9 + ADE_DYN_I_ROLL_YZ*t10;
+    const ade_real t84 = t16*t83;
+    const ade_real t85 = ADE_DYN_C_ROLL_X*t64;
+    const ade_real t86 = ADE_DYN_C_ROLL_Y*t71;
+    const ade_real t87 = ADE_DYN_A3*(ADE_DYN_C_FOREARM_X*ADE_DYN_M_FOREARM*t56 + t35*t36 - t65 - t66 - t68);
+    const ade_real t88 = ADE_DYN_I_FOREARM_YZ - ADE_DYN_TOOL_Y*t33;
+    const ade_real t89 = (ADE_DYN_TOOL_Z*ADE_DYN_TOOL_Z)*m_payload;
+    const ade_real t90 = ADE_DYN_I_FOREARM_YY + t89;
+    const ade_real t91 = (ADE_DYN_TOOL_Y*ADE_DYN_TOOL_Y)*m_payload;
+    const ade_real t92 = ADE_DYN_I_FOREARM_XX + t89 + t91;
+    const ade_real t93 = ADE_DYN_I_FOREARM_XY*t35 + ADE_DYN_I_FOREARM_XZ*t31 + t37*t92;
+    const ade_real t94 = ADE_DYN_I_FOREARM_ZZ + t91;
+    const ade_real t95 = ADE_DYN_I_FOREARM_XZ*t37 + t31*t94 + t35*t88;
+    const ade_real t96 = ADE_DYN_I_FOREARM_XY*t42 + t29*t88 - t30*t67 + t31*t93 + t34*t57 - t37*t95 + t56*t90;
+    const ade_real t97 = c4*t96;
+    const ade_real t98 = ADE_DYN_I_FOREARM_XY*t37 + t31*t88 + t35*t90;
+    const ade_real t99 = ADE_DYN_I_FOREARM_XY*t56 + ADE_DYN_I_FOREARM_XZ*t29 - t31*t98 + t32*t67 - t34*t53 + t35*t95 + t42*t92;
+    const ade_real t100 = s4*t99;
+    const ade_real t101 = ADE_DYN_D4*(s4*t54 - t72);
+    const ade_real t102 = -ADE_DYN_I_TILT_XY*t7 - ADE_DYN_I_TILT_YY*t5 + ADE_DYN_I_TILT_YZ*dtheta2;
+    const ade_real t103 = -t59;
+    const ade_real t104 = ADE_DYN_I_ROLL_XZ*t16 + ADE_DYN_I_ROLL_YZ*t9 + ADE_DYN_I_ROLL_ZZ*t10;
+    const ade_real t105 = ADE_DYN_I_FOREARM_XZ*t42 + t29*t94 + t30*t53 - t32*t57 - t35*t93 + t37*t98 + t56*t88;
+    const ade_real t106 = -ADE_DYN_A3*t103 - ADE_DYN_C_ROLL_X*t15 + ADE_DYN_C_ROLL_Z*ADE_DYN_M_ROLL*t70 + ADE_DYN_I_ROLL_XY*t28 + ADE_DYN_I_ROLL_YY*t23 + ADE_DYN_I_ROLL_YZ*t41 + t10*t81 - t104*t16 - t105;
+    const ade_real t107 = ADE_DYN_C_ROLL_Y*t15 - ADE_DYN_C_ROLL_Z*t64 + ADE_DYN_D4*t103 + ADE_DYN_I_ROLL_XX*t28 + ADE_DYN_I_ROLL_XY*t23 + ADE_DYN_I_ROLL_XZ*t41 - c4*t99 + s4*t96 - t10*t83 + t104*t9;
+    tau[0] = -ADE_DYN_D2*(c2*(-ADE_DYN_C_TILT_Y*t24 + ADE_DYN_C_TILT_Z*ADE_DYN_M_TILT*t61 + ADE_DYN_M_TILT*t60 - dtheta2*(ADE_DYN_C_TILT_X*t4 + t6*t7) - t27*t5 - t74) - s2*(ADE_DYN_C_TILT_X*t24 + dtheta2*(-ADE_DYN_C_TILT_Y*t4 - t5*t6) - t11*t28 + t12*t9 - t15 - t16*t19 + t17*t23 - t21*t6 + t27*t7 + t3 + t59)) + ADE_DYN_I_PAN_ZZ*ddtheta1 - c2*(ADE_DYN_C_TILT_Z*t76 + ADE_DYN_I_TILT_XY*t21 + ADE_DYN_I_TILT_YY*t61 + ADE_DYN_I_TILT_YZ*ddtheta2 + dtheta2*t77 + t100 + t101 + t25*t48 + t7*t78 - t75 - t79 - t80 + t82 - t84 - t85 + t86 - t87 + t97) - s2*(-ADE_DYN_C_TILT_Z*t3 + ADE_DYN_D3*(-c3*t69 - s3*t73) + ADE_DYN_I_TILT_XX*t21 + ADE_DYN_I_TILT_XY*t61 + ADE_DYN_I_TILT_XZ*ddtheta2 - c3*t107 - dtheta2*t102 + s3*t106 - t26*t48 - t5*t78);
+    tau[1] = ADE_DYN_C_TILT_X*t3 - ADE_DYN_C_TILT_Y*t76 + ADE_DYN_D3*t74 + ADE_DYN_I_TILT_XZ*t21 + ADE_DYN_I_TILT_YZ*t61 + ADE_DYN_I_TILT_ZZ*ddtheta2 - c3*t106 - s3*t107 - t102*t7 + t5*t77;
+    tau[2] = -t100 - t101 + t75 + t79 + t80 - t82 + t84 + t85 - t86 + t87 - t97;
+    tau[3] = t105;
 }
 
 static void bias_left(const ade_real q[4], const ade_real qd[4], ade_real payload_kg, ade_real h[4])
 {
-    const ade_real theta2 = q[1];
-    const ade_real theta3 = q[2];
-    const ade_real theta4 = q[3];
+    ade_real s2, c2;
+    ade_real s3, c3;
+    ade_real s4, c4;
+    ade_sincos(q[1], &s2, &c2);
+    ade_sincos(q[2], &s3, &c3);
+    ade_sincos(q[3], &s4, &c4);
     const ade_real dtheta1 = qd[0];
     const ade_real dtheta2 = qd[1];
     const ade_real dtheta3 = qd[2];
     const ade_real dtheta4 = qd[3];
     const ade_real m_payload = payload_kg;
-    const ade_real t0 = ADE_SIN(theta2);
-    const ade_real t1 = ADE_DYN_M_TILT*dtheta2;
-    const ade_real t2 = ADE_COS(theta2);
-    const ade_real t3 = dtheta1*t2;
-    const ade_real t4 = ADE_DYN_M_TILT*t3;
-    const ade_real t5 = ADE_COS(theta3);
-    const ade_real t6 = dtheta2*t5;
-    const ade_real t7 = ADE_SIN(theta3);
-    const ade_real t8 = dtheta1*t0;
-    const ade_real t9 = t6 + t7*t8;
-    const ade_real t10 = -t9;
-    const ade_real t11 = dtheta3 + t3;
-    const ade_real t12 = ADE_DYN_C_ROLL_Y*ADE_DYN_M_ROLL;
-    const ade_real t13 = ADE_DYN_C_ROLL_Z*ADE_DYN_M_ROLL*t10 - t11*t12;
-    const ade_real t14 = ADE_DYN_G*t2;
-    const ade_real t15 = (dtheta1*dtheta1);
-    const ade_real t16 = ADE_DYN_D3*t15;
-    const ade_real t17 = ADE_DYN_D3*(dtheta2*dtheta2) + (t0*t0)*t16 + t14;
-    const ade_real t18 = ADE_DYN_M_ROLL*t17;
-    const ade_real t19 = dtheta2*t7;
-    const ade_real t20 = -t19 + t5*t8;
-    const ade_real t21 = ADE_DYN_C_ROLL_X*ADE_DYN_M_ROLL;
-    const ade_real t22 = ADE_DYN_C_ROLL_Z*ADE_DYN_M_ROLL;
-    const ade_real t23 = t11*t21 - t20*t22;
-    const ade_real t24 = dtheta3*t20 + t19*t3;
-    const ade_real t25 = -t24;
-    const ade_real t26 = ADE_DYN_M_TILT*t8;
-    const ade_real t27 = ADE_DYN_C_TILT_X*t4 - ADE_DYN_C_TILT_Y*t26;
-    const ade_real t28 = dtheta3*t10 + t3*t6;
-    const ade_real t29 = ADE_DYN_M_TILT*t14;
-    const ade_real t30 = ADE_COS(theta4);
-    const ade_real t31 = ADE_DYN_C_FOREARM_X*ADE_DYN_M_FOREARM;
-    const ade_real t32 = dtheta4 + t9;
-    const ade_real t33 = ADE_DYN_C_FOREARM_Y*ADE_DYN_M_FOREARM + ADE_DYN_TOOL_Y*m_payload;
-    const ade_real t34 = ADE_DYN_TOOL_Z*m_payload;
-    const ade_real t35 = ADE_DYN_C_FOREARM_Z*ADE_DYN_M_FOREARM + t34;
-    const ade_real t36 = ADE_SIN(theta4);
-    const ade_real t37 = -t11*t30 + t20*t36;
-    const ade_real t38 = -t32*t33 + t35*t37;
-    const ade_real t39 = dtheta2*t8;
-    const ade_real t40 = dtheta4*t37 - t28*t30 + t36*t39;
-    const ade_real t41 = -t11*t36 - t20*t30;
-    const ade_real t42 = -t31*t37 + t33*t41;
-    const ade_real t43 = ADE_DYN_M_FOREARM + m_payload;
-    const ade_real t44 = (t11*t11);
-    const ade_real t45 = -ADE_DYN_A3*t10 + ADE_DYN_D4*t20;
-    const ade_real t46 = ADE_DYN_D2*t15;
-    const ade_real t47 = dtheta2*t3;
-    const ade_real t48 = -ADE_R(2.0)*ADE_DYN_D3*t47 - t46;
-    const ade_real t49 = ADE_DYN_G*t0;
-    const ade_real t50 = t0*t16*t2 - t49;
-    const ade_real t51 = t48*t7 + t5*t50;
-    const ade_real t52 = -ADE_DYN_A3*t44 + ADE_DYN_D4*dtheta1*dtheta2*t0 + t10*t45 - t51;
-    const ade_real t53 = ADE_DYN_A3*t11*t20 - ADE_DYN_A3*t25 + ADE_DYN_D4*t10*t11 + ADE_DYN_D4*t28 + t17;
-    const ade_real t54 = -t30*t53 + t36*t52;
-    const ade_real t55 = t24*t31 + t32*t38 - t35*t40 - t41*t42 + t43*t54;
-    const ade_real t56 = t31*t32 - t35*t41;
-    const ade_real t57 = -dtheta4*t41 + t28*t36 + t30*t39;
-    const ade_real t58 = -t30*t52 - t36*t53;
-    const ade_real t59 = -t24*t33 - t32*t56 + t35*t57 + t37*t42 + t43*t58;
-    const ade_real t60 = t30*t55 + t36*t59;
-    const ade_real t61 = ADE_DYN_M_TILT*t49;
-    const ade_real t62 = -ADE_DYN_C_ROLL_X*ADE_DYN_M_ROLL*t10 + ADE_DYN_C_ROLL_Y*ADE_DYN_M_ROLL*t20;
-    const ade_real t63 = t48*t5 - t50*t7;
-    const ade_real t64 = -t63;
-    const ade_real t65 = ADE_DYN_A3*t39 + ADE_DYN_D4*t44 + t20*t45 + t63;
-    const ade_real t66 = -ADE_DYN_C_FOREARM_X*ADE_DYN_M_FOREARM*t57 + t33*t40 - t37*t38 + t41*t56 + t43*t65;
-    const ade_real t67 = ADE_DYN_M_ROLL*t64 + t11*t13 - t20*t62 - t21*t39 - t22*t28 - t66;
-    const ade_real t68 = -t51;
-    const ade_real t69 = ADE_DYN_M_ROLL*t68;
-    const ade_real t70 = t30*t59;
-    const ade_real t71 = t10*t62 - t11*t23 + t12*t39 + t22*t25 + t36*t55 + t69 - t70;
-    const ade_real t72 = t5*t71 - t67*t7;
-    const ade_real t73 = ADE_DYN_I_TILT_XY*t3;
-    const ade_real t74 = -ADE_DYN_I_TILT_XX*t8 + ADE_DYN_I_TILT_XZ*dtheta2 - t73;
-    const ade_real t75 = -ADE_DYN_I_TILT_XZ*t8 - ADE_DYN_I_TILT_YZ*t3 + ADE_DYN_I_TILT_ZZ*dtheta2;
-    const ade_real t76 = ADE_DYN_M_TILT*t46;
-    const ade_real t77 = ADE_DYN_M_ROLL*t64;
-    const ade_real t78 = ADE_DYN_I_ROLL_XX*t20 + ADE_DYN_I_ROLL_XY*t10 + ADE_DYN_I_ROLL_XZ*t11;
-    const ade_real t79 = ADE_DYN_I_ROLL_XY*t20 + ADE_DYN_I_ROLL_YY*t10 + ADE_DYN_I_ROLL_YZ*t11;
-    const ade_real t80 = ADE_DYN_I_FOREARM_YZ - ADE_DYN_TOOL_Y*t34;
-    const ade_real t81 = (ADE_DYN_TOOL_Z*ADE_DYN_TOOL_Z)*m_payload;
-    const ade_real t82 = ADE_DYN_I_FOREARM_YY + t81;
-    const ade_real t83 = (ADE_DYN_TOOL_Y*ADE_DYN_TOOL_Y)*m_payload;
-    const ade_real t84 = ADE_DYN_I_FOREARM_XX + t81 + t83;
-    const ade_real t85 = ADE_DYN_I_FOREARM_XY*t37 + ADE_DYN_I_FOREARM_XZ*t32 + t41*t84;
-    const ade_real t86 = ADE_DYN_I_FOREARM_ZZ + t83;
-    const ade_real t87 = ADE_DYN_I_FOREARM_XZ*t41 + t32*t86 + t37*t80;
-    const ade_real t88 = ADE_DYN_I_FOREARM_XY*t40 + t24*t80 - t31*t65 + t32*t85 + t35*t58 - t41*t87 + t57*t82;
-    const ade_real t89 = ADE_DYN_I_FOREARM_XY*t41 + t32*t80 + t37*t82;
-    const ade_real t90 = ADE_DYN_I_FOREARM_XY*t57 + ADE_DYN_I_FOREARM_XZ*t24 - t32*t89 + t33*t65 - t35*t54 + t37*t87 + t40*t84;
-    const ade_real t91 = ADE_DYN_A3*t66 - ADE_DYN_C_ROLL_X*t77 + ADE_DYN_C_ROLL_Y*t69 + ADE_DYN_D4*(t36*t55 - t70) - ADE_DYN_I_ROLL_XZ*t28 - ADE_DYN_I_ROLL_YZ*t25 + ADE_DYN_I_ROLL_ZZ*t39 + t10*t78 - t20*t79 + t30*t88 + t36*t90;
-    const ade_real t92 = -ADE_DYN_I_TILT_XY*t8 - ADE_DYN_I_TILT_YY*t3 + ADE_DYN_I_TILT_YZ*dtheta2;
-    const ade_real t93 = -t60;
-    const ade_real t94 = ADE_DYN_I_ROLL_XZ*t20 + ADE_DYN_I_ROLL_YZ*t10 + ADE_DYN_I_ROLL_ZZ*t11;
-    const ade_real t95 = ADE_DYN_I_FOREARM_XZ*t40 + t24*t86 + t31*t54 - t33*t58 - t37*t85 + t41*t89 + t57*t80;
-    const ade_real t96 = -ADE_DYN_A3*t93 - ADE_DYN_C_ROLL_X*t18 + ADE_DYN_C_ROLL_Z*ADE_DYN_M_ROLL*t68 + ADE_DYN_I_ROLL_XY*t28 + ADE_DYN_I_ROLL_YY*t25 - ADE_DYN_I_ROLL_YZ*t39 + t11*t78 - t20*t94 - t95;
-    const ade_real t97 = ADE_DYN_C_ROLL_Y*t18 - ADE_DYN_C_ROLL_Z*t77 + ADE_DYN_D4*t93 + ADE_DYN_I_ROLL_XX*t28 + ADE_DYN_I_ROLL_XY*t25 - ADE_DYN_I_ROLL_XZ*t39 + t10*t94 - t11*t79 - t30*t90 + t36*t88;
-    h[0] = -ADE_DYN_D2*(-t0*(ADE_DYN_C_TILT_Z*t1*t3 + dtheta2*(-ADE_DYN_C_TILT_Y*t1 - ADE_DYN_C_TILT_Z*t4) + t10*t13 - t12*t28 - t18 - t20*t23 + t21*t25 + t27*t8 - t29 + t60) + t2*(ADE_DYN_C_TILT_Z*ADE_DYN_M_TILT*dtheta1*dtheta2*t0 - dtheta2*(ADE_DYN_C_TILT_X*t1 + ADE_DYN_C_TILT_Z*t26) - t27*t3 - t61 - t72)) - t0*(-ADE_DYN_C_TILT_Y*t76 + ADE_DYN_C_TILT_Z*ADE_DYN_G*ADE_DYN_M_TILT*t2 + ADE_DYN_D3*(-t5*t67 - t7*t71) - ADE_DYN_I_TILT_XX*t47 + ADE_DYN_I_TILT_XY*dtheta1*dtheta2*t0 - dtheta2*t92 - t3*t75 - t5*t97 + t7*t96) - t2*(ADE_DYN_C_TILT_X*t76 - ADE_DYN_C_TILT_Z*t61 + ADE_DYN_I_TILT_YY*t39 - dtheta2*t73 + dtheta2*t74 + t75*t8 + t91);
-    h[1] = -ADE_DYN_C_TILT_X*t29 + ADE_DYN_C_TILT_Y*ADE_DYN_G*ADE_DYN_M_TILT*t0 + ADE_DYN_D3*t72 - ADE_DYN_I_TILT_XZ*dtheta2*t3 + ADE_DYN_I_TILT_YZ*dtheta1*dtheta2*t0 + dtheta1*t2*t74 - t5*t96 - t7*t97 - t8*t92;
-    h[2] = -t91;
-    h[3] = t95;
+    const ade_real t0 = ADE_DYN_M_TILT*dtheta2;
+    const ade_real t1 = c2*dtheta1;
+    const ade_real t2 = ADE_DYN_M_TILT*t1;
+    const ade_real t3 = c3*dtheta2;
+    const ade_real t4 = dtheta1*s2;
+    const ade_real t5 = s3*t4 + t3;
+    const ade_real t6 = -t5;
+    const ade_real t7 = dtheta3 + t1;
+    const ade_real t8 = ADE_DYN_C_ROLL_Y*ADE_DYN_M_ROLL;
+    const ade_real t9 = ADE_DYN_C_ROLL_Z*ADE_DYN_M_ROLL*t6 - t7*t8;
+    const ade_real t10 = ADE_DYN_G*c2;
+    const ade_real t11 = (dtheta1*dtheta1);
+    const ade_real t12 = ADE_DYN_D3*t11;
+    const ade_real t13 = ADE_DYN_D3*(dtheta2*dtheta2) + (s2*s2)*t12 + t10;
+    const ade_real t14 = ADE_DYN_M_ROLL*t13;
+    const ade_real t15 = dtheta2*s3;
+    const ade_real t16 = c3*t4 - t15;
+    const ade_real t17 = ADE_DYN_C_ROLL_X*ADE_DYN_M_ROLL;
+    const ade_real t18 = ADE_DYN_C_ROLL_Z*ADE_DYN_M_ROLL;
+    const ade_real t19 = -t16*t18 + t17*t7;
+    const ade_real t20 = dtheta3*t16 + t1*t15;
+    const ade_real t21 = -t20;
+    const ade_real t22 = ADE_DYN_M_TILT*t4;
+    const ade_real t23 = ADE_DYN_C_TILT_X*t2 - ADE_DYN_C_TILT_Y*t22;
+    const ade_real t24 = dtheta3*t6 + t1*t3;
+    const ade_real t25 = ADE_DYN_M_TILT*t10;
+    const ade_real t26 = ADE_DYN_C_FOREARM_X*ADE_DYN_M_FOREARM;
+    const ade_real t27 = dtheta4 + t5;
+    const ade_real t28 = ADE_DYN_C_FOREARM_Y*ADE_DYN_M_FOREARM + ADE_DYN_TOOL_Y*m_payload;
+    const ade_real t29 = ADE_DYN_TOOL_Z*m_payload;
+    const ade_real t30 = ADE_DYN_C_FOREARM_Z*ADE_DYN_M_FOREARM + t29;
+    const ade_real t31 = -c4*t7 + s4*t16;
+    const ade_real t32 = -t27*t28 + t30*t31;
+    const ade_real t33 = dtheta2*t4;
+    const ade_real t34 = -c4*t24 + dtheta4*t31 + s4*t33;
+    const ade_real t35 = -c4*t16 - s4*t7;
+    const ade_real t36 = -t26*t31 + t28*t35;
+    const ade_real t37 = ADE_DYN_M_FOREARM + m_payload;
+    const ade_real t38 = (t7*t7);
+    const ade_real t39 = -ADE_DYN_A3*t6 + ADE_DYN_D4*t16;
+    const ade_real t40 = ADE_DYN_G*s2;
+    const ade_real t41 = c2*s2*t12 - t40;
+    const ade_real t42 = ADE_DYN_D2*t11;
+    const ade_real t43 = dtheta2*t1;
+    const ade_real t44 = -ADE_R(2.0)*ADE_DYN_D3*t43 - t42;
+    const ade_real t45 = c3*t41 + s3*t44;
+    const ade_real t46 = -ADE_DYN_A3*t38 + ADE_DYN_D4*dtheta1*dtheta2*s2 + t39*t6 - t45;
+    const ade_real t47 = ADE_DYN_A3*t16*t7 - ADE_DYN_A3*t21 + ADE_DYN_D4*t24 + ADE_DYN_D4*t6*t7 + t13;
+    const ade_real t48 = -c4*t47 + s4*t46;
+    const ade_real t49 = t20*t26 + t27*t32 - t30*t34 - t35*t36 + t37*t48;
+    const ade_real t50 = t26*t27 - t30*t35;
+    const ade_real t51 = c4*t33 - dtheta4*t35 + s4*t24;
+    const ade_real t52 = -c4*t46 - s4*t47;
+    const ade_real t53 = -t20*t28 - t27*t50 + t30*t51 + t31*t36 + t37*t52;
+    const ade_real t54 = c4*t49 + s4*t53;
+    const ade_real t55 = ADE_DYN_M_TILT*t40;
+    const ade_real t56 = -ADE_DYN_C_ROLL_X*ADE_DYN_M_ROLL*t6 + ADE_DYN_C_ROLL_Y*ADE_DYN_M_ROLL*t16;
+    const ade_real t57 = c3*t44 - s3*t41;
+    const ade_real t58 = -t57;
+    const ade_real t59 = ADE_DYN_A3*t33 + ADE_DYN_D4*t38 + t16*t39 + t57;
+    const ade_real t60 = -ADE_DYN_C_FOREARM_X*ADE_DYN_M_FOREARM*t51 + t28*t34 - t31*t32 + t35*t50 + t37*t59;
+    const ade_real t61 = ADE_DYN_M_ROLL*t58 - t16*t56 - t17*t33 - t18*t24 - t60 + t7*t9;
+    const ade_real t62 = -t45;
+    const ade_real t63 = ADE_DYN_M_ROLL*t62;
+    const ade_real t64 = c4*t53;
+    const ade_real t65 = s4*t49 + t18*t21 - t19*t7 + t33*t8 + t56*t6 + t63 - t64;
+    const ade_real t66 = c3*t65 - s3*t61;
+    const ade_real t67 = ADE_DYN_I_TILT_XY*t1;
+    const ade_real t68 = -ADE_DYN_I_TILT_XX*t4 + ADE_DYN_I_TILT_XZ*dtheta2 - t67;
+    const ade_real t69 = -ADE_DYN_I_TILT_XZ*t4 - ADE_DYN_I_TILT_YZ*t1 + ADE_DYN_I_TILT_ZZ*dtheta2;
+    const ade_real t70 = ADE_DYN_M_TILT*t42;
+    const ade_real t71 = ADE_DYN_M_ROLL*t58;
+    const ade_real t72 = ADE_DYN_I_ROLL_XX*t16 + ADE_DYN_I_ROLL_XY*t6 + ADE_DYN_I_ROLL_XZ*t7;
+    const ade_real t73 = ADE_DYN_I_ROLL_XY*t16 + ADE_DYN_I_ROLL_YY*t6 + ADE_DYN_I_ROLL_YZ*t7;
+    const ade_real t74 = ADE_DYN_I_FOREARM_YZ - ADE_DYN_TOOL_Y*t29;
+    const ade_real t75 = (ADE_DYN_TOOL_Z*ADE_DYN_TOOL_Z)*m_payload;
+    const ade_real t76 = ADE_DYN_I_FOREARM_YY + t75;
+    const ade_real t77 = (ADE_DYN_TOOL_Y*ADE_DYN_TOOL_Y)*m_payload;
+    const ade_real t78 = ADE_DYN_I_FOREARM_XX + t75 + t77;
+    const ade_real t79 = ADE_DYN_I_FOREARM_XY*t31 + ADE_DYN_I_FOREARM_XZ*t27 + t35*t78;
+    const ade_real t80 = ADE_DYN_I_FOREARM_ZZ + t77;
+    const ade_real t81 = ADE_DYN_I_FOREARM_XZ*t35 + t27*t80 + t31*t74;
+    const ade_real t82 = ADE_DYN_I_FOREARM_XY*t34 + t20*t74 - t26*t59 + t27*t79 + t30*t52 - t35*t81 + t51*t76;
+    const ade_real t83 = ADE_DYN_I_FOREARM_XY*t35 + t27*t74 + t31*t76;
+    const ade_real t84 = ADE_DYN_I_FOREARM_XY*t51 + ADE_DYN_I_FOREARM_XZ*t20 - t27*t83 + t28*t59 - t30*t48 + t31*t81 + t34*t78;
+    const ade_real t85 = ADE_DYN_A3*t60 - ADE_DYN_C_ROLL_X*t71 + ADE_DYN_C_ROLL_Y*t63 + ADE_DYN_D4*(s4*t49 - t64) - ADE_DYN_I_ROLL_XZ*t24 - ADE_DYN_I_ROLL_YZ*t21 + ADE_DYN_I_ROLL_ZZ*t33 + c4*t82 + s4*t84 - t16*t73 + t6*t72;
+    const ade_real t86 = -ADE_DYN_I_TILT_XY*t4 - ADE_DYN_I_TILT_YY*t1 + ADE_DYN_I_TILT_YZ*dtheta2;
+    const ade_real t87 = -t54;
+    const ade_real t88 = ADE_DYN_I_ROLL_XZ*t16 + ADE_DYN_I_ROLL_YZ*t6 + ADE_DYN_I_ROLL_ZZ*t7;
+    const ade_real t89 = ADE_DYN_I_FOREARM_XZ*t34 + t20*t80 + t26*t48 - t28*t52 - t31*t79 + t35*t83 + t51*t74;
+    const ade_real t90 = -ADE_DYN_A3*t87 - ADE_DYN_C_ROLL_X*t14 + ADE_DYN_C_ROLL_Z*ADE_DYN_M_ROLL*t62 + ADE_DYN_I_ROLL_XY*t24 + ADE_DYN_I_ROLL_YY*t21 - ADE_DYN_I_ROLL_YZ*t33 - t16*t88 + t7*t72 - t89;
+    const ade_real t91 = ADE_DYN_C_ROLL_Y*t14 - ADE_DYN_C_ROLL_Z*t71 + ADE_DYN_D4*t87 + ADE_DYN_I_ROLL_XX*t24 + ADE_DYN_I_ROLL_XY*t21 - ADE_DYN_I_ROLL_XZ*t33 - c4*t84 + s4*t82 + t6*t88 - t7*t73;
+    h[0] = -ADE_DYN_D2*(c2*(ADE_DYN_C_TILT_Z*ADE_DYN_M_TILT*dtheta1*dtheta2*s2 - dtheta2*(ADE_DYN_C_TILT_X*t0 + ADE_DYN_C_TILT_Z*t22) - t1*t23 - t55 - t66) - s2*(ADE_DYN_C_TILT_Z*t0*t1 + dtheta2*(-ADE_DYN_C_TILT_Y*t0 - ADE_DYN_C_TILT_Z*t2) - t14 - t16*t19 + t17*t21 + t23*t4 - t24*t8 - t25 + t54 + t6*t9)) - c2*(ADE_DYN_C_TILT_X*t70 - ADE_DYN_C_TILT_Z*t55 + ADE_DYN_I_TILT_YY*t33 - dtheta2*t67 + dtheta2*t68 + t4*t69 + t85) - s2*(-ADE_DYN_C_TILT_Y*t70 + ADE_DYN_C_TILT_Z*ADE_DYN_G*ADE_DYN_M_TILT*c2 + ADE_DYN_D3*(-c3*t61 - s3*t65) - ADE_DYN_I_TILT_XX*t43 + ADE_DYN_I_TILT_XY*dtheta1*dtheta2*s2 - c3*t91 - dtheta2*t86 + s3*t90 - t1*t69);
+    h[1] = -ADE_DYN_C_TILT_X*t25 + ADE_DYN_C_TILT_Y*ADE_DYN_G*ADE_DYN_M_TILT*s2 + ADE_DYN_D3*t66 - ADE_DYN_I_TILT_XZ*dtheta2*t1 + ADE_DYN_I_TILT_YZ*dtheta1*dtheta2*s2 + c2*dtheta1*t68 - c3*t90 - s3*t91 - t4*t86;
+    h[2] = -t85;
+    h[3] = t89;
 }
 
 /* Lower triangle of M (row >= col), then mirrored into the upper triangle. */
 static void mass_matrix_left(const ade_real q[4], ade_real payload_kg, ade_real M[16])
 {
     int r, c;
-    const ade_real theta2 = q[1];
-    const ade_real theta3 = q[2];
-    const ade_real theta4 = q[3];
+    ade_real s2, c2;
+    ade_real s3, c3;
+    ade_real s4, c4;
+    ade_sincos(q[1], &s2, &c2);
+    ade_sincos(q[2], &s3, &c3);
+    ade_sincos(q[3], &s4, &c4);
     const ade_real m_payload = payload_kg;
-    const ade_real t0 = ADE_SIN(theta2);
-    const ade_real t1 = ADE_DYN_C_TILT_Z*ADE_DYN_M_TILT;
-    const ade_real t2 = ADE_DYN_D2*t0;
-    const ade_real t3 = ADE_DYN_M_ROLL*t2;
-    const ade_real t4 = ADE_SIN(theta3);
-    const ade_real t5 = t0*t4;
-    const ade_real t6 = ADE_COS(theta3);
-    const ade_real t7 = t0*t6;
-    const ade_real t8 = ADE_COS(theta4);
-    const ade_real t9 = ADE_DYN_C_FOREARM_X*ADE_DYN_M_FOREARM;
-    const ade_real t10 = ADE_DYN_C_FOREARM_Z*ADE_DYN_M_FOREARM + ADE_DYN_TOOL_Z*m_payload;
-    const ade_real t11 = ADE_SIN(theta4);
-    const ade_real t12 = ADE_COS(theta2);
-    const ade_real t13 = -t11*t12 - t7*t8;
-    const ade_real t14 = ADE_DYN_M_FOREARM + m_payload;
-    const ade_real t15 = ADE_DYN_A3*t5 + ADE_DYN_D4*t7 - t2;
-    const ade_real t16 = ADE_DYN_D2*t12;
-    const ade_real t17 = ADE_DYN_D3*t5 + t16*t6;
-    const ade_real t18 = -ADE_DYN_D4*t12 + t17;
-    const ade_real t19 = t11*t18 - t15*t8;
-    const ade_real t20 = -t10*t13 + t14*t19 + t5*t9;
-    const ade_real t21 = ADE_DYN_TOOL_Y*m_payload;
-    const ade_real t22 = ADE_DYN_C_FOREARM_Y*ADE_DYN_M_FOREARM + t21;
-    const ade_real t23 = t11*t7 - t12*t8;
-    const ade_real t24 = -t11*t15 - t18*t8;
-    const ade_real t25 = t10*t23 + t14*t24 - t22*t5;
-    const ade_real t26 = t11*t25 + t20*t8;
-    const ade_real t27 = ADE_DYN_M_ROLL*t12;
-    const ade_real t28 = ADE_DYN_C_ROLL_Z*ADE_DYN_M_ROLL;
-    const ade_real t29 = t16*t4;
-    const ade_real t30 = ADE_DYN_D3*t7;
-    const ade_real t31 = ADE_DYN_M_ROLL*(-t29 + t30);
-    const ade_real t32 = -ADE_DYN_A3*t12 + t29 - t30;
-    const ade_real t33 = t14*t32;
-    const ade_real t34 = t13*t22;
-    const ade_real t35 = ADE_DYN_C_ROLL_X*t27 + t23*t9 - t28*t7 + t31 - t33 - t34;
-    const ade_real t36 = -t11*t20 + t25*t8;
-    const ade_real t37 = -ADE_DYN_C_ROLL_Y*t27 + ADE_DYN_M_ROLL*t17 - t28*t5 - t36;
-    const ade_real t38 = -t35*t4 + t37*t6;
-    const ade_real t39 = ADE_DYN_I_ROLL_ZZ*t12;
-    const ade_real t40 = ADE_DYN_I_ROLL_XZ*t7;
-    const ade_real t41 = ADE_DYN_I_ROLL_YZ*t5;
-    const ade_real t42 = ADE_DYN_C_ROLL_X*t31;
-    const ade_real t43 = ADE_DYN_C_ROLL_Y*ADE_DYN_M_ROLL*t17;
-    const ade_real t44 = ADE_DYN_A3*(ADE_DYN_C_FOREARM_X*ADE_DYN_M_FOREARM*t23 - t33 - t34);
-    const ade_real t45 = ADE_DYN_I_FOREARM_YZ - ADE_DYN_TOOL_Z*t21;
-    const ade_real t46 = (ADE_DYN_TOOL_Z*ADE_DYN_TOOL_Z)*m_payload;
-    const ade_real t47 = ADE_DYN_I_FOREARM_YY + t46;
-    const ade_real t48 = ADE_DYN_I_FOREARM_XY*t13 + t10*t24 + t23*t47 - t32*t9 + t45*t5;
-    const ade_real t49 = t48*t8;
-    const ade_real t50 = (ADE_DYN_TOOL_Y*ADE_DYN_TOOL_Y)*m_payload;
-    const ade_real t51 = ADE_DYN_I_FOREARM_XX + t46 + t50;
-    const ade_real t52 = ADE_DYN_I_FOREARM_XY*t23 + ADE_DYN_I_FOREARM_XZ*t5 - t10*t19 + t13*t51 + t22*t32;
-    const ade_real t53 = t11*t52;
-    const ade_real t54 = -ADE_DYN_D4*t36;
-    const ade_real t55 = -t26;
-    const ade_real t56 = ADE_DYN_I_FOREARM_ZZ + t50;
-    const ade_real t57 = ADE_DYN_I_FOREARM_XZ*t13 + t19*t9 - t22*t24 + t23*t45 + t5*t56;
-    const ade_real t58 = -ADE_DYN_A3*t55 + ADE_DYN_C_ROLL_X*ADE_DYN_D2*ADE_DYN_M_ROLL*t0 + ADE_DYN_C_ROLL_Z*ADE_DYN_M_ROLL*t17 + ADE_DYN_I_ROLL_XY*t0*t6 - ADE_DYN_I_ROLL_YY*t5 + ADE_DYN_I_ROLL_YZ*t12 - t57;
-    const ade_real t59 = ADE_DYN_I_ROLL_XY*t4;
-    const ade_real t60 = -ADE_DYN_C_ROLL_Y*t3 - ADE_DYN_C_ROLL_Z*t31 + ADE_DYN_D4*t55 + ADE_DYN_I_ROLL_XX*t0*t6 + ADE_DYN_I_ROLL_XZ*t12 - t0*t59 + t11*t48 - t52*t8;
-    const ade_real t61 = ADE_DYN_M_ROLL*t4;
-    const ade_real t62 = ADE_DYN_D3*t61;
-    const ade_real t63 = ADE_DYN_D3*t4;
-    const ade_real t64 = t11*t4;
-    const ade_real t65 = t4*t8;
-    const ade_real t66 = t14*t63 + t22*t65 + t64*t9;
-    const ade_real t67 = t10*t8;
-    const ade_real t68 = ADE_DYN_D3*t6;
-    const ade_real t69 = ADE_DYN_A3*t6 - ADE_DYN_D4*t4;
-    const ade_real t70 = t11*t68 - t69*t8;
-    const ade_real t71 = t14*t70 - t4*t67 + t6*t9;
-    const ade_real t72 = -t11*t69 - t68*t8;
-    const ade_real t73 = -t10*t11*t4 + t14*t72 - t22*t6;
-    const ade_real t74 = -t11*t71 + t73*t8;
-    const ade_real t75 = -t11*t73 - t71*t8;
-    const ade_real t76 = ADE_DYN_I_FOREARM_XZ*t65 - t22*t72 - t45*t64 + t56*t6 + t70*t9;
-    const ade_real t77 = ADE_DYN_I_FOREARM_XY*t8;
-    const ade_real t78 = t10*t72 + t4*t77 + t45*t6 - t47*t64 - t63*t9;
-    const ade_real t79 = ADE_DYN_I_FOREARM_XY*t11;
-    const ade_real t80 = ADE_DYN_I_FOREARM_XZ*t6 - t10*t70 + t22*t63 - t4*t79 + t51*t65;
-    const ade_real t81 = ADE_DYN_D4*t14;
-    M[0] = -ADE_DYN_D2*(-t0*(-ADE_DYN_C_ROLL_X*ADE_DYN_M_ROLL*t5 - ADE_DYN_C_ROLL_Y*ADE_DYN_M_ROLL*t7 + ADE_DYN_M_TILT*t2 + t0*t1 + t26 + t3) + t12*(-ADE_DYN_M_TILT*t16 - t1*t12 - t38)) + ADE_DYN_I_PAN_ZZ - t0*(ADE_DYN_D3*(-t35*t6 - t37*t4) - ADE_DYN_I_TILT_XX*t0 - ADE_DYN_I_TILT_XY*t12 - t1*t2 + t4*t58 - t6*t60) - t12*(-ADE_DYN_I_TILT_XY*t0 - ADE_DYN_I_TILT_YY*t12 - t1*t16 - t39 - t40 + t41 - t42 + t43 - t44 + t49 + t53 + t54);
-    M[4] = ADE_DYN_C_TILT_X*ADE_DYN_D2*ADE_DYN_M_TILT*t0 + ADE_DYN_C_TILT_Y*ADE_DYN_D2*ADE_DYN_M_TILT*t12 + ADE_DYN_D3*t38 - ADE_DYN_I_TILT_XZ*t0 - ADE_DYN_I_TILT_YZ*t12 - t4*t60 - t58*t6;
-    M[5] = -ADE_DYN_D3*(t4*(ADE_DYN_C_ROLL_Z*ADE_DYN_M_ROLL*t4 - t62 - t66) - t6*(ADE_DYN_D3*ADE_DYN_M_ROLL*t6 - t28*t6 - t74)) + ADE_DYN_I_TILT_ZZ - t4*(ADE_DYN_C_ROLL_Z*ADE_DYN_D3*t61 + ADE_DYN_D4*t75 - ADE_DYN_I_ROLL_XX*t4 - ADE_DYN_I_ROLL_XY*t6 + t11*t78 - t8*t80) - t6*(-ADE_DYN_A3*t75 + ADE_DYN_C_ROLL_Z*ADE_DYN_D3*ADE_DYN_M_ROLL*t6 - ADE_DYN_I_ROLL_YY*t6 - t59 - t76);
-    M[8] = t39 + t40 - t41 + t42 - t43 + t44 - t49 - t53 - t54;
-    M[9] = -ADE_DYN_A3*t66 - ADE_DYN_C_ROLL_X*t62 - ADE_DYN_C_ROLL_Y*ADE_DYN_M_ROLL*t68 + ADE_DYN_D4*t74 - ADE_DYN_I_ROLL_XZ*t4 - ADE_DYN_I_ROLL_YZ*t6 - t11*t80 - t78*t8;
-    M[10] = ADE_DYN_A3*(ADE_DYN_A3*t14 + t11*t22 - t8*t9) - ADE_DYN_D4*(t11*(t10*t11 - t11*t81) - t8*(-t67 + t8*t81)) + ADE_DYN_I_ROLL_ZZ - t11*(-ADE_DYN_A3*t22 + ADE_DYN_D4*t10*t11 - t11*t51 - t77) - t8*(ADE_DYN_A3*t9 + ADE_DYN_D4*t67 - t47*t8 - t79);
-    M[12] = t57;
-    M[13] = t76;
-    M[14] = -ADE_DYN_D4*t11*t9 - ADE_DYN_D4*t22*t8 - ADE_DYN_I_FOREARM_XZ*t11 - t45*t8;
-    M[15] = t56;
+    const ade_real t0 = ADE_DYN_C_TILT_Z*ADE_DYN_M_TILT;
+    const ade_real t1 = ADE_DYN_D2*s2;
+    const ade_real t2 = ADE_DYN_M_ROLL*t1;
+    const ade_real t3 = s2*s3;
+    const ade_real t4 = c3*s2;
+    const ade_real t5 = ADE_DYN_C_FOREARM_X*ADE_DYN_M_FOREARM;
+    const ade_real t6 = ADE_DYN_C_FOREARM_Z*ADE_DYN_M_FOREARM + ADE_DYN_TOOL_Z*m_payload;
+    const ade_real t7 = -c2*s4 - c4*t4;
+    const ade_real t8 = ADE_DYN_M_FOREARM + m_payload;
+    const ade_real t9 = ADE_DYN_A3*t3 + ADE_DYN_D4*t4 - t1;
+    const ade_real t10 = ADE_DYN_D2*c2;
+    const ade_real t11 = ADE_DYN_D3*t3 + c3*t10;
+    const ade_real t12 = -ADE_DYN_D4*c2 + t11;
+    const ade_real t13 = -c4*t9 + s4*t12;
+    const ade_real t14 = t13*t8 + t3*t5 - t6*t7;
+    const ade_real t15 = ADE_DYN_TOOL_Y*m_payload;
+    const ade_real t16 = ADE_DYN_C_FOREARM_Y*ADE_DYN_M_FOREARM + t15;
+    const ade_real t17 = -c2*c4 + c3*s2*s4;
+    const ade_real t18 = -c4*t12 - s4*t9;
+    const ade_real t19 = -t16*t3 + t17*t6 + t18*t8;
+    const ade_real t20 = c4*t14 + s4*t19;
+    const ade_real t21 = ADE_DYN_M_ROLL*c2;
+    const ade_real t22 = ADE_DYN_C_ROLL_Z*ADE_DYN_M_ROLL;
+    const ade_real t23 = s3*t10;
+    const ade_real t24 = ADE_DYN_D3*t4;
+    const ade_real t25 = ADE_DYN_M_ROLL*(-t23 + t24);
+    const ade_real t26 = -ADE_DYN_A3*c2 + t23 - t24;
+    const ade_real t27 = t26*t8;
+    const ade_real t28 = t16*t7;
+    const ade_real t29 = ADE_DYN_C_ROLL_X*t21 + t17*t5 - t22*t4 + t25 - t27 - t28;
+    const ade_real t30 = c4*t19 - s4*t14;
+    const ade_real t31 = -ADE_DYN_C_ROLL_Y*t21 + ADE_DYN_M_ROLL*t11 - t22*t3 - t30;
+    const ade_real t32 = c3*t31 - s3*t29;
+    const ade_real t33 = ADE_DYN_I_ROLL_ZZ*c2;
+    const ade_real t34 = ADE_DYN_I_ROLL_XZ*t4;
+    const ade_real t35 = ADE_DYN_I_ROLL_YZ*t3;
+    const ade_real t36 = ADE_DYN_C_ROLL_X*t25;
+    const ade_real t37 = ADE_DYN_C_ROLL_Y*ADE_DYN_M_ROLL*t11;
+    const ade_real t38 = ADE_DYN_A3*(ADE_DYN_C_FOREARM_X*ADE_DYN_M_FOREARM*t17 - t27 - t28);
+    const ade_real t39 = ADE_DYN_I_FOREARM_YZ - ADE_DYN_TOOL_Z*t15;
+    const ade_real t40 = (ADE_DYN_TOOL_Z*ADE_DYN_TOOL_Z)*m_payload;
+    const ade_real t41 = ADE_DYN_I_FOREARM_YY + t40;
+    const ade_real t42 = ADE_DYN_I_FOREARM_XY*t7 + t17*t41 + t18*t6 - t26*t5 + t3*t39;
+    const ade_real t43 = c4*t42;
+    const ade_real t44 = (ADE_DYN_TOOL_Y*ADE_DYN_TOOL_Y)*m_payload;
+    const ade_real t45 = ADE_DYN_I_FOREARM_XX + t40 + t44;
+    const ade_real t46 = ADE_DYN_I_FOREARM_XY*t17 + ADE_DYN_I_FOREARM_XZ*t3 - t13*t6 + t16*t26 + t45*t7;
+    const ade_real t47 = s4*t46;
+    const ade_real t48 = -ADE_DYN_D4*t30;
+    const ade_real t49 = -t20;
+    const ade_real t50 = ADE_DYN_I_FOREARM_ZZ + t44;
+    const ade_real t51 = ADE_DYN_I_FOREARM_XZ*t7 + t13*t5 - t16*t18 + t17*t39 + t3*t50;
+    const ade_real t52 = -ADE_DYN_A3*t49 + ADE_DYN_C_ROLL_X*ADE_DYN_D2*ADE_DYN_M_ROLL*s2 + ADE_DYN_C_ROLL_Z*ADE_DYN_M_ROLL*t11 + ADE_DYN_I_ROLL_XY*c3*s2 - ADE_DYN_I_ROLL_YY*t3 + ADE_DYN_I_ROLL_YZ*c2 - t51;
+    const ade_real t53 = ADE_DYN_I_ROLL_XY*s3;
+    const ade_real t54 = -ADE_DYN_C_ROLL_Y*t2 - ADE_DYN_C_ROLL_Z*t25 + ADE_DYN_D4*t49 + ADE_DYN_I_ROLL_XX*c3*s2 + ADE_DYN_I_ROLL_XZ*c2 - c4*t46 - s2*t53 + s4*t42;
+    const ade_real t55 = ADE_DYN_M_ROLL*s3;
+    const ade_real t56 = ADE_DYN_D3*t55;
+    const ade_real t57 = s3*s4;
+    const ade_real t58 = ADE_DYN_D3*s3;
+    const ade_real t59 = c4*s3;
+    const ade_real t60 = t16*t59 + t5*t57 + t58*t8;
+    const ade_real t61 = c4*t6;
+    const ade_real t62 = ADE_DYN_D3*c3;
+    const ade_real t63 = ADE_DYN_A3*c3 - ADE_DYN_D4*s3;
+    const ade_real t64 = -c4*t63 + s4*t62;
+    const ade_real t65 = c3*t5 - s3*t61 + t64*t8;
+    const ade_real t66 = -c4*t62 - s4*t63;
+    const ade_real t67 = -c3*t16 - s3*s4*t6 + t66*t8;
+    const ade_real t68 = c4*t67 - s4*t65;
+    const ade_real t69 = -c4*t65 - s4*t67;
+    const ade_real t70 = ADE_DYN_I_FOREARM_XZ*t59 + c3*t50 - t16*t66 - t39*t57 + t5*t64;
+    const ade_real t71 = ADE_DYN_I_FOREARM_XY*c4;
+    const ade_real t72 = c3*t39 + s3*t71 - t41*t57 - t5*t58 + t6*t66;
+    const ade_real t73 = ADE_DYN_I_FOREARM_XY*s4;
+    const ade_real t74 = ADE_DYN_I_FOREARM_XZ*c3 - s3*t73 + t16*t58 + t45*t59 - t6*t64;
+    const ade_real t75 = ADE_DYN_D4*t8;
+    M[0] = -ADE_DYN_D2*(c2*(-ADE_DYN_M_TILT*t10 - c2*t0 - t32) - s2*(-ADE_DYN_C_ROLL_X*ADE_DYN_M_ROLL*t3 - ADE_DYN_C_ROLL_Y*ADE_DYN_M_ROLL*t4 + ADE_DYN_M_TILT*t1 + s2*t0 + t2 + t20)) + ADE_DYN_I_PAN_ZZ - c2*(-ADE_DYN_I_TILT_XY*s2 - ADE_DYN_I_TILT_YY*c2 - t0*t10 - t33 - t34 + t35 - t36 + t37 - t38 + t43 + t47 + t48) - s2*(ADE_DYN_D3*(-c3*t29 - s3*t31) - ADE_DYN_I_TILT_XX*s2 - ADE_DYN_I_TILT_XY*c2 - c3*t54 + s3*t52 - t0*t1);
+    M[4] = ADE_DYN_C_TILT_X*ADE_DYN_D2*ADE_DYN_M_TILT*s2 + ADE_DYN_C_TILT_Y*ADE_DYN_D2*ADE_DYN_M_TILT*c2 + ADE_DYN_D3*t32 - ADE_DYN_I_TILT_XZ*s2 - ADE_DYN_I_TILT_YZ*c2 - c3*t52 - s3*t54;
+    M[5] = -ADE_DYN_D3*(-c3*(ADE_DYN_D3*ADE_DYN_M_ROLL*c3 - c3*t22 - t68) + s3*(ADE_DYN_C_ROLL_Z*ADE_DYN_M_ROLL*s3 - t56 - t60)) + ADE_DYN_I_TILT_ZZ - c3*(-ADE_DYN_A3*t69 + ADE_DYN_C_ROLL_Z*ADE_DYN_D3*ADE_DYN_M_ROLL*c3 - ADE_DYN_I_ROLL_YY*c3 - t53 - t70) - s3*(ADE_DYN_C_ROLL_Z*ADE_DYN_D3*t55 + ADE_DYN_D4*t69 - ADE_DYN_I_ROLL_XX*s3 - ADE_DYN_I_ROLL_XY*c3 - c4*t74 + s4*t72);
+    M[8] = t33 + t34 - t35 + t36 - t37 + t38 - t43 - t47 - t48;
+    M[9] = -ADE_DYN_A3*t60 - ADE_DYN_C_ROLL_X*t56 - ADE_DYN_C_ROLL_Y*ADE_DYN_M_ROLL*t62 + ADE_DYN_D4*t68 - ADE_DYN_I_ROLL_XZ*s3 - ADE_DYN_I_ROLL_YZ*c3 - c4*t72 - s4*t74;
+    M[10] = ADE_DYN_A3*(ADE_DYN_A3*t8 - c4*t5 + s4*t16) - ADE_DYN_D4*(-c4*(c4*t75 - t61) + s4*(s4*t6 - s4*t75)) + ADE_DYN_I_ROLL_ZZ - c4*(ADE_DYN_A3*t5 + ADE_DYN_D4*t61 - c4*t41 - t73) - s4*(-ADE_DYN_A3*t16 + ADE_DYN_D4*s4*t6 - s4*t45 - t71);
+    M[12] = t51;
+    M[13] = t70;
+    M[14] = -ADE_DYN_D4*c4*t16 - ADE_DYN_D4*s4*t5 - ADE_DYN_I_FOREARM_XZ*s4 - c4*t39;
+    M[15] = t50;
 
     for (r = 0; r < 4; ++r) {
         for (c = r + 1; c < 4; ++c) {

@@ -2,7 +2,7 @@
  * ade_sensors.c -- conversions between the ADE arms' sensor readings and the library's conventions.
  *
  * GENERATED FILE -- do not edit. Regenerate with `derive all` (templates/c/ade_sensors.c.j2).
- * Generator: derive 0.1.0 / codegen c-3
+ * Generator: derive 0.1.0 / codegen c-4
  * Model data sha256: ebaefc23cfe5b312d2d2f5c89bc836944f0d140ca80da9a9e72098f93368a729
  *
  * The formulas and signs are stated in ade_arm.h ("Sensor conventions"); the numbers are the

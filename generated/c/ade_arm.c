@@ -128,7 +128,7 @@
 #define ADE_RIGHT_Q4_MIN (ADE_R(-0.7504915783575616)) /* rad, joint 4 min limit, 'Limitations des axes' (p. 5) */
 #define ADE_RIGHT_Q4_MAX (ADE_R(1.3962634015954636)) /* rad, joint 4 max limit, 'Limitations des axes' (p. 5) */
 
-/* ==== Angle reduction (keeps libm's sin/cos on their fast path for any finite q) ====
+/* ==== Angle reduction of the IK's angles (the generated bodies reduce theirs in ade_sincos) ====
  * q - 2 pi k, k = floor(q / (2 pi) + 1/2), with 2 pi split into an exact head (6.28125, 8 bits: k * head
  * is exact for |k| < 2^16 in float) and a tail (Cody-Waite); |q| beyond ADE_WRAP_BIG is first reduced
  * by fmod (at that magnitude one ulp of q exceeds 0.03 rad in float: the angle carries no information). */
@@ -167,7 +167,7 @@
  *   4. (sin x, cos x) = (sin r, cos r), (cos r, -sin r), (-sin r, -cos r), (-cos r, sin r) for
  *      k mod 4 = 0, 1, 2, 3.
  * Beyond ADE_SC_MAX (or for a NaN), where the split is no longer exact, it falls back to libm.
- * Absolute error, any finite x: <= 4e-16 in double, <= 3e-7 in float on the polynomial path
+ * Absolute error of the polynomial path (|x| <= ADE_SC_MAX): <= 4e-16 in double, <= 2.5e-7 in float
  * (docs/kernels.md; tests/test_c_sincos.py checks it). Constants only: no table, no .data/.bss. */
 
 #define ADE_SC_TWO_OVER_PI ADE_R(0.6366197723675814) /* 2/pi, rounded: k may be off by one only
@@ -195,7 +195,7 @@
 #define ADE_SC_COS_POLY(z) (ADE_SC_C4 + (z) * (ADE_SC_C6 + (z) * (ADE_SC_C8 + (z) * ADE_SC_C10)))
 #else
 /* pi/2 = PIO2_1 + PIO2_2 (+3.5e-27): PIO2_1 has 33 significant bits, so k PIO2_1 is exact for
- * |k| < 2^20; |x| <= ADE_SC_MAX keeps |k| <= 333774. */
+ * |k| < 2^20; |x| <= ADE_SC_MAX keeps |k| <= 333772. */
 #define ADE_SC_MAX ADE_R(524288.0)
 #define ADE_SC_PIO2_1 ADE_R(1.5707963267341256)
 #define ADE_SC_PIO2_2 ADE_R(6.077100506506192e-11)
@@ -226,31 +226,25 @@ static void ade_sincos(ade_real x, ade_real *s, ade_real *c)
 {
     if (x >= -ADE_SC_MAX && x <= ADE_SC_MAX) {
         const ade_real y = x * ADE_SC_TWO_OVER_PI;
-        /* round half away from zero (the conversion truncates); |k| <= 333774 fits an int32_t */
+        /* round half away from zero (the conversion truncates); |k| <= 333772 fits an int32_t */
         const int32_t k = (int32_t)(y >= ADE_R(0.0) ? y + ADE_SC_HALF : y - ADE_SC_HALF);
         const ade_real kf = (ade_real)k;
         const ade_real r = ADE_SC_REDUCE(x, kf);
         const ade_real z = r * r;
-        const ade_real sr = r + (r * z) * ADE_SC_SIN_POLY(z);
-        const ade_real cr = (ADE_R(1.0) - ADE_SC_HALF * z) + (z * z) * ADE_SC_COS_POLY(z);
-        switch ((uint32_t)k & 3u) { /* k mod 4, also for k < 0 (conversion to unsigned is modular) */
-        case 0u:
-            *s = sr;
-            *c = cr;
-            break;
-        case 1u:
-            *s = cr;
-            *c = -sr;
-            break;
-        case 2u:
-            *s = -sr;
-            *c = -cr;
-            break;
-        default:
-            *s = -cr;
-            *c = sr;
-            break;
+        const uint32_t quadrant = (uint32_t)k & 3u; /* k mod 4, also for k < 0 (the conversion is modular) */
+        ade_real sr = r + (r * z) * ADE_SC_SIN_POLY(z);
+        ade_real cr = (ADE_R(1.0) - ADE_SC_HALF * z) + (z * z) * ADE_SC_COS_POLY(z);
+        if ((quadrant & 1u) != 0u) { /* x = r + pi/2 (mod pi): (sin, cos) = (cos r, -sin r) */
+            const ade_real t = sr;
+            sr = cr;
+            cr = -t;
         }
+        if ((quadrant & 2u) != 0u) { /* a further pi: both change sign */
+            sr = -sr;
+            cr = -cr;
+        }
+        *s = sr;
+        *c = cr;
     } else {
         *s = ADE_SIN(x); /* rare path: |x| beyond the exact split */
         *c = ADE_COS(x);
@@ -545,7 +539,7 @@ static ADE_NOINLINE void mirror_q(ade_real q[4])
     q[2] = -q[2];
 }
 
-/* x reduced to about [-pi, pi] (see ADE_TWO_PI_HI) */
+/* x reduced to about [-pi, pi] (see ADE_TWO_PI_HI): for angles the IK returns */
 static ade_real wrap_angle(ade_real x)
 {
     if (!(x >= -ADE_PI && x <= ADE_PI)) {
@@ -559,13 +553,11 @@ static ade_real wrap_angle(ade_real x)
     return x;
 }
 
-/* the joint angles at which the left arm's expressions are evaluated: reduced, mirrored for the right arm */
+/* the joint angles at which the left arm's expressions are evaluated: mirrored for the right arm.
+ * Not reduced: every body takes its angles through ade_sincos, which reduces any finite angle itself. */
 static void left_q(ade_arm arm, const ade_real q[4], ade_real ql[4])
 {
-    int i;
-    for (i = 0; i < 4; ++i) {
-        ql[i] = wrap_angle(q[i]);
-    }
+    copy_n(ql, q, 4);
     if (arm == ADE_RIGHT) {
         mirror_q(ql);
     }

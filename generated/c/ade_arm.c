@@ -226,7 +226,7 @@
  * instructions less per call on x86-64) and -Os ignores (one copy: the firmware .text budget). */
 static inline void ade_sincos(ade_real x, ade_real *s, ade_real *c)
 {
-    if (x >= -ADE_SC_MAX && x <= ADE_SC_MAX) {
+    if (ADE_FABS(x) <= ADE_SC_MAX) { /* false for a NaN too */
         const ade_real y = x * ADE_SC_TWO_OVER_PI;
         /* round half away from zero (the conversion truncates); |k| <= 333772 fits an int32_t */
         const int32_t k = (int32_t)(y >= ADE_R(0.0) ? y + ADE_SC_HALF : y - ADE_SC_HALF);

@@ -166,7 +166,8 @@
  *      in float), evaluated by Horner's rule in r^2;
  *   4. (sin x, cos x) = (sin r, cos r), (cos r, -sin r), (-sin r, -cos r), (-cos r, sin r) for
  *      k mod 4 = 0, 1, 2, 3.
- * Beyond ADE_SC_MAX (or for a NaN), where the split is no longer exact, it falls back to libm.
+ * Beyond ADE_SC_MAX (or for a NaN or an infinity), where the split is no longer exact, it falls back
+ * to libm (whose large-argument reduction may need far more stack: docs/firmware.md).
  * Absolute error of the polynomial path (|x| <= ADE_SC_MAX): <= 4e-16 in double, <= 2.5e-7 in float
  * (docs/kernels.md; tests/test_c_sincos.py checks it). Constants only: no table, no .data/.bss. */
 

@@ -29,8 +29,12 @@ KERNEL = ROOT / "templates" / "c" / "ade_sincos.c"
 DOC = ROOT / "docs" / "kernels.md"
 #: the absolute bounds stated in docs/kernels.md (and in the kernel's header comment)
 STATED = {"double": 4e-16, "float": 2.5e-7}
-#: fast-path limit ADE_SC_MAX of each precision (beyond it: libm)
+#: fast-path limit ADE_SC_MAX of each precision (beyond it: first reduced by 2 pi, ade_wrap_pi)
 X_MAX = {"double": 2.0**19, "float": 2.0**15}
+#: ADE_WRAP_BIG: up to it, that reduction is Cody-Waite (head exact); beyond, fmod by the rounded 2 pi
+WRAP_BIG = {"double": 1.0e13, "float": 4.0e5}
+#: stated bound (docs/kernels.md) of the error that the 2 pi reduction adds between X_MAX and WRAP_BIG
+STATED_BEYOND = {"double": 1e-6, "float": 2e-5}
 DTYPE = {"double": np.float64, "float": np.float32}
 CTYPE = {"double": ctypes.c_double, "float": ctypes.c_float}
 PRECISIONS = ("double", "float")
@@ -41,7 +45,9 @@ void sc_batch(const ade_real *x, ade_real *s, ade_real *c, size_t n)
 {
     size_t i;
     for (i = 0; i < n; ++i) {
-        ade_sincos(x[i], &s[i], &c[i]);
+        const ade_sc r = ade_sincos(x[i]);
+        s[i] = r.s;
+        c[i] = r.c;
     }
 }
 """
@@ -123,9 +129,9 @@ def test_kernel_is_in_the_generated_units() -> None:
         for name in bodies:
             body = re.search(rf"^static void {name}\(.*?^}}", text, re.S | re.M).group(0)
             assert "ADE_SIN(" not in body and "ADE_COS(" not in body, name
-            calls = re.findall(r"ade_sincos\(q\[(\d)\], &s(\d), &c(\d)\);", body)
-            assert calls and all(int(j) + 1 == int(s) == int(c) for j, s, c in calls), name
-            assert len({j for j, _, _ in calls}) == len(calls), f"{name}: a joint's sin/cos computed twice"
+            calls = re.findall(r"const ade_sc sc_s(\d) = ade_sincos\(q\[(\d)\]\);\n +const ade_real s(\d) = sc_s\d\.s, c(\d) = sc_s\d\.c;", body)
+            assert calls and all(int(j) + 1 == int(n) == int(s) == int(c) for n, j, s, c in calls), name
+            assert len({j for _, j, _, _ in calls}) == len(calls), f"{name}: a joint's sin/cos computed twice"
 
 
 @pytest.mark.parametrize("precision", PRECISIONS)
@@ -151,17 +157,23 @@ def test_dense_joint_range(kernels, precision: str) -> None:
 
 @pytest.mark.parametrize("precision", PRECISIONS)
 def test_random_up_to_the_bound_and_beyond(kernels, precision: str) -> None:
-    """Random x up to the fast-path limit (uniform and log-uniform), and beyond it (libm fallback)
-    up to the largest finite value of the precision."""
+    """Random x up to the fast-path limit (uniform and log-uniform), beyond it (reduced by 2 pi first)
+    up to ADE_WRAP_BIG, and beyond that up to the largest finite value of the precision."""
     rng = np.random.default_rng(2012)
     x_max = X_MAX[precision]
     top = math.log10(float(np.finfo(DTYPE[precision]).max)) - 1e-3
+    big = WRAP_BIG[precision]
     fast = np.concatenate([rng.uniform(-x_max, x_max, 200_000), rng.choice([-1, 1], 50_000) * 10 ** rng.uniform(-3, math.log10(x_max), 50_000)])
-    beyond = rng.choice([-1, 1], 50_000) * 10 ** rng.uniform(math.log10(x_max) + 1e-9, top, 50_000)
-    for x in (fast, beyond):
+    beyond = rng.choice([-1, 1], 50_000) * 10 ** rng.uniform(math.log10(x_max) + 1e-9, math.log10(big), 50_000)
+    for x, bound in ((fast, STATED[precision]), (beyond, STATED[precision] + STATED_BEYOND[precision])):
         x = x.astype(DTYPE[precision])
         es, ec = _errors(kernels[precision], x)
-        assert es <= STATED[precision] and ec <= STATED[precision], (es, ec)
+        assert es <= bound and ec <= bound, (es, ec, bound)
+    # beyond ADE_WRAP_BIG an ulp of x exceeds 0.002 rad (double) / 0.03 rad (float): a unit pair
+    huge = (rng.choice([-1, 1], 20_000) * 10 ** rng.uniform(math.log10(big) + 1e-9, top, 20_000)).astype(DTYPE[precision])
+    s, c = kernels[precision](huge)
+    assert np.all(np.isfinite(s)) and np.all(np.isfinite(c))
+    assert np.max(np.abs(s.astype(float) ** 2 + c.astype(float) ** 2 - 1.0)) <= 8 * STATED[precision]
 
 
 def _special_points(precision: str) -> list[float]:
@@ -179,7 +191,7 @@ def _special_points(precision: str) -> list[float]:
 @pytest.mark.parametrize("precision", PRECISIONS)
 def test_special_points_against_mpmath(kernels, precision: str) -> None:
     """0, +-pi/4, +-pi/2, multiples of pi/2 and pi/4, the top quadrants, the fast-path limit and its
-    neighbours (the first is the fallback), each as the nearest value of the precision, against 50-digit
+    neighbours (the first is reduced by 2 pi first), each as the nearest value of the precision, against 50-digit
     mpmath; exact values where the kernel must be exact."""
     x = np.array(_special_points(precision), dtype=DTYPE[precision])
     s, c = kernels[precision](x)
@@ -187,7 +199,8 @@ def test_special_points_against_mpmath(kernels, precision: str) -> None:
         for xi, si, ci in zip(x, s, c):
             xm = mpmath.mpf(float(xi))  # the exact binary value passed to the kernel
             err = max(abs(float(mpmath.sin(xm) - mpmath.mpf(float(si)))), abs(float(mpmath.cos(xm) - mpmath.mpf(float(ci)))))
-            assert err <= STATED[precision], (float(xi), err)
+            bound = STATED[precision] + (STATED_BEYOND[precision] if abs(float(xi)) > X_MAX[precision] else 0.0)
+            assert err <= bound, (float(xi), err)
     zero = kernels[precision](np.array([0.0, -0.0]))
     assert list(zero[0]) == [0.0, 0.0] and list(zero[1]) == [1.0, 1.0]  # sin(-0) is +0 (docs/kernels.md)
 
@@ -211,6 +224,6 @@ def test_random_subset_against_mpmath(kernels, precision: str) -> None:
 
 @pytest.mark.parametrize("precision", PRECISIONS)
 def test_non_finite_gives_nan(kernels, precision: str) -> None:
-    """NaN and infinities take the libm path and give NaN (the library's callers reject them first)."""
+    """NaN and infinities give NaN (the library's callers reject them first)."""
     s, c = kernels[precision](np.array([np.nan, np.inf, -np.inf]))
     assert np.isnan(s).all() and np.isnan(c).all()

@@ -1,8 +1,8 @@
 /* ==== Fused sine and cosine (hand-written C: templates/c/ade_sincos.c, included verbatim by
  * ade_arm.c.j2 and ade_dynamics.c.j2; the error bound is proven in docs/kernels.md) ====
  *
- * ade_sincos(x, &s, &c) computes sin x and cos x with one range reduction and no libm call for
- * |x| <= ADE_SC_MAX (every joint angle; that is the hot path of each generated body):
+ * ade_sincos(x) returns sin x and cos x (an ade_sc: two reals, returned in registers by the ARM
+ * hard-float and x86-64 calling conventions) with one range reduction and no libm call:
  *   1. quadrant k = nearest integer of x 2/pi;
  *   2. r = x - k pi/2, |r| <= pi/4 (plus a rounding sliver), with pi/2 split Cody-Waite style into
  *      parts whose products with k are exact up to ADE_SC_MAX, so r is accurate to about one ulp;
@@ -10,10 +10,42 @@
  *      in float), evaluated by Horner's rule in r^2;
  *   4. (sin x, cos x) = (sin r, cos r), (cos r, -sin r), (-sin r, -cos r), (-cos r, sin r) for
  *      k mod 4 = 0, 1, 2, 3.
- * Beyond ADE_SC_MAX (or for a NaN or an infinity), where the split is no longer exact, it falls back
- * to libm (whose large-argument reduction may need far more stack: docs/firmware.md).
- * Absolute error of the polynomial path (|x| <= ADE_SC_MAX): <= 4e-16 in double, <= 2.5e-7 in float
- * (docs/kernels.md; tests/test_c_sincos.py checks it). Constants only: no table, no .data/.bss. */
+ * Beyond ADE_SC_MAX, where that split is no longer exact, x is first reduced to [-pi, pi] by
+ * ade_wrap_pi (2 pi in an exact head and a tail; fmod beyond ADE_WRAP_BIG), so that no call goes
+ * into libm's large-argument reduction (whose stack would exceed the firmware budget).
+ * Absolute error: <= 4e-16 in double, <= 2.5e-7 in float for |x| <= ADE_SC_MAX (every joint angle);
+ * beyond, up to ADE_WRAP_BIG, the reduction adds <= 1e-6 rad in double and <= 2e-5 rad in float (far
+ * below one ulp of such an x); beyond ADE_WRAP_BIG an angle's ulp exceeds 0.002 rad in double and
+ * 0.03 rad in float, and the result is only a unit (sin, cos) pair. docs/kernels.md proves the bounds;
+ * tests/test_c_sincos.py checks them. Constants only: no table, no .data/.bss. */
+
+/* q - 2 pi k, k = floor(q / (2 pi) + 1/2), with 2 pi split into an exact head (6.28125, 8 bits: k * head
+ * is exact for |k| < 2^16 in float) and a tail (Cody-Waite); |q| beyond ADE_WRAP_BIG is first reduced
+ * by fmod (at that magnitude one ulp of q exceeds 0.03 rad in float: the angle carries no information). */
+#define ADE_TWO_PI ADE_R(6.283185307179586)
+#define ADE_INV_TWO_PI ADE_R(0.15915494309189535)
+#define ADE_TWO_PI_HI ADE_R(6.28125)
+#define ADE_TWO_PI_LO ADE_R(0.0019353071795864769)
+#define ADE_SC_PI ADE_R(3.14159265358979323846)
+#ifdef ADE_SINGLE_PRECISION
+#define ADE_WRAP_BIG ADE_R(4.0e5)
+#else
+#define ADE_WRAP_BIG ADE_R(1.0e13)
+#endif
+
+/* x reduced to about [-pi, pi] (a NaN or an infinity gives a NaN) */
+static ade_real ade_wrap_pi(ade_real x)
+{
+    if (!(x >= -ADE_SC_PI && x <= ADE_SC_PI)) {
+        ade_real k;
+        if (ADE_FABS(x) > ADE_WRAP_BIG) {
+            x = ADE_FMOD(x, ADE_TWO_PI);
+        }
+        k = ADE_FLOOR(x * ADE_INV_TWO_PI + ADE_R(0.5));
+        x = (x - k * ADE_TWO_PI_HI) - k * ADE_TWO_PI_LO;
+    }
+    return x;
+}
 
 #define ADE_SC_TWO_OVER_PI ADE_R(0.6366197723675814) /* 2/pi, rounded: k may be off by one only
                                                         * where |r| is pi/4 to a rounding sliver */
@@ -66,34 +98,45 @@
                             (z) * (ADE_SC_C12 + (z) * (ADE_SC_C14 + (z) * ADE_SC_C16))))))
 #endif
 
-/* *s = sin x, *c = cos x (x in rad; any x, finite or not: a NaN or an infinity gives NaNs).
+/* sine and cosine of one angle */
+typedef struct {
+    ade_real s, c;
+} ade_sc;
+
+/* sin x and cos x (x in rad; any x: a NaN or an infinity gives NaNs).
  * inline: a hint that -O2 takes (each body then keeps its sines and cosines in registers, about 15
  * instructions less per call on x86-64) and -Os ignores (one copy: the firmware .text budget). */
-static inline void ade_sincos(ade_real x, ade_real *s, ade_real *c)
+static inline ade_sc ade_sincos(ade_real x)
 {
-    if (ADE_FABS(x) <= ADE_SC_MAX) { /* false for a NaN too */
-        const ade_real y = x * ADE_SC_TWO_OVER_PI;
-        /* round half away from zero (the conversion truncates); |k| <= 333772 fits an int32_t */
-        const int32_t k = (int32_t)(y >= ADE_R(0.0) ? y + ADE_SC_HALF : y - ADE_SC_HALF);
-        const ade_real kf = (ade_real)k;
-        const ade_real r = ADE_SC_REDUCE(x, kf);
-        const ade_real z = r * r;
-        const uint32_t quadrant = (uint32_t)k & 3u; /* k mod 4, also for k < 0 (the conversion is modular) */
-        ade_real sr = r + (r * z) * ADE_SC_SIN_POLY(z);
-        ade_real cr = (ADE_R(1.0) - ADE_SC_HALF * z) + (z * z) * ADE_SC_COS_POLY(z);
-        if ((quadrant & 1u) != 0u) { /* x = r + pi/2 (mod pi): (sin, cos) = (cos r, -sin r) */
-            const ade_real t = sr;
-            sr = cr;
-            cr = -t;
+    ade_sc out;
+    ade_real y, kf, r, z;
+    int32_t k;
+    uint32_t quadrant;
+    if (!(ADE_FABS(x) <= ADE_SC_MAX)) { /* also a NaN */
+        x = ade_wrap_pi(x);
+        if (x != x) { /* a NaN or an infinity: no conversion to int (undefined for a NaN) */
+            out.s = x;
+            out.c = x;
+            return out;
         }
-        if ((quadrant & 2u) != 0u) { /* a further pi: both change sign */
-            sr = -sr;
-            cr = -cr;
-        }
-        *s = sr;
-        *c = cr;
-    } else {
-        *s = ADE_SIN(x); /* rare path: |x| beyond the exact split */
-        *c = ADE_COS(x);
     }
+    y = x * ADE_SC_TWO_OVER_PI;
+    /* round half away from zero (the conversion truncates); |k| <= 333772 fits an int32_t */
+    k = (int32_t)(y >= ADE_R(0.0) ? y + ADE_SC_HALF : y - ADE_SC_HALF);
+    kf = (ade_real)k;
+    r = ADE_SC_REDUCE(x, kf);
+    z = r * r;
+    quadrant = (uint32_t)k & 3u; /* k mod 4, also for k < 0 (the conversion is modular) */
+    out.s = r + (r * z) * ADE_SC_SIN_POLY(z);
+    out.c = (ADE_R(1.0) - ADE_SC_HALF * z) + (z * z) * ADE_SC_COS_POLY(z);
+    if ((quadrant & 1u) != 0u) { /* x = r + pi/2 (mod pi): (sin, cos) = (cos r, -sin r) */
+        const ade_real t = out.s;
+        out.s = out.c;
+        out.c = -t;
+    }
+    if ((quadrant & 2u) != 0u) { /* a further pi: both change sign */
+        out.s = -out.s;
+        out.c = -out.c;
+    }
+    return out;
 }

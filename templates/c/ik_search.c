@@ -279,7 +279,7 @@ static void ik_eval_pan(const ik_ctx *c, ade_real c1, ade_real s1, ik_pan *p)
                     v3 = clamp_unit(&a3);
                 } else { /* degenerate: theta3 free; the seed's value */
                     v3 = ADE_FABS(uy - plane[2]);
-                    a3 = ADE_COS(c->seed[2]);
+                    a3 = ade_sincos(c->seed[2]).c;
                 }
             }
             sa3 = ADE_SQRT(ADE_R(1.0) - a3 * a3);
@@ -332,7 +332,8 @@ static ade_real ik_visit(const ik_ctx *c, ade_real t1, ik_best *best, ik_pan *p,
 {
     ade_real obj = ADE_IK_BIG;
     int b;
-    ik_eval_pan(c, ADE_COS(t1), ADE_SIN(t1), p);
+    const ade_sc sc = ade_sincos(t1);
+    ik_eval_pan(c, sc.c, sc.s, p);
     for (b = 0; b < 4 && best != NULL; ++b) {
         const ade_real v = p->v[b];
         const ade_real o = IK_FEASIBLE(v) ? pan_cost(c, t1, p->q[b]) : ADE_IK_BIG * (ADE_R(1.0) + v);
@@ -359,7 +360,7 @@ static int ik_pan_of_w(const ik_ctx *c, ade_real w, ade_real sign, ade_real *t1)
     if (a > ADE_R(1.0) || a < ADE_R(-1.0)) {
         return 0;
     }
-    *t1 = wrap_angle(sign * ADE_ACOS(a) - ADE_ATAN2(tx, ty));
+    *t1 = ade_wrap_pi(sign * ADE_ACOS(a) - ADE_ATAN2(tx, ty));
     return *t1 >= c->lo && *t1 <= c->hi;
 }
 
@@ -402,7 +403,8 @@ static ADE_NOINLINE void ik_critical(const ik_ctx *c, ik_best *best, ik_pan *p, 
     for (i = 0; i < 2; ++i) {
         const ade_real l4 = i ? ik_hi[3] : ik_lo[3];
         if (ik_limit_near(c, 3, l4, bound)) {
-            ik_visit_n2(c, k[0] + k[1] * ADE_COS(l4) + k[2] * ADE_SIN(l4), best, p);
+            const ade_sc sc4 = ade_sincos(l4);
+            ik_visit_n2(c, k[0] + k[1] * sc4.c + k[2] * sc4.s, best, p);
         }
         ik_visit_n2(c, k[0] + (i ? r4 : -r4), best, p);
     }
@@ -410,10 +412,12 @@ static ADE_NOINLINE void ik_critical(const ik_ctx *c, ik_best *best, ik_pan *p, 
         const ade_real l3 = i ? ik_hi[2] : ik_lo[2];
         const ade_real t2 = c->target[0] * c->target[0] + c->target[1] * c->target[1] + c->target[2] * c->target[2];
         ade_real ca, cb, cr, n, d;
+        ade_sc sc3;
         if (!ik_limit_near(c, 2, l3, bound)) {
             continue;
         }
-        ik_pz_affine(ADE_COS(l3), ADE_SIN(l3), a);
+        sc3 = ade_sincos(l3);
+        ik_pz_affine(sc3.c, sc3.s, a);
         /* ca c4 + cb s4 = cr */
         ca = k[1] + ADE_R(2.0) * k[3] * a[1];
         cb = k[2] + ADE_R(2.0) * k[3] * a[2];

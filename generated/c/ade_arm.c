@@ -244,30 +244,19 @@ typedef struct {
     ade_real s, c;
 } ade_sc;
 
-/* sin x and cos x (x in rad; any x: a NaN or an infinity gives NaNs).
+/* sin x and cos x for |x| <= ADE_SC_MAX (the caller checks; see ade_sincos), a leaf.
  * inline: a hint that -O2 takes (each body then keeps its sines and cosines in registers, about 15
  * instructions less per call on x86-64) and -Os ignores (one copy: the firmware .text budget). */
-static inline ade_sc ade_sincos(ade_real x)
+static inline ade_sc ade_sincos_near(ade_real x)
 {
     ade_sc out;
-    ade_real y, kf, r, z;
-    int32_t k;
-    uint32_t quadrant;
-    if (!(ADE_FABS(x) <= ADE_SC_MAX)) { /* also a NaN */
-        x = ade_wrap_pi(x);
-        if (x != x) { /* a NaN or an infinity: no conversion to int (undefined for a NaN) */
-            out.s = x;
-            out.c = x;
-            return out;
-        }
-    }
-    y = x * ADE_SC_TWO_OVER_PI;
+    const ade_real y = x * ADE_SC_TWO_OVER_PI;
     /* round half away from zero (the conversion truncates); |k| <= 333772 fits an int32_t */
-    k = (int32_t)(y >= ADE_R(0.0) ? y + ADE_SC_HALF : y - ADE_SC_HALF);
-    kf = (ade_real)k;
-    r = ADE_SC_REDUCE(x, kf);
-    z = r * r;
-    quadrant = (uint32_t)k & 3u; /* k mod 4, also for k < 0 (the conversion is modular) */
+    const int32_t k = (int32_t)(y >= ADE_R(0.0) ? y + ADE_SC_HALF : y - ADE_SC_HALF);
+    const ade_real kf = (ade_real)k;
+    const ade_real r = ADE_SC_REDUCE(x, kf);
+    const ade_real z = r * r;
+    const uint32_t quadrant = (uint32_t)k & 3u; /* k mod 4, also for k < 0 (the conversion is modular) */
     out.s = r + (r * z) * ADE_SC_SIN_POLY(z);
     out.c = (ADE_R(1.0) - ADE_SC_HALF * z) + (z * z) * ADE_SC_COS_POLY(z);
     if ((quadrant & 1u) != 0u) { /* x = r + pi/2 (mod pi): (sin, cos) = (cos r, -sin r) */
@@ -282,19 +271,64 @@ static inline ade_sc ade_sincos(ade_real x)
     return out;
 }
 
+/* x itself if |x| <= ADE_SC_MAX, else reduced by 2 pi (ade_wrap_pi); 0 for a NaN or an infinity,
+ * whose sine and cosine are then set to NaN by the caller (no conversion of a NaN to int: undefined) */
+static ade_real ade_sc_arg(ade_real x, int *nan)
+{
+    *nan = 0;
+    if (!(ADE_FABS(x) <= ADE_SC_MAX)) { /* also a NaN */
+        x = ade_wrap_pi(x);
+        if (x != x) {
+            *nan = 1;
+            return ADE_R(0.0);
+        }
+    }
+    return x;
+}
+
+/* sin x and cos x (x in rad; any x: a NaN or an infinity gives NaNs) */
+static inline ade_sc ade_sincos(ade_real x)
+{
+    int nan;
+    ade_sc out = ade_sincos_near(ade_sc_arg(x, &nan));
+    if (nan) {
+        out.s = out.c = x - x; /* NaN */
+    }
+    return out;
+}
+
+/* sc[i] = ade_sincos_near(q[i]), i = 0..3, for |q[i]| <= ADE_SC_MAX (the IK's clamped joints) */
+static void ade_sincos4_near(const ade_real q[4], ade_sc sc[4])
+{
+    int i;
+    for (i = 0; i < 4; ++i) {
+        sc[i] = ade_sincos_near(q[i]);
+    }
+}
+
+/* sc[i] = ade_sincos(q[i]), i = 0..3: the prologue of every generated body, one call. The bodies then
+ * read their sines and cosines from sc instead of keeping them in callee-saved registers across four
+ * calls (the firmware's stack budget). */
+static inline void ade_sincos4(const ade_real q[4], ade_sc sc[4])
+{
+    int i;
+    for (i = 0; i < 4; ++i) {
+        sc[i] = ade_sincos(q[i]);
+    }
+}
+
 /* ==== Generated bodies, left arm ==== */
 
+/* The bodies of q take the joints' sines and cosines, sc[i] = ade_sincos(q[i]), from their caller:
+ * the kernel's frame is then not stacked on the body's (the firmware's stack budget). */
+
 /* 0_4T(q), top three rows, row-major (derive.symbolic.kinematics.fk) */
-static void fk_left(const ade_real q[4], ade_real T[12])
+static void fk_left(const ade_sc sc[4], ade_real T[12])
 {
-    const ade_sc sc_s1 = ade_sincos(q[0]);
-    const ade_real s1 = sc_s1.s, c1 = sc_s1.c;
-    const ade_sc sc_s2 = ade_sincos(q[1]);
-    const ade_real s2 = sc_s2.s, c2 = sc_s2.c;
-    const ade_sc sc_s3 = ade_sincos(q[2]);
-    const ade_real s3 = sc_s3.s, c3 = sc_s3.c;
-    const ade_sc sc_s4 = ade_sincos(q[3]);
-    const ade_real s4 = sc_s4.s, c4 = sc_s4.c;
+    const ade_real s1 = sc[0].s, c1 = sc[0].c;
+    const ade_real s2 = sc[1].s, c2 = sc[1].c;
+    const ade_real s3 = sc[2].s, c3 = sc[2].c;
+    const ade_real s4 = sc[3].s, c4 = sc[3].c;
     const ade_real t0 = c1*s2;
     const ade_real t1 = s1*s3;
     const ade_real t2 = c1*c3;
@@ -371,23 +405,21 @@ static void tool_pos_left(const ade_real A[12], ade_real p[3])
 /* tool origin in the base frame, m (translation of derive.symbolic.kinematics.where) */
 static void pos_left(const ade_real q[4], ade_real p[3])
 {
+    ade_sc sc[4];
     ade_real A[12];
-    fk_left(q, A);
+    ade_sincos4(q, sc);
+    fk_left(sc, A);
     tool_pos_left(A, p);
 }
 
 /* Jacobian ingredients (derive.emit.codegen.jacobian_axes): J[4 r + i] = (p_T - o_i)_r, the tool origin
  * seen from frame i's origin, and J[12 + 4 r + i] = (z_i)_r, joint i's axis, both in the base frame */
-static void jac_axes_left(const ade_real q[4], ade_real J[24])
+static void jac_axes_left(const ade_sc sc[4], ade_real J[24])
 {
-    const ade_sc sc_s1 = ade_sincos(q[0]);
-    const ade_real s1 = sc_s1.s, c1 = sc_s1.c;
-    const ade_sc sc_s2 = ade_sincos(q[1]);
-    const ade_real s2 = sc_s2.s, c2 = sc_s2.c;
-    const ade_sc sc_s3 = ade_sincos(q[2]);
-    const ade_real s3 = sc_s3.s, c3 = sc_s3.c;
-    const ade_sc sc_s4 = ade_sincos(q[3]);
-    const ade_real s4 = sc_s4.s, c4 = sc_s4.c;
+    const ade_real s1 = sc[0].s, c1 = sc[0].c;
+    const ade_real s2 = sc[1].s, c2 = sc[1].c;
+    const ade_real s3 = sc[2].s, c3 = sc[2].c;
+    const ade_real s4 = sc[3].s, c4 = sc[3].c;
     const ade_real t0 = c1*s2;
     const ade_real t1 = c1*c3;
     const ade_real t2 = ADE_LEFT_A3*c2;
@@ -451,21 +483,18 @@ static void jac_cross(ade_real J[24])
 }
 
 /* base-form Jacobian from the FK quantities (one sin/cos per joint) */
-static void jac_left(const ade_real q[4], ade_real J[24])
+static void jac_left(const ade_sc sc[4], ade_real J[24])
 {
-    jac_axes_left(q, J);
+    jac_axes_left(sc, J);
     jac_cross(J);
 }
 
 /* holding torque tau = dV/dq (derive.symbolic.gravity.gravity_torque) */
-static void gravity_left(const ade_real q[4], ade_real payload_kg, ade_real tau[4])
+static void gravity_left(const ade_sc sc[4], ade_real payload_kg, ade_real tau[4])
 {
-    const ade_sc sc_s2 = ade_sincos(q[1]);
-    const ade_real s2 = sc_s2.s, c2 = sc_s2.c;
-    const ade_sc sc_s3 = ade_sincos(q[2]);
-    const ade_real s3 = sc_s3.s, c3 = sc_s3.c;
-    const ade_sc sc_s4 = ade_sincos(q[3]);
-    const ade_real s4 = sc_s4.s, c4 = sc_s4.c;
+    const ade_real s2 = sc[1].s, c2 = sc[1].c;
+    const ade_real s3 = sc[2].s, c3 = sc[2].c;
+    const ade_real s4 = sc[3].s, c4 = sc[3].c;
     const ade_real m_payload = payload_kg;
     const ade_real t0 = ADE_LEFT_G*ADE_LEFT_M_TILT;
     const ade_real t1 = ADE_LEFT_G*ADE_LEFT_M_FOREARM;
@@ -586,6 +615,14 @@ static void left_q(ade_arm arm, const ade_real q[4], ade_real ql[4])
     }
 }
 
+/* sines and cosines of the left arm's joint angles (left_q) */
+static void left_sc(ade_arm arm, const ade_real q[4], ade_sc sc[4])
+{
+    ade_real ql[4];
+    left_q(arm, q, ql);
+    ade_sincos4(ql, sc);
+}
+
 /* the bottom row (0 0 0 1) of a homogeneous transform */
 static void last_row(ade_real T[16])
 {
@@ -598,9 +635,9 @@ static void last_row(ade_real T[16])
 /* 0_4T of the arm: M 0_4T_left(s q) D_4 for the right arm */
 static void fk_arm(ade_arm arm, const ade_real q[4], ade_real T[16])
 {
-    ade_real ql[4];
-    left_q(arm, q, ql);
-    fk_left(ql, T);
+    ade_sc sc[4];
+    left_sc(arm, q, sc);
+    fk_left(sc, T);
     if (arm == ADE_RIGHT) {
         negate(&T[4 * ADE_MIRROR_AXIS], 4, 1);
         negate(&T[2], 3, 4);
@@ -611,9 +648,10 @@ static void fk_arm(ade_arm arm, const ade_real q[4], ade_real T[16])
 /* 0_TT of the arm: M 0_TT_left(s q) D_T for the right arm */
 static void where_arm(ade_arm arm, const ade_real q[4], ade_real T[16])
 {
-    ade_real ql[4], A[12];
-    left_q(arm, q, ql);
-    fk_left(ql, A);
+    ade_sc sc[4];
+    ade_real A[12];
+    left_sc(arm, q, sc);
+    fk_left(sc, A);
     tool_left(A, T);
     if (arm == ADE_RIGHT) {
         negate(&T[4 * ADE_MIRROR_AXIS], 4, 1);
@@ -625,9 +663,9 @@ static void where_arm(ade_arm arm, const ade_real q[4], ade_real T[16])
 /* base-form Jacobian of the arm: columns v_i = s_i M v_i_left, w_i = -s_i M w_i_left for the right arm */
 static void jacobian_arm(ade_arm arm, const ade_real q[4], ade_real J[24])
 {
-    ade_real ql[4];
-    left_q(arm, q, ql);
-    jac_left(ql, J);
+    ade_sc sc[4];
+    left_sc(arm, q, sc);
+    jac_left(sc, J);
     if (arm == ADE_RIGHT) {
         negate(&J[4 * ADE_MIRROR_AXIS], 4, 1);
         negate(&J[12 + 4 * ADE_MIRROR_AXIS], 4, 1);
@@ -728,7 +766,8 @@ ade_status ade_jacobian_tool(ade_arm arm, const ade_real q[4], ade_real J[24])
 
 ade_status ade_gravity(ade_arm arm, const ade_real q[4], ade_real payload_kg, ade_real tau[4])
 {
-    ade_real ql[4], out[4];
+    ade_sc sc[4];
+    ade_real out[4];
     if (!arm_ok(arm) || q == NULL || tau == NULL) {
         return ADE_E_ARG;
     }
@@ -738,8 +777,8 @@ ade_status ade_gravity(ade_arm arm, const ade_real q[4], ade_real payload_kg, ad
     if (payload_kg < ADE_R(0.0)) {
         return ADE_E_ARG;
     }
-    left_q(arm, q, ql);
-    gravity_left(ql, payload_kg, out);
+    left_sc(arm, q, sc);
+    gravity_left(sc, payload_kg, out);
     if (arm == ADE_RIGHT) {
         mirror_q(out); /* tau = s * tau_left(s q) */
     }
@@ -1078,9 +1117,9 @@ static void ik_eval_pan(const ik_ctx *c, ade_real c1, ade_real s1, ik_pan *p)
                     sg = plane[1] / r3;
                     a3 = (uy - plane[2]) / r3;
                     v3 = clamp_unit(&a3);
-                } else { /* degenerate: theta3 free; the seed's value */
+                } else { /* degenerate: theta3 free; the seed's value, clamped into the limits */
                     v3 = ADE_FABS(uy - plane[2]);
-                    a3 = ade_sincos(c->seed[2]).c;
+                    a3 = ade_sincos_near(clamp_joint(c->seed[2], 2)).c;
                 }
             }
             sa3 = ADE_SQRT(ADE_R(1.0) - a3 * a3);
@@ -1133,7 +1172,7 @@ static ade_real ik_visit(const ik_ctx *c, ade_real t1, ik_best *best, ik_pan *p,
 {
     ade_real obj = ADE_IK_BIG;
     int b;
-    const ade_sc sc = ade_sincos(t1);
+    const ade_sc sc = ade_sincos_near(t1); /* a pan within the window, inside the pan limits */
     ik_eval_pan(c, sc.c, sc.s, p);
     for (b = 0; b < 4 && best != NULL; ++b) {
         const ade_real v = p->v[b];
@@ -1493,7 +1532,9 @@ static ADE_NOINLINE void ik_search(ik_ctx *c, ik_best *best, ade_real c_local)
 static ade_real pos_jac_error(const ik_ctx *c, const ade_real q[4], ade_real J[24])
 {
     ade_real e0, e1, e2;
-    jac_axes_left(q, J);
+    ade_sc sc[4];
+    ade_sincos4_near(q, sc); /* q within the joint limits (the polish clamps it) */
+    jac_axes_left(sc, J);
     e0 = c->target[0] - J[0];
     e1 = c->target[1] - J[4];
     e2 = c->target[2] - J[8];
@@ -1628,48 +1669,85 @@ static ADE_NOINLINE int ik_tangent(const ade_real J[24], ade_real n[4])
     return 1;
 }
 
-/* Newton steps on the seed cost along the solution curve from the accepted solution q (error err;
- * J: its Jacobian, as ik_refine leaves it). With g = (seed - q).n the cost's slope along the unit
- * tangent n (times -1/2), the step is g / a, a = 1 + (q - seed).(curvature vector), the cost's second
- * derivative along the curve over 2: a = 1 on the first step (a straight curve), then the secant of g
- * between accepted steps. The step is clamped into the limits, then the point goes back onto the curve
- * by the Newton polish; it is kept only if it stays a solution and the cost drops, otherwise retried
- * shorter. This makes the answer a local minimum of the cost in joint space, whatever the pan search's
- * resolution (the curve can turn fast in the pan parameter, near the folds of the branches). */
-static ade_real ik_closest(const ik_ctx *c, ade_real q[4], ade_real err, ade_real J[24])
+/* State of the steps along the solution curve (see ik_descend) */
+typedef struct {
+    ade_real g, g_prev; /* (seed - q).n, now and at the last accepted step */
+    ade_real s_prev;    /* length of the last accepted step (0: none, or a rejection since) */
+    ade_real shrink;    /* step factor, ADE_IK_BACKTRACK^k after k rejections */
+} ik_curve;
+
+/* The next trial point n along the unit tangent of the curve at q (J: q's Jacobian): the step is
+ * shrink g / a, a = 1 + (q - seed).(curvature vector), the cost's second derivative along the curve
+ * over 2: a = 1 after a rejection or at the start (a straight curve), else the secant of g between
+ * accepted steps, trusted within [CURV_MIN, CURV_MAX]; at most STEP_MAX, stopped at the first joint
+ * limit on the way. Returns the signed step length, 0 if there is none (rank loss, or a step below
+ * the pan resolution: at a limit with the cost falling beyond it, the constrained minimum). */
+static ADE_NOINLINE ade_real ik_curve_trial(const ik_ctx *c, const ade_real q[4], const ade_real J[24], ik_curve *st,
+                                            ade_real n[4])
 {
-    ade_real n[4], cost = seed_cost(c, q), shrink = ADE_R(1.0), a = ADE_R(1.0), g_prev = ADE_R(0.0),
-             s_prev = ADE_R(0.0); /* n: tangent, then trial point */
-    int it, j;
-    for (it = 0; it < ADE_IK_CLOSEST && ik_tangent(J, n); ++it) {
-        ade_real g = ADE_R(0.0), step, e, ct;
-        for (j = 0; j < 4; ++j) {
-            g += n[j] * (c->seed[j] - q[j]);
+    ade_real g = ADE_R(0.0), a = ADE_R(1.0), step;
+    int j;
+    if (!ik_tangent(J, n)) {
+        return ADE_R(0.0);
+    }
+    for (j = 0; j < 4; ++j) {
+        g += n[j] * (c->seed[j] - q[j]);
+    }
+    if (st->s_prev != ADE_R(0.0)) {
+        a = (st->g_prev - g) / st->s_prev;
+        a = a < ADE_IK_CURV_MIN ? ADE_IK_CURV_MIN : (a > ADE_IK_CURV_MAX ? ADE_IK_CURV_MAX : a);
+    }
+    st->g = g;
+    step = st->shrink * g / a;
+    step = step > ADE_IK_STEP_MAX ? ADE_IK_STEP_MAX : (step < -ADE_IK_STEP_MAX ? -ADE_IK_STEP_MAX : step);
+    for (j = 0; j < 4; ++j) {
+        const ade_real x = q[j] + step * n[j];
+        if (x < ik_lo[j] || x > ik_hi[j]) {
+            step = ((x < ik_lo[j] ? ik_lo[j] : ik_hi[j]) - q[j]) / n[j];
         }
-        if (s_prev != ADE_R(0.0)) { /* the secant of the slope, trusted within [A_MIN, A_MAX] */
-            a = (g_prev - g) / s_prev;
-            a = a < ADE_IK_CURV_MIN ? ADE_IK_CURV_MIN : (a > ADE_IK_CURV_MAX ? ADE_IK_CURV_MAX : a);
+    }
+    if (!(ADE_FABS(step) >= ADE_IK_PAN_TOL)) {
+        return ADE_R(0.0);
+    }
+    for (j = 0; j < 4; ++j) {
+        n[j] = q[j] + step * n[j];
+    }
+    return step;
+}
+
+/* From q (in place): the Newton polish onto the solution set, then, if it is reached, Newton steps on
+ * the seed cost along the solution curve (ik_curve_trial), each trial point polished back onto the
+ * curve and kept only if it stays a solution and the cost drops, else retried shorter. This makes the
+ * answer a local minimum of the cost in joint space, whatever the pan search's resolution (the curve
+ * can turn fast in the pan parameter, near the folds of the branches). lm: the fallback instead,
+ * projected Levenberg-Marquardt from q and no curve steps. One polish call site, so that it is
+ * inlined here: one frame less on ade_ik's deepest path (the stack budget). Returns the distance to
+ * the target (m). */
+static ADE_NOINLINE ade_real ik_descend(const ik_ctx *c, ade_real q[4], int lm)
+{
+    ade_real J[24], n[4], err = ADE_REAL_MAX, cost = ADE_R(0.0), step = ADE_R(0.0); /* n: the trial point */
+    ik_curve st = {ADE_R(0.0), ADE_R(0.0), ADE_R(0.0), ADE_R(1.0)};
+    int it;
+    copy_n(n, q, 4);
+    for (it = -1; it < (lm ? 0 : ADE_IK_CLOSEST); ++it) {
+        ade_real e, ct;
+        if (it >= 0 && (step = ik_curve_trial(c, q, J, &st, n)) == ADE_R(0.0)) {
+            break;
         }
-        step = shrink * g / a;
-        step = step > ADE_IK_STEP_MAX ? ADE_IK_STEP_MAX : (step < -ADE_IK_STEP_MAX ? -ADE_IK_STEP_MAX : step);
-        for (j = 0; j < 4; ++j) { /* stop at the first limit on the way: the curve's end there */
-            const ade_real x = q[j] + step * n[j];
-            if (x < ik_lo[j] || x > ik_hi[j]) {
-                step = ((x < ik_lo[j] ? ik_lo[j] : ik_hi[j]) - q[j]) / n[j];
+        e = ik_refine(c, n, lm ? ADE_IK_LM : ADE_IK_NEWTON, lm ? ADE_IK_LAMBDA0 : ADE_IK_LAMBDA_MIN, J);
+        if (it < 0) { /* q itself, polished */
+            copy_n(q, n, 4);
+            err = e;
+            if (!(e <= ADE_IK_ACCEPT_M)) {
+                break;
             }
+            cost = seed_cost(c, q);
+            continue;
         }
-        if (ADE_FABS(step) < ADE_IK_PAN_TOL) {
-            break; /* at a limit, the cost falling beyond it: the constrained minimum */
-        }
-        for (j = 0; j < 4; ++j) {
-            n[j] = q[j] + step * n[j];
-        }
-        e = ik_refine(c, n, ADE_IK_NEWTON, ADE_IK_LAMBDA_MIN, J);
         ct = seed_cost(c, n);
         if (!(e <= ADE_IK_ACCEPT_M) || !(ct < cost)) {
-            shrink *= ADE_IK_BACKTRACK; /* the curve turned away from its tangent: a shorter step */
-            s_prev = ADE_R(0.0);
-            a = ADE_R(1.0);
+            st.shrink *= ADE_IK_BACKTRACK; /* the curve turned away from its tangent: a shorter step */
+            st.s_prev = ADE_R(0.0);
             (void)pos_jac_error(c, q, J); /* back to q's Jacobian */
             continue;
         }
@@ -1679,27 +1757,11 @@ static ade_real ik_closest(const ik_ctx *c, ade_real q[4], ade_real err, ade_rea
             break;
         }
         cost = ct;
-        g_prev = g;
-        s_prev = step;
-        shrink = ADE_R(1.0);
+        st.g_prev = st.g;
+        st.s_prev = step;
+        st.shrink = ADE_R(1.0);
     }
     return err;
-}
-
-/* From q (in place): Newton polish onto the solution set, then, if it is reached, Newton steps along
- * the curve to the local minimum of the seed cost. Returns the distance to the target (m). */
-static ADE_NOINLINE ade_real ik_descend(const ik_ctx *c, ade_real q[4])
-{
-    ade_real J[24];
-    const ade_real e = ik_refine(c, q, ADE_IK_NEWTON, ADE_IK_LAMBDA_MIN, J);
-    return e <= ADE_IK_ACCEPT_M ? ik_closest(c, q, e, J) : e;
-}
-
-/* Projected Levenberg-Marquardt from q (in place; the fallback). Returns the distance (m). */
-static ADE_NOINLINE ade_real ik_lm(const ik_ctx *c, ade_real q[4])
-{
-    ade_real J[24];
-    return ik_refine(c, q, ADE_IK_LM, ADE_IK_LAMBDA0, J);
 }
 
 /* q of branch b at pan t1 (the closed-form branch, recomputed) */
@@ -1732,7 +1794,7 @@ static ADE_NOINLINE ade_real ik_finish(const ik_ctx *c, const ik_best *best, ade
         }
         done |= 1u << cand;
         ik_recall(c, best->tf[cand], cand, q);
-        e = ik_descend(c, q);
+        e = ik_descend(c, q, 0);
         if (e <= ADE_IK_ACCEPT_M) {
             ct = seed_cost(c, q);
             if (ct < cb) {
@@ -1745,7 +1807,7 @@ static ADE_NOINLINE ade_real ik_finish(const ik_ctx *c, const ik_best *best, ade
     for (done = 0u; cb >= ADE_IK_BIG && (cand = ik_least(best, ADE_REAL_MAX, done)) >= 0;) {
         done |= 1u << cand;
         ik_recall(c, best->tf[cand], cand, q);
-        e = ik_lm(c, q);
+        e = ik_descend(c, q, 1);
         if (e < err) {
             err = e;
             copy_n(qb, q, 4);
@@ -1755,7 +1817,7 @@ static ADE_NOINLINE ade_real ik_finish(const ik_ctx *c, const ik_best *best, ade
         }
     }
     copy_n(q, qb, 4);
-    return err < ADE_REAL_MAX ? err : ik_lm(c, q);
+    return err < ADE_REAL_MAX ? err : ik_descend(c, q, 1);
 }
 
 ade_status ade_ik(ade_arm arm, const ade_real target[3], const ade_real q_seed[4],
@@ -1790,7 +1852,7 @@ ade_status ade_ik(ade_arm arm, const ade_real target[3], const ade_real q_seed[4
         c.target[ADE_MIRROR_AXIS] = -c.target[ADE_MIRROR_AXIS];
     }
     copy_n(q, c.seed, 4); /* the tracking start: the local answer from the seed bounds the search */
-    err = ik_descend(&c, q);
+    err = ik_descend(&c, q, 0);
     {
         const ade_real c_local = err <= ADE_IK_ACCEPT_M ? seed_cost(&c, q) : ADE_IK_BIG;
         ik_search(&c, &best, c_local);

@@ -223,30 +223,19 @@ typedef struct {
     ade_real s, c;
 } ade_sc;
 
-/* sin x and cos x (x in rad; any x: a NaN or an infinity gives NaNs).
+/* sin x and cos x for |x| <= ADE_SC_MAX (the caller checks; see ade_sincos), a leaf.
  * inline: a hint that -O2 takes (each body then keeps its sines and cosines in registers, about 15
  * instructions less per call on x86-64) and -Os ignores (one copy: the firmware .text budget). */
-static inline ade_sc ade_sincos(ade_real x)
+static inline ade_sc ade_sincos_near(ade_real x)
 {
     ade_sc out;
-    ade_real y, kf, r, z;
-    int32_t k;
-    uint32_t quadrant;
-    if (!(ADE_FABS(x) <= ADE_SC_MAX)) { /* also a NaN */
-        x = ade_wrap_pi(x);
-        if (x != x) { /* a NaN or an infinity: no conversion to int (undefined for a NaN) */
-            out.s = x;
-            out.c = x;
-            return out;
-        }
-    }
-    y = x * ADE_SC_TWO_OVER_PI;
+    const ade_real y = x * ADE_SC_TWO_OVER_PI;
     /* round half away from zero (the conversion truncates); |k| <= 333772 fits an int32_t */
-    k = (int32_t)(y >= ADE_R(0.0) ? y + ADE_SC_HALF : y - ADE_SC_HALF);
-    kf = (ade_real)k;
-    r = ADE_SC_REDUCE(x, kf);
-    z = r * r;
-    quadrant = (uint32_t)k & 3u; /* k mod 4, also for k < 0 (the conversion is modular) */
+    const int32_t k = (int32_t)(y >= ADE_R(0.0) ? y + ADE_SC_HALF : y - ADE_SC_HALF);
+    const ade_real kf = (ade_real)k;
+    const ade_real r = ADE_SC_REDUCE(x, kf);
+    const ade_real z = r * r;
+    const uint32_t quadrant = (uint32_t)k & 3u; /* k mod 4, also for k < 0 (the conversion is modular) */
     out.s = r + (r * z) * ADE_SC_SIN_POLY(z);
     out.c = (ADE_R(1.0) - ADE_SC_HALF * z) + (z * z) * ADE_SC_COS_POLY(z);
     if ((quadrant & 1u) != 0u) { /* x = r + pi/2 (mod pi): (sin, cos) = (cos r, -sin r) */
@@ -261,16 +250,61 @@ static inline ade_sc ade_sincos(ade_real x)
     return out;
 }
 
+/* x itself if |x| <= ADE_SC_MAX, else reduced by 2 pi (ade_wrap_pi); 0 for a NaN or an infinity,
+ * whose sine and cosine are then set to NaN by the caller (no conversion of a NaN to int: undefined) */
+static ade_real ade_sc_arg(ade_real x, int *nan)
+{
+    *nan = 0;
+    if (!(ADE_FABS(x) <= ADE_SC_MAX)) { /* also a NaN */
+        x = ade_wrap_pi(x);
+        if (x != x) {
+            *nan = 1;
+            return ADE_R(0.0);
+        }
+    }
+    return x;
+}
+
+/* sin x and cos x (x in rad; any x: a NaN or an infinity gives NaNs) */
+static inline ade_sc ade_sincos(ade_real x)
+{
+    int nan;
+    ade_sc out = ade_sincos_near(ade_sc_arg(x, &nan));
+    if (nan) {
+        out.s = out.c = x - x; /* NaN */
+    }
+    return out;
+}
+
+/* sc[i] = ade_sincos_near(q[i]), i = 0..3, for |q[i]| <= ADE_SC_MAX (the IK's clamped joints) */
+static void ade_sincos4_near(const ade_real q[4], ade_sc sc[4])
+{
+    int i;
+    for (i = 0; i < 4; ++i) {
+        sc[i] = ade_sincos_near(q[i]);
+    }
+}
+
+/* sc[i] = ade_sincos(q[i]), i = 0..3: the prologue of every generated body, one call. The bodies then
+ * read their sines and cosines from sc instead of keeping them in callee-saved registers across four
+ * calls (the firmware's stack budget). */
+static inline void ade_sincos4(const ade_real q[4], ade_sc sc[4])
+{
+    int i;
+    for (i = 0; i < 4; ++i) {
+        sc[i] = ade_sincos(q[i]);
+    }
+}
+
 /* ---- expression bodies (left arm) ---- */
 static void inverse_dynamics_left(const ade_real q[4], const ade_real qd[4], const ade_real qdd[4],
                                   ade_real payload_kg, ade_real tau[4])
 {
-    const ade_sc sc_s2 = ade_sincos(q[1]);
-    const ade_real s2 = sc_s2.s, c2 = sc_s2.c;
-    const ade_sc sc_s3 = ade_sincos(q[2]);
-    const ade_real s3 = sc_s3.s, c3 = sc_s3.c;
-    const ade_sc sc_s4 = ade_sincos(q[3]);
-    const ade_real s4 = sc_s4.s, c4 = sc_s4.c;
+    ade_sc sc[4];
+    ade_sincos4(q, sc);
+    const ade_real s2 = sc[1].s, c2 = sc[1].c;
+    const ade_real s3 = sc[2].s, c3 = sc[2].c;
+    const ade_real s4 = sc[3].s, c4 = sc[3].c;
     const ade_real dtheta1 = qd[0];
     const ade_real dtheta2 = qd[1];
     const ade_real dtheta3 = qd[2];
@@ -396,12 +430,11 @@ static void inverse_dynamics_left(const ade_real q[4], const ade_real qd[4], con
 
 static void bias_left(const ade_real q[4], const ade_real qd[4], ade_real payload_kg, ade_real h[4])
 {
-    const ade_sc sc_s2 = ade_sincos(q[1]);
-    const ade_real s2 = sc_s2.s, c2 = sc_s2.c;
-    const ade_sc sc_s3 = ade_sincos(q[2]);
-    const ade_real s3 = sc_s3.s, c3 = sc_s3.c;
-    const ade_sc sc_s4 = ade_sincos(q[3]);
-    const ade_real s4 = sc_s4.s, c4 = sc_s4.c;
+    ade_sc sc[4];
+    ade_sincos4(q, sc);
+    const ade_real s2 = sc[1].s, c2 = sc[1].c;
+    const ade_real s3 = sc[2].s, c3 = sc[2].c;
+    const ade_real s4 = sc[3].s, c4 = sc[3].c;
     const ade_real dtheta1 = qd[0];
     const ade_real dtheta2 = qd[1];
     const ade_real dtheta3 = qd[2];
@@ -509,12 +542,11 @@ static void bias_left(const ade_real q[4], const ade_real qd[4], ade_real payloa
  * of the call's stores). */
 static void mass_matrix_left(const ade_real q[4], ade_real payload_kg, ade_real M[16])
 {
-    const ade_sc sc_s2 = ade_sincos(q[1]);
-    const ade_real s2 = sc_s2.s, c2 = sc_s2.c;
-    const ade_sc sc_s3 = ade_sincos(q[2]);
-    const ade_real s3 = sc_s3.s, c3 = sc_s3.c;
-    const ade_sc sc_s4 = ade_sincos(q[3]);
-    const ade_real s4 = sc_s4.s, c4 = sc_s4.c;
+    ade_sc sc[4];
+    ade_sincos4(q, sc);
+    const ade_real s2 = sc[1].s, c2 = sc[1].c;
+    const ade_real s3 = sc[2].s, c3 = sc[2].c;
+    const ade_real s4 = sc[3].s, c4 = sc[3].c;
     const ade_real m_payload = payload_kg;
     const ade_real t0 = ADE_DYN_C_TILT_Z*ADE_DYN_M_TILT;
     const ade_real t1 = ADE_DYN_D2*s2;

@@ -277,9 +277,9 @@ static void ik_eval_pan(const ik_ctx *c, ade_real c1, ade_real s1, ik_pan *p)
                     sg = plane[1] / r3;
                     a3 = (uy - plane[2]) / r3;
                     v3 = clamp_unit(&a3);
-                } else { /* degenerate: theta3 free; the seed's value */
+                } else { /* degenerate: theta3 free; the seed's value, clamped into the limits */
                     v3 = ADE_FABS(uy - plane[2]);
-                    a3 = ade_sincos(c->seed[2]).c;
+                    a3 = ade_sincos_near(clamp_joint(c->seed[2], 2)).c;
                 }
             }
             sa3 = ADE_SQRT(ADE_R(1.0) - a3 * a3);
@@ -332,7 +332,7 @@ static ade_real ik_visit(const ik_ctx *c, ade_real t1, ik_best *best, ik_pan *p,
 {
     ade_real obj = ADE_IK_BIG;
     int b;
-    const ade_sc sc = ade_sincos(t1);
+    const ade_sc sc = ade_sincos_near(t1); /* a pan within the window, inside the pan limits */
     ik_eval_pan(c, sc.c, sc.s, p);
     for (b = 0; b < 4 && best != NULL; ++b) {
         const ade_real v = p->v[b];
@@ -692,7 +692,9 @@ static ADE_NOINLINE void ik_search(ik_ctx *c, ik_best *best, ade_real c_local)
 static ade_real pos_jac_error(const ik_ctx *c, const ade_real q[4], ade_real J[24])
 {
     ade_real e0, e1, e2;
-    jac_axes_left(q, J);
+    ade_sc sc[4];
+    ade_sincos4_near(q, sc); /* q within the joint limits (the polish clamps it) */
+    jac_axes_left(sc, J);
     e0 = c->target[0] - J[0];
     e1 = c->target[1] - J[4];
     e2 = c->target[2] - J[8];
@@ -827,48 +829,85 @@ static ADE_NOINLINE int ik_tangent(const ade_real J[24], ade_real n[4])
     return 1;
 }
 
-/* Newton steps on the seed cost along the solution curve from the accepted solution q (error err;
- * J: its Jacobian, as ik_refine leaves it). With g = (seed - q).n the cost's slope along the unit
- * tangent n (times -1/2), the step is g / a, a = 1 + (q - seed).(curvature vector), the cost's second
- * derivative along the curve over 2: a = 1 on the first step (a straight curve), then the secant of g
- * between accepted steps. The step is clamped into the limits, then the point goes back onto the curve
- * by the Newton polish; it is kept only if it stays a solution and the cost drops, otherwise retried
- * shorter. This makes the answer a local minimum of the cost in joint space, whatever the pan search's
- * resolution (the curve can turn fast in the pan parameter, near the folds of the branches). */
-static ade_real ik_closest(const ik_ctx *c, ade_real q[4], ade_real err, ade_real J[24])
+/* State of the steps along the solution curve (see ik_descend) */
+typedef struct {
+    ade_real g, g_prev; /* (seed - q).n, now and at the last accepted step */
+    ade_real s_prev;    /* length of the last accepted step (0: none, or a rejection since) */
+    ade_real shrink;    /* step factor, ADE_IK_BACKTRACK^k after k rejections */
+} ik_curve;
+
+/* The next trial point n along the unit tangent of the curve at q (J: q's Jacobian): the step is
+ * shrink g / a, a = 1 + (q - seed).(curvature vector), the cost's second derivative along the curve
+ * over 2: a = 1 after a rejection or at the start (a straight curve), else the secant of g between
+ * accepted steps, trusted within [CURV_MIN, CURV_MAX]; at most STEP_MAX, stopped at the first joint
+ * limit on the way. Returns the signed step length, 0 if there is none (rank loss, or a step below
+ * the pan resolution: at a limit with the cost falling beyond it, the constrained minimum). */
+static ADE_NOINLINE ade_real ik_curve_trial(const ik_ctx *c, const ade_real q[4], const ade_real J[24], ik_curve *st,
+                                            ade_real n[4])
 {
-    ade_real n[4], cost = seed_cost(c, q), shrink = ADE_R(1.0), a = ADE_R(1.0), g_prev = ADE_R(0.0),
-             s_prev = ADE_R(0.0); /* n: tangent, then trial point */
-    int it, j;
-    for (it = 0; it < ADE_IK_CLOSEST && ik_tangent(J, n); ++it) {
-        ade_real g = ADE_R(0.0), step, e, ct;
-        for (j = 0; j < 4; ++j) {
-            g += n[j] * (c->seed[j] - q[j]);
+    ade_real g = ADE_R(0.0), a = ADE_R(1.0), step;
+    int j;
+    if (!ik_tangent(J, n)) {
+        return ADE_R(0.0);
+    }
+    for (j = 0; j < 4; ++j) {
+        g += n[j] * (c->seed[j] - q[j]);
+    }
+    if (st->s_prev != ADE_R(0.0)) {
+        a = (st->g_prev - g) / st->s_prev;
+        a = a < ADE_IK_CURV_MIN ? ADE_IK_CURV_MIN : (a > ADE_IK_CURV_MAX ? ADE_IK_CURV_MAX : a);
+    }
+    st->g = g;
+    step = st->shrink * g / a;
+    step = step > ADE_IK_STEP_MAX ? ADE_IK_STEP_MAX : (step < -ADE_IK_STEP_MAX ? -ADE_IK_STEP_MAX : step);
+    for (j = 0; j < 4; ++j) {
+        const ade_real x = q[j] + step * n[j];
+        if (x < ik_lo[j] || x > ik_hi[j]) {
+            step = ((x < ik_lo[j] ? ik_lo[j] : ik_hi[j]) - q[j]) / n[j];
         }
-        if (s_prev != ADE_R(0.0)) { /* the secant of the slope, trusted within [A_MIN, A_MAX] */
-            a = (g_prev - g) / s_prev;
-            a = a < ADE_IK_CURV_MIN ? ADE_IK_CURV_MIN : (a > ADE_IK_CURV_MAX ? ADE_IK_CURV_MAX : a);
+    }
+    if (!(ADE_FABS(step) >= ADE_IK_PAN_TOL)) {
+        return ADE_R(0.0);
+    }
+    for (j = 0; j < 4; ++j) {
+        n[j] = q[j] + step * n[j];
+    }
+    return step;
+}
+
+/* From q (in place): the Newton polish onto the solution set, then, if it is reached, Newton steps on
+ * the seed cost along the solution curve (ik_curve_trial), each trial point polished back onto the
+ * curve and kept only if it stays a solution and the cost drops, else retried shorter. This makes the
+ * answer a local minimum of the cost in joint space, whatever the pan search's resolution (the curve
+ * can turn fast in the pan parameter, near the folds of the branches). lm: the fallback instead,
+ * projected Levenberg-Marquardt from q and no curve steps. One polish call site, so that it is
+ * inlined here: one frame less on ade_ik's deepest path (the stack budget). Returns the distance to
+ * the target (m). */
+static ADE_NOINLINE ade_real ik_descend(const ik_ctx *c, ade_real q[4], int lm)
+{
+    ade_real J[24], n[4], err = ADE_REAL_MAX, cost = ADE_R(0.0), step = ADE_R(0.0); /* n: the trial point */
+    ik_curve st = {ADE_R(0.0), ADE_R(0.0), ADE_R(0.0), ADE_R(1.0)};
+    int it;
+    copy_n(n, q, 4);
+    for (it = -1; it < (lm ? 0 : ADE_IK_CLOSEST); ++it) {
+        ade_real e, ct;
+        if (it >= 0 && (step = ik_curve_trial(c, q, J, &st, n)) == ADE_R(0.0)) {
+            break;
         }
-        step = shrink * g / a;
-        step = step > ADE_IK_STEP_MAX ? ADE_IK_STEP_MAX : (step < -ADE_IK_STEP_MAX ? -ADE_IK_STEP_MAX : step);
-        for (j = 0; j < 4; ++j) { /* stop at the first limit on the way: the curve's end there */
-            const ade_real x = q[j] + step * n[j];
-            if (x < ik_lo[j] || x > ik_hi[j]) {
-                step = ((x < ik_lo[j] ? ik_lo[j] : ik_hi[j]) - q[j]) / n[j];
+        e = ik_refine(c, n, lm ? ADE_IK_LM : ADE_IK_NEWTON, lm ? ADE_IK_LAMBDA0 : ADE_IK_LAMBDA_MIN, J);
+        if (it < 0) { /* q itself, polished */
+            copy_n(q, n, 4);
+            err = e;
+            if (!(e <= ADE_IK_ACCEPT_M)) {
+                break;
             }
+            cost = seed_cost(c, q);
+            continue;
         }
-        if (ADE_FABS(step) < ADE_IK_PAN_TOL) {
-            break; /* at a limit, the cost falling beyond it: the constrained minimum */
-        }
-        for (j = 0; j < 4; ++j) {
-            n[j] = q[j] + step * n[j];
-        }
-        e = ik_refine(c, n, ADE_IK_NEWTON, ADE_IK_LAMBDA_MIN, J);
         ct = seed_cost(c, n);
         if (!(e <= ADE_IK_ACCEPT_M) || !(ct < cost)) {
-            shrink *= ADE_IK_BACKTRACK; /* the curve turned away from its tangent: a shorter step */
-            s_prev = ADE_R(0.0);
-            a = ADE_R(1.0);
+            st.shrink *= ADE_IK_BACKTRACK; /* the curve turned away from its tangent: a shorter step */
+            st.s_prev = ADE_R(0.0);
             (void)pos_jac_error(c, q, J); /* back to q's Jacobian */
             continue;
         }
@@ -878,27 +917,11 @@ static ade_real ik_closest(const ik_ctx *c, ade_real q[4], ade_real err, ade_rea
             break;
         }
         cost = ct;
-        g_prev = g;
-        s_prev = step;
-        shrink = ADE_R(1.0);
+        st.g_prev = st.g;
+        st.s_prev = step;
+        st.shrink = ADE_R(1.0);
     }
     return err;
-}
-
-/* From q (in place): Newton polish onto the solution set, then, if it is reached, Newton steps along
- * the curve to the local minimum of the seed cost. Returns the distance to the target (m). */
-static ADE_NOINLINE ade_real ik_descend(const ik_ctx *c, ade_real q[4])
-{
-    ade_real J[24];
-    const ade_real e = ik_refine(c, q, ADE_IK_NEWTON, ADE_IK_LAMBDA_MIN, J);
-    return e <= ADE_IK_ACCEPT_M ? ik_closest(c, q, e, J) : e;
-}
-
-/* Projected Levenberg-Marquardt from q (in place; the fallback). Returns the distance (m). */
-static ADE_NOINLINE ade_real ik_lm(const ik_ctx *c, ade_real q[4])
-{
-    ade_real J[24];
-    return ik_refine(c, q, ADE_IK_LM, ADE_IK_LAMBDA0, J);
 }
 
 /* q of branch b at pan t1 (the closed-form branch, recomputed) */
@@ -931,7 +954,7 @@ static ADE_NOINLINE ade_real ik_finish(const ik_ctx *c, const ik_best *best, ade
         }
         done |= 1u << cand;
         ik_recall(c, best->tf[cand], cand, q);
-        e = ik_descend(c, q);
+        e = ik_descend(c, q, 0);
         if (e <= ADE_IK_ACCEPT_M) {
             ct = seed_cost(c, q);
             if (ct < cb) {
@@ -944,7 +967,7 @@ static ADE_NOINLINE ade_real ik_finish(const ik_ctx *c, const ik_best *best, ade
     for (done = 0u; cb >= ADE_IK_BIG && (cand = ik_least(best, ADE_REAL_MAX, done)) >= 0;) {
         done |= 1u << cand;
         ik_recall(c, best->tf[cand], cand, q);
-        e = ik_lm(c, q);
+        e = ik_descend(c, q, 1);
         if (e < err) {
             err = e;
             copy_n(qb, q, 4);
@@ -954,7 +977,7 @@ static ADE_NOINLINE ade_real ik_finish(const ik_ctx *c, const ik_best *best, ade
         }
     }
     copy_n(q, qb, 4);
-    return err < ADE_REAL_MAX ? err : ik_lm(c, q);
+    return err < ADE_REAL_MAX ? err : ik_descend(c, q, 1);
 }
 
 ade_status ade_ik(ade_arm arm, const ade_real target[3], const ade_real q_seed[4],
@@ -989,7 +1012,7 @@ ade_status ade_ik(ade_arm arm, const ade_real target[3], const ade_real q_seed[4
         c.target[ADE_MIRROR_AXIS] = -c.target[ADE_MIRROR_AXIS];
     }
     copy_n(q, c.seed, 4); /* the tracking start: the local answer from the seed bounds the search */
-    err = ik_descend(&c, q);
+    err = ik_descend(&c, q, 0);
     {
         const ade_real c_local = err <= ADE_IK_ACCEPT_M ? seed_cost(&c, q) : ADE_IK_BIG;
         ik_search(&c, &best, c_local);

@@ -247,6 +247,20 @@ typedef struct {
 /* sin x and cos x for |x| <= ADE_SC_MAX (the caller checks; see ade_sincos), a leaf.
  * inline: a hint that -O2 takes (each body then keeps its sines and cosines in registers, about 15
  * instructions less per call on x86-64) and -Os ignores (one copy: the firmware .text budget). */
+#if defined(__OPTIMIZE_SIZE__) && !defined(ADE_SINCOS_POLY)
+/* size-optimised builds (-Os) call libm instead (0.3 KiB less .text: the firmware budget) unless
+ * ADE_SINCOS_POLY is defined; the argument is within ADE_SC_MAX, on libm's short reduction path */
+#if defined(__GNUC__)
+__attribute__((always_inline)) /* two calls in place: no wrapper frame on the IK's deepest path */
+#endif
+static inline ade_sc ade_sincos_near(ade_real x)
+{
+    ade_sc out;
+    out.s = ADE_SIN(x);
+    out.c = ADE_COS(x);
+    return out;
+}
+#else
 static inline ade_sc ade_sincos_near(ade_real x)
 {
     ade_sc out;
@@ -270,6 +284,7 @@ static inline ade_sc ade_sincos_near(ade_real x)
     }
     return out;
 }
+#endif
 
 /* x itself if |x| <= ADE_SC_MAX, else reduced by 2 pi (ade_wrap_pi); 0 for a NaN or an infinity,
  * whose sine and cosine are then set to NaN by the caller (no conversion of a NaN to int: undefined) */
@@ -890,6 +905,20 @@ ade_status ade_check_limits(ade_arm arm, const ade_real q[4])
 #else
 #define IK_SMALL
 #endif
+#ifndef ADE_IK_SKIP /* 1: a branch whose theta4 or theta3 is out of its limits is not evaluated further */
+#if defined(__OPTIMIZE_SIZE__)
+#define ADE_IK_SKIP 0
+#else
+#define ADE_IK_SKIP 1
+#endif
+#endif
+#ifndef ADE_IK_SECANT_CURV /* 1: the curve's curvature estimated by secants in the steps along it */
+#if defined(__OPTIMIZE_SIZE__)
+#define ADE_IK_SECANT_CURV 0
+#else
+#define ADE_IK_SECANT_CURV 1
+#endif
+#endif
 #ifndef ADE_IK_REFINE
 #define ADE_IK_REFINE 4 /* branches refined (the most promising first) */
 #endif
@@ -1103,7 +1132,7 @@ static void ik_eval_pan(const ik_ctx *c, ade_real c1, ade_real s1, ik_pan *p)
             const ade_real th4 = wrap_joint(ik_atan2(s4, c4), ik_lo[3], ik_hi[3]);
             const ade_real x4 = limit_excess(th4, ik_lo[3], ik_hi[3]);
             ade_real plane[3], a3, v3, sa3, cg = ADE_R(1.0), sg = ADE_R(0.0);
-            if (!IK_FEASIBLE(x4)) { /* theta4 out of its limits: the pair is infeasible whatever theta2, theta3 */
+            if (ADE_IK_SKIP && !IK_FEASIBLE(x4)) { /* theta4 out of its limits: the pair is infeasible whatever theta2, theta3 */
                 for (i3 = 0; i3 < 2; ++i3) {
                     ik_skip(c, p, i4 | (i3 << 1), th4, v4 + x4);
                 }
@@ -1131,7 +1160,7 @@ static void ik_eval_pan(const ik_ctx *c, ade_real c1, ade_real s1, ik_pan *p)
                 ade_real p2[2], v = v4 + v3;
                 const ade_real th3 = wrap_joint(ik_atan2(s3, c3), ik_lo[2], ik_hi[2]);
                 const ade_real x3 = limit_excess(th3, ik_lo[2], ik_hi[2]);
-                if (!IK_FEASIBLE(x3)) {
+                if (ADE_IK_SKIP && !IK_FEASIBLE(x3)) {
                     ik_skip(c, p, b, th4, v + x4 + x3);
                     p->q[b][1] = th3;
                     continue;
@@ -1693,7 +1722,7 @@ static ADE_NOINLINE ade_real ik_curve_trial(const ik_ctx *c, const ade_real q[4]
     for (j = 0; j < 4; ++j) {
         g += n[j] * (c->seed[j] - q[j]);
     }
-    if (st->s_prev != ADE_R(0.0)) {
+    if (ADE_IK_SECANT_CURV && st->s_prev != ADE_R(0.0)) {
         a = (st->g_prev - g) / st->s_prev;
         a = a < ADE_IK_CURV_MIN ? ADE_IK_CURV_MIN : (a > ADE_IK_CURV_MAX ? ADE_IK_CURV_MAX : a);
     }

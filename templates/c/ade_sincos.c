@@ -106,6 +106,20 @@ typedef struct {
 /* sin x and cos x for |x| <= ADE_SC_MAX (the caller checks; see ade_sincos), a leaf.
  * inline: a hint that -O2 takes (each body then keeps its sines and cosines in registers, about 15
  * instructions less per call on x86-64) and -Os ignores (one copy: the firmware .text budget). */
+#if defined(__OPTIMIZE_SIZE__) && !defined(ADE_SINCOS_POLY)
+/* size-optimised builds (-Os) call libm instead (0.3 KiB less .text: the firmware budget) unless
+ * ADE_SINCOS_POLY is defined; the argument is within ADE_SC_MAX, on libm's short reduction path */
+#if defined(__GNUC__)
+__attribute__((always_inline)) /* two calls in place: no wrapper frame on the IK's deepest path */
+#endif
+static inline ade_sc ade_sincos_near(ade_real x)
+{
+    ade_sc out;
+    out.s = ADE_SIN(x);
+    out.c = ADE_COS(x);
+    return out;
+}
+#else
 static inline ade_sc ade_sincos_near(ade_real x)
 {
     ade_sc out;
@@ -129,6 +143,7 @@ static inline ade_sc ade_sincos_near(ade_real x)
     }
     return out;
 }
+#endif
 
 /* x itself if |x| <= ADE_SC_MAX, else reduced by 2 pi (ade_wrap_pi); 0 for a NaN or an infinity,
  * whose sine and cosine are then set to NaN by the caller (no conversion of a NaN to int: undefined) */

@@ -313,7 +313,7 @@ static inline ade_sc ade_sincos(ade_real x)
 }
 
 /* sc[i] = ade_sincos_near(q[i]), i = 0..3, for |q[i]| <= ADE_SC_MAX (the IK's clamped joints) */
-static void ade_sincos4_near(const ade_real q[4], ade_sc sc[4])
+static inline void ade_sincos4_near(const ade_real q[4], ade_sc sc[4])
 {
     int i;
     for (i = 0; i < 4; ++i) {

@@ -50,6 +50,11 @@
 #else
 #define IK_SMALL
 #endif
+#if defined(__OPTIMIZE_SIZE__) && defined(__GNUC__)
+#define IK_FINISH inline __attribute__((always_inline)) /* no frame of its own at -Os (the stack budget) */
+#else
+#define IK_FINISH ADE_NOINLINE
+#endif
 #ifndef ADE_IK_SKIP /* 1: a branch whose theta4 or theta3 is out of its limits is not evaluated further */
 #if defined(__OPTIMIZE_SIZE__)
 #define ADE_IK_SKIP 0
@@ -951,7 +956,7 @@ static ADE_NOINLINE void ik_recall(const ik_ctx *c, ade_real t1, int b, ade_real
  * best branches' best points, each polished by Newton steps and moved along its curve towards the
  * seed (ik_closest), the lowest cost winning; if none reaches the acceptance bound, projected LM from
  * each branch's best or least violating point, least violating first, keeping the closest. */
-static ADE_NOINLINE ade_real ik_finish(const ik_ctx *c, const ik_best *best, ade_real q[4], ade_real err)
+static IK_FINISH ade_real ik_finish(const ik_ctx *c, const ik_best *best, ade_real q[4], ade_real err)
 {
     ade_real e, ct, qb[4], cb = ADE_IK_BIG;
     int k, cand;

@@ -129,9 +129,11 @@ def test_kernel_is_in_the_generated_units() -> None:
         for name in bodies:
             body = re.search(rf"^static void {name}\(.*?^}}", text, re.S | re.M).group(0)
             assert "ADE_SIN(" not in body and "ADE_COS(" not in body, name
-            calls = re.findall(r"const ade_sc sc_s(\d) = ade_sincos\(q\[(\d)\]\);\n +const ade_real s(\d) = sc_s\d\.s, c(\d) = sc_s\d\.c;", body)
-            assert calls and all(int(j) + 1 == int(n) == int(s) == int(c) for n, j, s, c in calls), name
-            assert len({j for _, j, _, _ in calls}) == len(calls), f"{name}: a joint's sin/cos computed twice"
+            # the sines and cosines come from one ade_sincos4 (here or in the caller, which passes sc)
+            assert "const ade_sc sc[4]" in body.split("{", 1)[0] or "ade_sincos4(q, sc);" in body, name
+            reads = re.findall(r"const ade_real s(\d) = sc\[(\d)\]\.s, c(\d) = sc\[(\d)\]\.c;", body)
+            assert reads and all(int(n) == int(j) + 1 == int(c) == int(k) + 1 for n, j, c, k in reads), name
+            assert len({j for _, j, _, _ in reads}) == len(reads), f"{name}: a joint's sin/cos read twice"
 
 
 @pytest.mark.parametrize("precision", PRECISIONS)

@@ -151,9 +151,10 @@
  *      in float), evaluated by Horner's rule in r^2;
  *   4. (sin x, cos x) = (sin r, cos r), (cos r, -sin r), (-sin r, -cos r), (-cos r, sin r) for
  *      k mod 4 = 0, 1, 2, 3.
- * Beyond ADE_SC_MAX, where that split is no longer exact, x is first reduced to [-pi, pi] by
- * ade_wrap_pi (2 pi in an exact head and a tail; fmod beyond ADE_WRAP_BIG), so that no call goes
- * into libm's large-argument reduction (whose stack would exceed the firmware budget).
+ * Beyond ADE_SC_MAX, where that split is no longer exact (beyond 200 rad in size-optimised builds,
+ * which call libm: ADE_SC_ARG_MAX), x is first reduced to [-pi, pi] by ade_wrap_pi (2 pi in an exact
+ * head and a tail; fmod beyond ADE_WRAP_BIG), so that no call goes into libm's large-argument
+ * reduction (whose stack would exceed the firmware budget).
  * Absolute error: <= 4e-16 in double, <= 2.5e-7 in float for |x| <= ADE_SC_MAX (every joint angle);
  * beyond, up to ADE_WRAP_BIG, the reduction adds <= 1e-6 rad in double and <= 2e-5 rad in float (far
  * below one ulp of such an x); beyond ADE_WRAP_BIG an angle's ulp exceeds 0.002 rad in double and
@@ -249,7 +250,9 @@ typedef struct {
  * instructions less per call on x86-64) and -Os ignores (one copy: the firmware .text budget). */
 #if defined(__OPTIMIZE_SIZE__) && !defined(ADE_SINCOS_POLY)
 /* size-optimised builds (-Os) call libm instead (0.3 KiB less .text: the firmware budget) unless
- * ADE_SINCOS_POLY is defined; the argument is within ADE_SC_MAX, on libm's short reduction path */
+ * ADE_SINCOS_POLY is defined; the argument is within ADE_SC_ARG_MAX, on libm's short reduction path */
+#define ADE_SC_ARG_MAX ADE_R(200.0) /* newlib reduces beyond 2^7 pi/2 (201 rad) by __kernel_rem_pio2f,
+                                     * whose stack alone is about 0.4 KiB (the firmware budget) */
 #if defined(__GNUC__)
 __attribute__((always_inline)) /* two calls in place: no wrapper frame on the IK's deepest path */
 #endif
@@ -284,14 +287,15 @@ static inline ade_sc ade_sincos_near(ade_real x)
     }
     return out;
 }
+#define ADE_SC_ARG_MAX ADE_SC_MAX
 #endif
 
-/* x itself if |x| <= ADE_SC_MAX, else reduced by 2 pi (ade_wrap_pi); 0 for a NaN or an infinity,
+/* x itself if |x| <= ADE_SC_ARG_MAX, else reduced by 2 pi (ade_wrap_pi); 0 for a NaN or an infinity,
  * whose sine and cosine are then set to NaN by the caller (no conversion of a NaN to int: undefined) */
 static ade_real ade_sc_arg(ade_real x, int *nan)
 {
     *nan = 0;
-    if (!(ADE_FABS(x) <= ADE_SC_MAX)) { /* also a NaN */
+    if (!(ADE_FABS(x) <= ADE_SC_ARG_MAX)) { /* also a NaN */
         x = ade_wrap_pi(x);
         if (x != x) {
             *nan = 1;
@@ -905,10 +909,10 @@ ade_status ade_check_limits(ade_arm arm, const ade_real q[4])
 #else
 #define IK_SMALL
 #endif
-#if defined(__OPTIMIZE_SIZE__) && defined(__GNUC__)
-#define IK_FINISH inline __attribute__((always_inline)) /* no frame of its own at -Os (the stack budget) */
+#if defined(__GNUC__)
+#define IK_FINISH inline __attribute__((always_inline)) /* no frame of its own (the stack budget) */
 #else
-#define IK_FINISH ADE_NOINLINE
+#define IK_FINISH
 #endif
 #ifndef ADE_IK_SKIP /* 1: a branch whose theta4 or theta3 is out of its limits is not evaluated further */
 #if defined(__OPTIMIZE_SIZE__)
@@ -1220,41 +1224,6 @@ static ade_real ik_visit(const ik_ctx *c, ade_real t1, ik_best *best, ik_pan *p,
     return obj;
 }
 
-/* Pan angle t1 with c1 ty - s1 tx = w (the target's y in frame 1 rotated by -t1), sign +/-1:
- * t1 = -psi +/- acos(w / rho). Returns 0 if there is none. */
-static int ik_pan_of_w(const ik_ctx *c, ade_real w, ade_real sign, ade_real *t1)
-{
-    const ade_real tx = c->target[0], ty = c->target[1];
-    const ade_real rho = ADE_SQRT(tx * tx + ty * ty);
-    ade_real a;
-    if (!(rho > ADE_R(0.0))) {
-        return 0;
-    }
-    a = w / rho;
-    if (a > ADE_R(1.0) || a < ADE_R(-1.0)) {
-        return 0;
-    }
-    *t1 = ade_wrap_pi(sign * ADE_ACOS(a) - ADE_ATAN2(tx, ty));
-    return *t1 >= c->lo && *t1 <= c->hi;
-}
-
-/* Visit the pans where |p_2|^2 = n2 (theta4 fixed): u_y = (|t|^2 - delta^2 - n2) / (2 delta). */
-static void ik_visit_n2(const ik_ctx *c, ade_real n2, ik_best *best, ik_pan *p)
-{
-    ade_real k[4], t1;
-    int s;
-    ik_const_left(k);
-    {
-        const ade_real t2 = c->target[0] * c->target[0] + c->target[1] * c->target[1] + c->target[2] * c->target[2];
-        const ade_real w = (t2 - k[3] * k[3] - n2) / (ADE_R(2.0) * k[3]) + k[3];
-        for (s = -1; s <= 1; s += 2) {
-            if (ik_pan_of_w(c, w, (ade_real)s, &t1)) {
-                (void)ik_visit(c, t1, best, p, -1);
-            }
-        }
-    }
-}
-
 /* nonzero if a solution with joint j at limit l could cost less than bound: (seed_j - l)^2 < bound */
 static int ik_limit_near(const ik_ctx *c, int j, ade_real l, ade_real bound)
 {
@@ -1262,36 +1231,37 @@ static int ik_limit_near(const ik_ctx *c, int j, ade_real l, ade_real bound)
     return d * d < bound;
 }
 
-/* The closed-form critical pans within the window: theta4 at each limit and at both edges of its
- * domain (|u|^2 = k0 +/- r4: the arm's reach at that pan is extremal), theta3 at each limit (then
- * |p_2|^2 + 2 delta p_2z = |t|^2 - delta^2 is affine in (c4, s4): two theta4, each with two pans).
- * Solutions that are isolated points with joints at limits are exactly here. A solution with joint j
- * at limit l costs at least (seed_j - l)^2, so a limit's pans are skipped when that is no less than
- * ``bound``, the least cost found so far. */
-static ADE_NOINLINE void ik_critical(const ik_ctx *c, ik_best *best, ik_pan *p, ade_real bound)
+#define IK_CRITICAL 16 /* critical pans, by number (see ik_critical) */
+
+/* |p_2|^2 (theta4 fixed) of critical pan i, or -1 if it is skipped or does not exist: i in 0..3,
+ * theta4 at limit i & 1; 4..7, theta4 at the edge i & 1 of its domain (|u|^2 = k0 -/+ r4: the
+ * arm's reach at that pan is extremal); 8..15, theta3 at limit i & 1 (then |p_2|^2 + 2 delta p_2z =
+ * |t|^2 - delta^2 is affine in (c4, s4): the root i & 4 of the two theta4). Bit 1 of i is the sign
+ * of the pan (ik_critical). A solution with joint j at limit l costs at least (seed_j - l)^2, so a
+ * limit whose bound is not below ``bound`` (the least cost found) is skipped. */
+static ade_real ik_critical_n2(const ik_ctx *c, int i, ade_real bound)
 {
-    ade_real k[4], r4, a[3];
-    int i, s;
+    ade_real k[4];
+    const int j = i < 8 ? 3 : 2; /* the joint at a limit */
+    const ade_real l = (i & 1) ? ik_hi[j] : ik_lo[j];
+    ade_sc sl;
     ik_const_left(k);
-    r4 = ADE_SQRT(k[1] * k[1] + k[2] * k[2]);
-    for (i = 0; i < 2; ++i) {
-        const ade_real l4 = i ? ik_hi[3] : ik_lo[3];
-        if (ik_limit_near(c, 3, l4, bound)) {
-            const ade_sc sc4 = ade_sincos(l4);
-            ik_visit_n2(c, k[0] + k[1] * sc4.c + k[2] * sc4.s, best, p);
-        }
-        ik_visit_n2(c, k[0] + (i ? r4 : -r4), best, p);
+    if (i >= 4 && i < 8) {
+        const ade_real r4 = ADE_SQRT(k[1] * k[1] + k[2] * k[2]);
+        return k[0] + ((i & 1) ? r4 : -r4);
     }
-    for (i = 0; i < 2; ++i) {
-        const ade_real l3 = i ? ik_hi[2] : ik_lo[2];
+    if (!ik_limit_near(c, j, l, bound)) {
+        return ADE_R(-1.0);
+    }
+    sl = ade_sincos(l);
+    if (i < 4) {
+        return k[0] + k[1] * sl.c + k[2] * sl.s;
+    }
+    {
         const ade_real t2 = c->target[0] * c->target[0] + c->target[1] * c->target[1] + c->target[2] * c->target[2];
-        ade_real ca, cb, cr, n, d;
-        ade_sc sc3;
-        if (!ik_limit_near(c, 2, l3, bound)) {
-            continue;
-        }
-        sc3 = ade_sincos(l3);
-        ik_pz_affine(sc3.c, sc3.s, a);
+        const ade_real r = (i & 4) ? ADE_R(1.0) : ADE_R(-1.0);
+        ade_real a[3], ca, cb, cr, n, d;
+        ik_pz_affine(sl.c, sl.s, a);
         /* ca c4 + cb s4 = cr */
         ca = k[1] + ADE_R(2.0) * k[3] * a[1];
         cb = k[2] + ADE_R(2.0) * k[3] * a[2];
@@ -1299,15 +1269,36 @@ static ADE_NOINLINE void ik_critical(const ik_ctx *c, ik_best *best, ik_pan *p, 
         n = ca * ca + cb * cb;
         d = n - cr * cr;
         if (!(n > ADE_R(0.0)) || d < ADE_R(0.0)) {
-            continue;
+            return ADE_R(-1.0);
         }
         d = ADE_SQRT(d);
-        for (s = -1; s <= 1; s += 2) {
-            const ade_real c4 = (ca * cr - (ade_real)s * cb * d) / n;
-            const ade_real s4 = (cb * cr + (ade_real)s * ca * d) / n;
-            ik_visit_n2(c, k[0] + k[1] * c4 + k[2] * s4, best, p);
-        }
+        return k[0] + (k[1] * (ca * cr - r * cb * d) + k[2] * (cb * cr + r * ca * d)) / n;
     }
+}
+
+/* The closed-form critical pan number i (0..IK_CRITICAL-1, see ik_critical_n2) within the window, in
+ * *t1: solutions that are isolated points with joints at limits are exactly at these pans. The pan
+ * with |p_2|^2 = n2 has c1 ty - s1 tx = w, u_y = (|t|^2 - delta^2 - n2) / (2 delta), so t1 = -psi
+ * +/- acos(w / rho). Returns 0 if there is none (or it is skipped). One pan at a time, so that no
+ * frame between ik_search and the evaluation holds them (the stack budget). */
+static ADE_NOINLINE int ik_critical(const ik_ctx *c, int i, ade_real bound, ade_real *t1)
+{
+    ade_real k[4], n2, w, rho, a;
+    const ade_real tx = c->target[0], ty = c->target[1], tz = c->target[2];
+    ik_const_left(k);
+    n2 = ik_critical_n2(c, i, bound);
+    rho = ADE_SQRT(tx * tx + ty * ty);
+    if (!(n2 >= ADE_R(0.0)) || !(rho > ADE_R(0.0))) {
+        return 0;
+    }
+    w = (tx * tx + ty * ty + tz * tz - k[3] * k[3] - n2) / (ADE_R(2.0) * k[3]) + k[3];
+    a = w / rho;
+    if (a > ADE_R(1.0) || a < ADE_R(-1.0)) {
+        return 0;
+    }
+    a = ((i & 2) ? ADE_ACOS(a) : -ADE_ACOS(a)) - ADE_ATAN2(tx, ty); /* in [-3 pi / 2, 3 pi / 2] */
+    *t1 = a > ADE_PI ? a - ADE_TWO_PI : (a < -ADE_PI ? a + ADE_TWO_PI : a);
+    return *t1 >= c->lo && *t1 <= c->hi;
 }
 
 #if ADE_IK_SECANT > 0
@@ -1536,7 +1527,15 @@ static ADE_NOINLINE void ik_search(ik_ctx *c, ik_best *best, ade_real c_local)
         c->hi = s1 + r < c->hi ? s1 + r : c->hi;
     }
     h = ik_grid(c, best, ADE_IK_SAMPLES, &p);
-    ik_critical(c, best, &p, ik_least_cost(best, c0));
+    {
+        const ade_real bound = ik_least_cost(best, c0);
+        ade_real t;
+        for (k = 0; k < IK_CRITICAL; ++k) {
+            if (ik_critical(c, k, bound, &t)) {
+                (void)ik_visit(c, t, best, &p, -1);
+            }
+        }
+    }
     if (ik_least(best, ADE_IK_BIG, done) < 0) { /* no in-limit point: narrow feasible pan intervals, look closer */
         h = ik_grid(c, best, ADE_IK_DENSE, &p);
     }
@@ -1628,33 +1627,39 @@ static ADE_NOINLINE int dls_step(const ade_real q[4], const ade_real J[24], ade_
 /* Damped least squares within the box limits, from q (in place, clamped first). Accepts only steps
  * that reduce the error, so the result is never worse than the start. Each trial point is evaluated
  * with its Jacobian, which the next step needs if it is accepted; on return J holds q's (see
- * pos_jac_error). Returns the final error (m). */
+ * pos_jac_error). iterations 0: q's error and Jacobian only. One evaluation site (a rejected step
+ * re-evaluates q there), so that pos_jac_error is inlined: one frame less on ade_ik's deepest path
+ * (the stack budget). Returns the final error (m). */
 static ade_real ik_refine(const ik_ctx *c, ade_real q[4], int iterations, ade_real lambda, ade_real J[24])
 {
-    ade_real trial[4], err, err_t;
-    int it, j;
+    ade_real trial[4], err = ADE_REAL_MAX;
+    const ade_real *x = q; /* the point evaluated next: q, or the trial step */
+    int it = 0, j;
     for (j = 0; j < 4; ++j) {
         q[j] = clamp_joint(q[j], j);
     }
-    err = pos_jac_error(c, q, J);
-    for (it = 0; it < iterations && err > ADE_R(0.01) * ADE_IK_TOL_M; ++it) {
-        if (!dls_step(q, J, lambda, trial)) { /* trial = dq */
-            break;
+    for (;;) {
+        const ade_real e = pos_jac_error(c, x, J);
+        if (x == q) {
+            err = e;
+        } else if (e < err) {
+            copy_n(q, trial, 4);
+            err = e;
+            lambda = lambda * ADE_R(0.1) > ADE_IK_LAMBDA_MIN ? lambda * ADE_R(0.1) : ADE_IK_LAMBDA_MIN;
+        } else { /* back to q's error and Jacobian (no copy of J kept: the stack budget) */
+            lambda *= ADE_R(10.0);
+            x = q;
+            continue;
+        }
+        if (!(it < iterations && err > ADE_R(0.01) * ADE_IK_TOL_M) || !dls_step(q, J, lambda, trial)) {
+            return err;
         }
         for (j = 0; j < 4; ++j) {
-            trial[j] = clamp_joint(q[j] + trial[j], j);
+            trial[j] = clamp_joint(q[j] + trial[j], j); /* trial held dq */
         }
-        err_t = pos_jac_error(c, trial, J);
-        if (err_t < err) {
-            copy_n(q, trial, 4);
-            err = err_t;
-            lambda = lambda * ADE_R(0.1) > ADE_IK_LAMBDA_MIN ? lambda * ADE_R(0.1) : ADE_IK_LAMBDA_MIN;
-        } else {
-            (void)pos_jac_error(c, q, J); /* back to q's error and Jacobian (no copy kept: stack budget) */
-            lambda *= ADE_R(10.0);
-        }
+        x = trial;
+        ++it;
     }
-    return err;
 }
 
 /* |p_T(q) - target| (m) for a far target (far = its largest |coordinate| > ADE_IK_FAR), scaled into
@@ -1676,7 +1681,7 @@ static ADE_NOINLINE ade_real far_distance(const ik_ctx *c, const ade_real q[4], 
 /* The unit tangent n of the solution curve at the point whose position Jacobian is J (rows 0..2, see
  * pos_jac_error): the null vector n_j = (-1)^j det(J without column j), normalised. Its orientation
  * is continuous along the curve. Returns 0 where J loses rank. */
-static ADE_NOINLINE int ik_tangent(const ade_real J[24], ade_real n[4])
+static int ik_tangent(const ade_real J[24], ade_real n[4])
 {
     ade_real s = ADE_R(0.0);
     int j;
@@ -1759,41 +1764,46 @@ static ADE_NOINLINE ade_real ik_curve_trial(const ik_ctx *c, const ade_real q[4]
  * the target (m). */
 static ADE_NOINLINE ade_real ik_descend(const ik_ctx *c, ade_real q[4], int lm)
 {
-    ade_real J[24], n[4], err = ADE_REAL_MAX, cost = ADE_R(0.0), step = ADE_R(0.0); /* n: the trial point */
+    ade_real J[24], n[4], err = ADE_REAL_MAX, cost = ADE_R(0.0), step = ADE_R(0.0);
     ik_curve st = {ADE_R(0.0), ADE_R(0.0), ADE_R(0.0), ADE_R(1.0)};
-    int it;
+    int it = -1, back = 0;
     copy_n(n, q, 4);
-    for (it = -1; it < (lm ? 0 : ADE_IK_CLOSEST); ++it) {
-        ade_real e, ct;
-        if (it >= 0 && (step = ik_curve_trial(c, q, J, &st, n)) == ADE_R(0.0)) {
-            break;
-        }
-        e = ik_refine(c, n, lm ? ADE_IK_LM : ADE_IK_NEWTON, lm ? ADE_IK_LAMBDA0 : ADE_IK_LAMBDA_MIN, J);
-        if (it < 0) { /* q itself, polished */
+    for (;;) {
+        /* n: q itself (at the start, or back after a rejected step: J becomes q's again), else the
+         * trial point; one refine call site (see ik_refine) */
+        const ade_real e = ik_refine(c, n, back ? 0 : (lm ? ADE_IK_LM : ADE_IK_NEWTON),
+                                     lm ? ADE_IK_LAMBDA0 : ADE_IK_LAMBDA_MIN, J);
+        if (back) {
+            back = 0;
+        } else if (it < 0) { /* q itself, polished */
             copy_n(q, n, 4);
             err = e;
             if (!(e <= ADE_IK_ACCEPT_M)) {
                 break;
             }
             cost = seed_cost(c, q);
-            continue;
+        } else {
+            const ade_real ct = seed_cost(c, n);
+            if (!(e <= ADE_IK_ACCEPT_M) || !(ct < cost)) {
+                st.shrink *= ADE_IK_BACKTRACK; /* the curve turned away from its tangent: a shorter step */
+                st.s_prev = ADE_R(0.0);
+                copy_n(n, q, 4);
+                back = 1;
+                continue;
+            }
+            copy_n(q, n, 4);
+            err = e;
+            if (cost - ct < ADE_IK_PAN_TOL * ADE_IK_PAN_TOL) {
+                break;
+            }
+            cost = ct;
+            st.g_prev = st.g;
+            st.s_prev = step;
+            st.shrink = ADE_R(1.0);
         }
-        ct = seed_cost(c, n);
-        if (!(e <= ADE_IK_ACCEPT_M) || !(ct < cost)) {
-            st.shrink *= ADE_IK_BACKTRACK; /* the curve turned away from its tangent: a shorter step */
-            st.s_prev = ADE_R(0.0);
-            (void)pos_jac_error(c, q, J); /* back to q's Jacobian */
-            continue;
-        }
-        copy_n(q, n, 4);
-        err = e;
-        if (cost - ct < ADE_IK_PAN_TOL * ADE_IK_PAN_TOL) {
+        if (++it >= (lm ? 0 : ADE_IK_CLOSEST) || (step = ik_curve_trial(c, q, J, &st, n)) == ADE_R(0.0)) {
             break;
         }
-        cost = ct;
-        st.g_prev = st.g;
-        st.s_prev = step;
-        st.shrink = ADE_R(1.0);
     }
     return err;
 }

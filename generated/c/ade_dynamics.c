@@ -130,9 +130,10 @@ static void to_left(ade_arm arm, const ade_real *src, ade_real dst[4])
  *      in float), evaluated by Horner's rule in r^2;
  *   4. (sin x, cos x) = (sin r, cos r), (cos r, -sin r), (-sin r, -cos r), (-cos r, sin r) for
  *      k mod 4 = 0, 1, 2, 3.
- * Beyond ADE_SC_MAX, where that split is no longer exact, x is first reduced to [-pi, pi] by
- * ade_wrap_pi (2 pi in an exact head and a tail; fmod beyond ADE_WRAP_BIG), so that no call goes
- * into libm's large-argument reduction (whose stack would exceed the firmware budget).
+ * Beyond ADE_SC_MAX, where that split is no longer exact (beyond 200 rad in size-optimised builds,
+ * which call libm: ADE_SC_ARG_MAX), x is first reduced to [-pi, pi] by ade_wrap_pi (2 pi in an exact
+ * head and a tail; fmod beyond ADE_WRAP_BIG), so that no call goes into libm's large-argument
+ * reduction (whose stack would exceed the firmware budget).
  * Absolute error: <= 4e-16 in double, <= 2.5e-7 in float for |x| <= ADE_SC_MAX (every joint angle);
  * beyond, up to ADE_WRAP_BIG, the reduction adds <= 1e-6 rad in double and <= 2e-5 rad in float (far
  * below one ulp of such an x); beyond ADE_WRAP_BIG an angle's ulp exceeds 0.002 rad in double and
@@ -228,7 +229,9 @@ typedef struct {
  * instructions less per call on x86-64) and -Os ignores (one copy: the firmware .text budget). */
 #if defined(__OPTIMIZE_SIZE__) && !defined(ADE_SINCOS_POLY)
 /* size-optimised builds (-Os) call libm instead (0.3 KiB less .text: the firmware budget) unless
- * ADE_SINCOS_POLY is defined; the argument is within ADE_SC_MAX, on libm's short reduction path */
+ * ADE_SINCOS_POLY is defined; the argument is within ADE_SC_ARG_MAX, on libm's short reduction path */
+#define ADE_SC_ARG_MAX ADE_R(200.0) /* newlib reduces beyond 2^7 pi/2 (201 rad) by __kernel_rem_pio2f,
+                                     * whose stack alone is about 0.4 KiB (the firmware budget) */
 #if defined(__GNUC__)
 __attribute__((always_inline)) /* two calls in place: no wrapper frame on the IK's deepest path */
 #endif
@@ -263,14 +266,15 @@ static inline ade_sc ade_sincos_near(ade_real x)
     }
     return out;
 }
+#define ADE_SC_ARG_MAX ADE_SC_MAX
 #endif
 
-/* x itself if |x| <= ADE_SC_MAX, else reduced by 2 pi (ade_wrap_pi); 0 for a NaN or an infinity,
+/* x itself if |x| <= ADE_SC_ARG_MAX, else reduced by 2 pi (ade_wrap_pi); 0 for a NaN or an infinity,
  * whose sine and cosine are then set to NaN by the caller (no conversion of a NaN to int: undefined) */
 static ade_real ade_sc_arg(ade_real x, int *nan)
 {
     *nan = 0;
-    if (!(ADE_FABS(x) <= ADE_SC_MAX)) { /* also a NaN */
+    if (!(ADE_FABS(x) <= ADE_SC_ARG_MAX)) { /* also a NaN */
         x = ade_wrap_pi(x);
         if (x != x) {
             *nan = 1;

@@ -35,6 +35,12 @@ def _load(name: str):
 resources = _load("resources")
 
 
+#: The compiled-in ade_ik seeds derive.solve_ik's NLP, where a tenth of a millisecond does not matter:
+#: it samples the pan densely and refines all four branches (the library's defaults are the firmware's
+#: fast tuning; docs/c-library.md).
+IK_TUNING = [("ADE_IK_SAMPLES", "16"), ("ADE_IK_GOLDEN", "20"), ("ADE_IK_REFINE", "4")]
+
+
 def _extensions() -> list[Extension]:
     """One extension module per precision over the same sources (relative paths, as setuptools wants)."""
     c_dir = Path("generated") / "c"
@@ -50,7 +56,7 @@ def _extensions() -> list[Extension]:
             f"derive.native.{name}",
             sources=[*units, "derive/native/batch.c", "derive/native/module.c"],
             include_dirs=[c_dir.as_posix()],
-            define_macros=[("ADE_MODULE", name), ("ADE_SOURCE_SHA256", digest), *defs],
+            define_macros=[("ADE_MODULE", name), ("ADE_SOURCE_SHA256", digest), *IK_TUNING, *defs],
             extra_compile_args=["-std=c99", "-O2"] if posix else [],
             libraries=["m"] if posix else [],
             py_limited_api=True,

@@ -25,7 +25,7 @@ from fwtest import fwbuild, require_library, require_toolchain  # noqa: E402
 
 BUILDS = [(p, o) for p in fwbuild.PRECISIONS for o in fwbuild.OPTS]
 IDS = [f"{p}{o}" for p, o in BUILDS]
-STATUS_OK, STATUS_UNREACHABLE = 0, 4  # ade_status values (SPEC §7 enum order)
+STATUS_OK, STATUS_UNREACHABLE = 0, 4  # ade_status values (enum order of ade_arm.h)
 # How closely the reported *pos_err_m must equal |where(q_out) - target| recomputed in double on the
 # host (m). The position bound itself is the header's ADE_IK_TOL_M, as printed by the firmware.
 IK_ERR_AGREE = {"float": 2e-6, "double": 1e-12}

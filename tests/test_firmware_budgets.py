@@ -1,7 +1,7 @@
 """Size, stack and symbol budgets of the generated C library cross-compiled for a Cortex-M4F.
 
 The library object alone (generated/c/ade_arm.c -> ade_arm.o) in float (hardware single precision)
-and double (software double), at -Os and -O2, compiled with SPEC §7's warning flags and -Werror.
+and double (software double), at -Os and -O2, compiled with the C contract's warning flags (docs/c-library.md) and -Werror.
 Budgets (issue 5): float library <= 8 KiB .text at -Os (Berkeley .text: code + constants), zero
 .data/.bss in every build, <= 512 bytes of stack for the deepest public call (static: own frames
 summed along the call graph from -fstack-usage/-fcallgraph-info; libm's share is measured on the

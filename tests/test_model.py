@@ -54,7 +54,7 @@ def test_unknown_arm_rejected():
 
 
 def test_gripper_block_is_both_fingers():
-    """SPEC §4: the second 'PINCE HAUT' block (tool frame) is both fingers together, by mass."""
+    """The second 'PINCE HAUT' block (tool frame) is both fingers together, by mass."""
     b = load_model("left").bodies
     assert b["gripper_block"].mass == pytest.approx(b["finger_upper"].mass + b["finger_lower"].mass, abs=1e-9)
     assert b["gripper_block"].mass == pytest.approx(b["forearm_with_gripper"].mass - b["forearm"].mass, abs=1e-9)

@@ -15,7 +15,7 @@ from derive import verify
 
 REPO = Path(__file__).resolve().parent.parent
 
-# SPEC §5, typed here independently of derive.verify.SPEC_IDS.
+# The verification ids of docs/verification.md, typed here independently of derive.verify.SPEC_IDS.
 EXTRA_IDS = ["mass.gripper_block", "mass.finger_frames", "mass.inertia_reference", "regressor.base_parameters",
              "sensors.torque_sign"]
 SPEC_IDS = [

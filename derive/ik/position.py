@@ -233,21 +233,23 @@ def analytic_starts(target: np.ndarray, arm: str) -> list[tuple[str, np.ndarray]
     return out
 
 
-def _polish(pb: _Problems, q: np.ndarray, target: np.ndarray, steps: int = 5) -> np.ndarray:
+def _polish(pb: _Problems, q: np.ndarray, target: np.ndarray, steps: int = 5) -> tuple[np.ndarray, float]:
     """A few minimum-norm Gauss-Newton steps on p_T(q) = p* (base frame, m; q in rad), kept only while
-    they reduce the error and stay inside the limits (drives a converged solution to machine precision)."""
-    err = _err(pb, q, target)
+    they reduce the error and stay inside the limits (drives a converged solution to machine precision).
+    Returns (q, its position error in m)."""
+    r = np.array(pb.position(q), dtype=float).ravel() - target
+    err = float(np.linalg.norm(r))
     for _ in range(steps):
         if err < 1e-14:
             break
-        r = np.array(pb.position(q), dtype=float).ravel() - target
         dq = np.linalg.lstsq(np.array(pb.position_jac(q), dtype=float), -r, rcond=None)[0]
         cand = np.clip(q + dq, pb.lb, pb.ub)
-        e = _err(pb, cand, target)
+        rc = np.array(pb.position(cand), dtype=float).ravel() - target
+        e = float(np.linalg.norm(rc))
         if e >= err:
             break
-        q, err = cand, e
-    return q
+        q, err, r = cand, e, rc
+    return q, err
 
 
 def _err(pb: _Problems, q: np.ndarray, target: np.ndarray) -> float:
@@ -443,8 +445,8 @@ def _exact_from(pb: _Problems, x0: np.ndarray, params: np.ndarray, target: np.nd
     """Equality-constrained solve from x0 (rad), params = (p* m, q_ref rad), polished, by ``nlp``
     (default: the IPOPT problem): (q, error m, objective rad^2, iterations, start name, solver status)."""
     q, iters, status = run(pb.exact if nlp is None else nlp, x0, params, pb.lb, pb.ub, lbg=0.0, ubg=0.0)
-    q = _polish(pb, q, target)
-    return q, _err(pb, q, target), 0.5 * float(np.sum((q - params[3:]) ** 2)), iters, name, status
+    q, err = _polish(pb, q, target)
+    return q, err, 0.5 * float(np.sum((q - params[3:]) ** 2)), iters, name, status
 
 
 def _fallback(pb: _Problems, arm: str, starts: list, params: np.ndarray, target: np.ndarray, tol: float) -> tuple:  # type: ignore[type-arg]

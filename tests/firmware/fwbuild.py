@@ -7,7 +7,7 @@ Used by tests/test_firmware.py and tests/test_firmware_budgets.py, and by hand:
 
 Target: QEMU ``mps2-an386`` (Cortex-M4 + FPv4-SP FPU), arm-none-eabi-gcc + newlib (rdimon semihosting).
 The library is compiled alone (``ade_arm.o``) in float (``-DADE_SINGLE_PRECISION``: hardware single
-precision) and double (software double on the M4), at -Os and -O2, with SPEC §7's warning flags and
+precision) and double (software double on the M4), at -Os and -O2, with the C contract's warning flags (docs/c-library.md) and
 -Werror, ``-fstack-usage`` and ``-fcallgraph-info=su`` for the stack analysis.
 """
 

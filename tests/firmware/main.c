@@ -208,7 +208,7 @@ static void run_q_vectors(void)
     }
 }
 
-/* |q| of hundreds to 4e4 rad: any finite q computes (SPEC §7), outputs finite; deep libm paths. */
+/* |q| of hundreds to 4e4 rad: any finite q computes (docs/c-library.md), outputs finite; deep libm paths. */
 static void run_probes(void)
 {
     check_t c = {"probe_finite", 0, 0, 0, 0.0};

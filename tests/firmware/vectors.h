@@ -6,7 +6,7 @@
  * library precision. Every input (q, payload, target, seed) is exactly representable in float, so
  * the float and the double builds of the library see the same numbers and the expected values are
  * those of the exact input: the comparison measures the library's arithmetic, not input rounding.
- * Units: rad, m, kg, N*m. Layouts follow SPEC §7 (T[4*row+col], J[4*row+col], 6x4).
+ * Units: rad, m, kg, N*m. Layouts follow docs/c-library.md (T[4*row+col], J[4*row+col], 6x4).
  */
 #ifndef ADE_FW_VECTORS_H
 #define ADE_FW_VECTORS_H

@@ -35,9 +35,9 @@ def _load(name: str):
 resources = _load("resources")
 
 
-#: The compiled-in ade_ik seeds derive.solve_ik's NLP, where a tenth of a millisecond does not matter:
-#: it samples the pan densely and refines all four branches (the library's defaults are the firmware's
-#: fast tuning; docs/c-library.md).
+#: The compiled-in ade_ik seeds derive.solve_ik's NLP, where a fifth of a millisecond does not matter:
+#: more pan samples and golden-section steps, all four branches refined (the library's defaults are the
+#: firmware's fast tuning; a run-time build of the bridge keeps them; docs/ik.md).
 IK_TUNING = [("ADE_IK_SAMPLES", "16"), ("ADE_IK_GOLDEN", "20"), ("ADE_IK_REFINE", "4")]
 
 

@@ -1,9 +1,11 @@
-"""Optimization-based position inverse kinematics of the tool origin (CasADi + IPOPT).
+"""Optimization-based position inverse kinematics of the tool origin: the compiled closed-form search
+seeds one CasADi NLP solve (sqpmethod or IPOPT); an IPOPT multistart is the fallback.
 
 All quantities are in the base frame (= station), metres and radians, document DH joint convention.
-The model comes from the SymPy expressions through :mod:`derive.ik.casadi_model`. Craig's SOLVE (a whole
-tool frame) is in :mod:`derive.ik.solve_pose`, tool pointing in :mod:`derive.ik.tool_pointing`; both reuse the
-warm starts defined here (:data:`REST_POSTURE`, :func:`analytic_starts`).
+The model comes from the generated code for the shipped model, else from the SymPy expressions, through
+:mod:`derive.ik.casadi_model`. Craig's SOLVE (a whole tool frame) is in :mod:`derive.ik.solve_pose`,
+tool pointing in :mod:`derive.ik.tool_pointing`; both reuse the warm starts defined here
+(:data:`REST_POSTURE`, :func:`analytic_starts`).
 
 Position IK (:func:`solve_ik`). The ADE arm has 4 joints for the 3 coordinates of the tool origin,
 so the solutions of a reachable target form a one-parameter family (the "swivel" of the elbow

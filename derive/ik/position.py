@@ -1,9 +1,11 @@
-"""Optimization-based position inverse kinematics of the tool origin (CasADi + IPOPT).
+"""Optimization-based position inverse kinematics of the tool origin: the compiled closed-form search
+seeds one CasADi NLP solve (sqpmethod or IPOPT); an IPOPT multistart is the fallback.
 
 All quantities are in the base frame (= station), metres and radians, document DH joint convention.
-The model comes from the SymPy expressions through :mod:`derive.ik.casadi_model`. Craig's SOLVE (a whole
-tool frame) is in :mod:`derive.ik.solve_pose`, tool pointing in :mod:`derive.ik.tool_pointing`; both reuse the
-warm starts defined here (:data:`REST_POSTURE`, :func:`analytic_starts`).
+The model comes from the generated code for the shipped model, else from the SymPy expressions, through
+:mod:`derive.ik.casadi_model`. Craig's SOLVE (a whole tool frame) is in :mod:`derive.ik.solve_pose`,
+tool pointing in :mod:`derive.ik.tool_pointing`; both reuse the warm starts defined here
+(:data:`REST_POSTURE`, :func:`analytic_starts`).
 
 Position IK (:func:`solve_ik`). The ADE arm has 4 joints for the 3 coordinates of the tool origin,
 so the solutions of a reachable target form a one-parameter family (the "swivel" of the elbow
@@ -233,21 +235,23 @@ def analytic_starts(target: np.ndarray, arm: str) -> list[tuple[str, np.ndarray]
     return out
 
 
-def _polish(pb: _Problems, q: np.ndarray, target: np.ndarray, steps: int = 5) -> np.ndarray:
+def _polish(pb: _Problems, q: np.ndarray, target: np.ndarray, steps: int = 5) -> tuple[np.ndarray, float]:
     """A few minimum-norm Gauss-Newton steps on p_T(q) = p* (base frame, m; q in rad), kept only while
-    they reduce the error and stay inside the limits (drives a converged solution to machine precision)."""
-    err = _err(pb, q, target)
+    they reduce the error and stay inside the limits (drives a converged solution to machine precision).
+    Returns (q, its position error in m)."""
+    r = np.array(pb.position(q), dtype=float).ravel() - target
+    err = float(np.linalg.norm(r))
     for _ in range(steps):
         if err < 1e-14:
             break
-        r = np.array(pb.position(q), dtype=float).ravel() - target
         dq = np.linalg.lstsq(np.array(pb.position_jac(q), dtype=float), -r, rcond=None)[0]
         cand = np.clip(q + dq, pb.lb, pb.ub)
-        e = _err(pb, cand, target)
+        rc = np.array(pb.position(cand), dtype=float).ravel() - target
+        e = float(np.linalg.norm(rc))
         if e >= err:
             break
-        q, err = cand, e
-    return q
+        q, err, r = cand, e, rc
+    return q, err
 
 
 def _err(pb: _Problems, q: np.ndarray, target: np.ndarray) -> float:
@@ -443,8 +447,8 @@ def _exact_from(pb: _Problems, x0: np.ndarray, params: np.ndarray, target: np.nd
     """Equality-constrained solve from x0 (rad), params = (p* m, q_ref rad), polished, by ``nlp``
     (default: the IPOPT problem): (q, error m, objective rad^2, iterations, start name, solver status)."""
     q, iters, status = run(pb.exact if nlp is None else nlp, x0, params, pb.lb, pb.ub, lbg=0.0, ubg=0.0)
-    q = _polish(pb, q, target)
-    return q, _err(pb, q, target), 0.5 * float(np.sum((q - params[3:]) ** 2)), iters, name, status
+    q, err = _polish(pb, q, target)
+    return q, err, 0.5 * float(np.sum((q - params[3:]) ** 2)), iters, name, status
 
 
 def _fallback(pb: _Problems, arm: str, starts: list, params: np.ndarray, target: np.ndarray, tol: float) -> tuple:  # type: ignore[type-arg]

@@ -1,7 +1,9 @@
 """Context of the generated C unit ade_dynamics.c (templates/c/ade_dynamics.c.j2, .h.j2).
 
-The bodies are the left arm's SymPy recursive Newton-Euler expressions (derive.symbolic.dynamics)
-after ``sympy.cse``, every model number a named constant ``ADE_DYN_<SYMBOL>``; the right arm is
+The bodies are the left arm's SymPy recursive Newton-Euler (derive.symbolic.dynamics) after
+``sympy.cse``, every model number a named constant ``ADE_DYN_<SYMBOL>``: inverse dynamics and bias as
+the recursion's straight-line program (rnea_program, linear in the links), the mass matrix as the
+composed expression (fewer operations there); the right arm is
 computed through the sagittal mirror (derive.symbolic.arms.mirror_map): with S = diag(s),
 tau_right(q, qd, qdd) = S tau_left(S q, S qd, S qdd) and M_right(q) = S M_left(S q) S, because the
 mirror maps the right arm's motion onto the left's with the same kinetic and potential energy
@@ -75,6 +77,50 @@ def _body(exprs: list[sp.Expr], outputs: list[str], inputs: list[tuple[sp.Symbol
             "outputs": [(o, _PRINTER.doprint(e)) for o, e in zip(outputs, reduced)]}
 
 
+def _program_body(prog: list[tuple[sp.Symbol, sp.Expr]], exprs: list[sp.Expr], outputs: list[str],
+                  inputs: list[tuple[sp.Symbol, str]]) -> dict:
+    """A straight-line program (dyn.rnea_program: named intermediates defined in order, model numbers
+    already C names) and its outputs into a C body: one CSE over all definitions, then each definition
+    emitted after the shared subexpressions and intermediates it reads (depth first, in program order),
+    so that the body follows the recursion. Joint sines and cosines as in _body."""
+    inits = dict(inputs)
+    flat, trig = fuse_joint_trig([e for _, e in prog] + list(exprs), [(q, inits[q]) for q in Q])
+    temps, reduced = sp.cse(flat, symbols=sp.numbered_symbols("t"), order="canonical")
+    defs = dict(temps)
+    defs.update({sym: e for (sym, _), e in zip(prog, reduced)})
+    outs = reduced[len(prog):]
+    needed: set = set()
+    stack = [s for e in outs for s in e.free_symbols]
+    while stack:  # the definitions the outputs read (link 1's force, say, is not: only tau_1 = N_1z)
+        sym = stack.pop()
+        if sym in defs and sym not in needed:
+            needed.add(sym)
+            stack.extend(defs[sym].free_symbols)
+    order: list[sp.Symbol] = []
+    done: set = set()
+
+    def emit(e: sp.Expr) -> None:
+        for sym in sorted(e.free_symbols & needed - done, key=str):
+            done.add(sym)
+            emit(defs[sym])
+            order.append(sym)
+
+    for sym, _ in prog:
+        if sym in needed:
+            emit(defs[sym])
+            if sym not in done:
+                done.add(sym)
+                order.append(sym)
+    for e in outs:
+        emit(e)
+    used: set = set()
+    for e in [defs[t] for t in order] + outs:
+        used |= e.free_symbols
+    return {"trig": list(trig), "inputs": [(str(s), init) for s, init in inputs if s in used],
+            "temps": [(str(t), _PRINTER.doprint(defs[t])) for t in order],
+            "outputs": [(o, _PRINTER.doprint(e)) for o, e in zip(outputs, outs)]}
+
+
 def dynamics_context(models: Mapping[str, ArmModel]) -> dict[str, object]:
     """Constants, bodies (inverse dynamics, bias, lower-triangular M) and the mirror signs, for the
     arms ``models`` ({"left": ..., "right": ...}: the left arm's bodies, the right arm by the mirror)."""
@@ -94,8 +140,10 @@ def _context(left: ArmModel, right: ArmModel) -> dict[str, object]:
     m = dyn.mass_matrix(model)
     lower = [(r, c) for r in range(4) for c in range(r + 1)]
     bodies = {
-        "id": _body(list(dyn.inverse_dynamics(model)), [f"tau[{i}]" for i in range(4)], q_in + qd_in + qdd_in + pay, names),
-        "bias": _body(list(dyn.bias(model)), [f"h[{i}]" for i in range(4)], q_in + qd_in + pay, names),
+        "id": _program_body(*dyn.rnea_program(model, list(dyn.QD), list(dyn.QDD), names),
+                            [f"tau[{i}]" for i in range(4)], q_in + qd_in + qdd_in + pay),
+        "bias": _program_body(*dyn.rnea_program(model, list(dyn.QD), [0] * 4, names),
+                              [f"h[{i}]" for i in range(4)], q_in + qd_in + pay),
         "mass": _body([m[r, c] for r, c in lower], [f"M[{4 * r + c}]" for r, c in lower], q_in + pay, names),
     }
     text = " ".join(e for b in bodies.values() for _, e in b["temps"] + b["outputs"])

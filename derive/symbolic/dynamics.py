@@ -114,6 +114,60 @@ def rnea(arm: str | ArmModel, qd: list, qdd: list, gravity: bool = True) -> sp.M
     return sp.Matrix(tau)
 
 
+def _named(v: sp.Matrix, name: str, program: list[tuple[sp.Symbol, sp.Expr]]) -> sp.Matrix:
+    """v with each component that is not a number or a (negated) symbol replaced by a new symbol
+    <name>x/y/z, its definition appended to ``program``."""
+    out = []
+    for axis, e in zip("xyz", v):
+        if e.is_Number or e.is_Symbol or (-e).is_Symbol:
+            out.append(e)
+        else:
+            sym = sp.Symbol(f"{name}{axis}", real=True)
+            program.append((sym, e))
+            out.append(sym)
+    return sp.Matrix(out)
+
+
+def rnea_program(arm: str | ArmModel, qd: list, qdd: list, subs: dict | None = None,
+                 gravity: bool = True) -> tuple[list[tuple[sp.Symbol, sp.Expr]], sp.Matrix]:
+    """The recursion of ``rnea`` as a straight-line program: each link's w, wd, a (w<i>x ..., wd<i>,
+    a<i>), its f, n and the backward sums F, N (f<i>, n<i>, F<i>, N<i>) become named intermediates,
+    defined in order, so that code follows the recursion (operations linear in the links) instead of
+    its composed expression. ``subs`` (model numbers: zeros, or C names) is applied to the link data
+    first. Returns (definitions, tau): tau (4x1, N*m) in terms of the intermediates; substituting the
+    definitions back gives ``rnea`` (the tests check it numerically)."""
+    subs = subs or {}
+    links = [t.xreplace(subs) for t in link_transforms(arm)]
+    params = [(m.xreplace(subs), h.xreplace(subs), io.xreplace(subs)) for m, h, io in link_parameters(arm)]
+    prog: list[tuple[sp.Symbol, sp.Expr]] = []
+    w, wd = sp.zeros(3, 1), sp.zeros(3, 1)
+    a = _named((-gravity_vector(arm)).xreplace(subs), "a0", prog) if gravity else sp.zeros(3, 1)
+    forces = []
+    for i, t in enumerate(links):
+        r, p = t[:3, :3], t[:3, 3]
+        rt = r.T
+        a = _named(rt * (wd.cross(p) + w.cross(w.cross(p)) + a), f"a{i + 1}", prog)
+        w_prev = rt * w
+        w_new = _named(w_prev + qd[i] * _Z, f"w{i + 1}", prog)
+        wd = _named(rt * wd + w_prev.cross(qd[i] * _Z) + qdd[i] * _Z, f"wd{i + 1}", prog)
+        w = w_new
+        m, h, io = params[i]
+        f = _named(m * a + wd.cross(h) + w.cross(w.cross(h)), f"f{i + 1}", prog)
+        n = _named(io * wd + w.cross(io * w) + h.cross(a), f"n{i + 1}", prog)
+        forces.append((f, n))
+    tau = [sp.Integer(0)] * 4
+    big_f, big_n = forces[3]
+    tau[3] = big_n[2]
+    for i in range(2, -1, -1):
+        f, n = forces[i]
+        r, p = links[i + 1][:3, :3], links[i + 1][:3, 3]
+        rf = _named(r * big_f, f"R{i + 2}F", prog)
+        big_n = _named(n + r * big_n + p.cross(rf), f"N{i + 1}", prog)
+        big_f = _named(f + rf, f"F{i + 1}", prog) if i > 0 else None
+        tau[i] = big_n[2]
+    return prog, sp.Matrix(tau)
+
+
 @per_model
 def inverse_dynamics(arm: str) -> sp.Matrix:
     """tau(q, qd, qdd, m_payload) = M qdd + C qd + g (4x1, N*m)."""

@@ -129,10 +129,17 @@ def test_kernel_is_in_the_generated_units() -> None:
         for name in bodies:
             body = re.search(rf"^static void {name}\(.*?^}}", text, re.S | re.M).group(0)
             assert "ADE_SIN(" not in body and "ADE_COS(" not in body, name
-            # the sines and cosines come from one ade_sincos4 (here or in the caller, which passes sc)
-            assert "const ade_sc sc[4]" in body.split("{", 1)[0] or "ade_sincos4(q, sc);" in body, name
-            reads = re.findall(r"const ade_real s(\d) = sc\[(\d)\]\.s, c(\d) = sc\[(\d)\]\.c;", body)
-            assert reads and all(int(n) == int(j) + 1 == int(c) == int(k) + 1 for n, j, c, k in reads), name
+            # the sines and cosines come from one ade_sincos4 (here, or in the caller, which passes sc),
+            # or from one ade_sincos call per joint the body reads
+            own = re.findall(r"const ade_sc sc(\d) = ade_sincos\(q\[(\d)\]\);", body)
+            if own:
+                assert all(int(n) == int(j) + 1 for n, j in own), name
+                reads = re.findall(r"const ade_real s(\d) = sc(\d)\.s, c(\d) = sc(\d)\.c;", body)
+                assert reads and all(n == j == c == k for n, j, c, k in reads), name
+            else:
+                assert "const ade_sc sc[4]" in body.split("{", 1)[0] or "ade_sincos4(q, sc);" in body, name
+                reads = re.findall(r"const ade_real s(\d) = sc\[(\d)\]\.s, c(\d) = sc\[(\d)\]\.c;", body)
+                assert reads and all(int(n) == int(j) + 1 == int(c) == int(k) + 1 for n, j, c, k in reads), name
             assert len({j for _, j, _, _ in reads}) == len(reads), f"{name}: a joint's sin/cos read twice"
 
 

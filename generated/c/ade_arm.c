@@ -169,6 +169,7 @@
 #define ADE_TWO_PI_HI ADE_R(6.28125)
 #define ADE_TWO_PI_LO ADE_R(0.0019353071795864769)
 #define ADE_SC_PI ADE_R(3.14159265358979323846)
+#define ADE_SC_HALF ADE_R(0.5)
 #ifdef ADE_SINGLE_PRECISION
 #define ADE_WRAP_BIG ADE_R(4.0e5)
 #else
@@ -183,7 +184,7 @@ static ade_real ade_wrap_pi(ade_real x)
         if (ADE_FABS(x) > ADE_WRAP_BIG) {
             x = ADE_FMOD(x, ADE_TWO_PI);
         }
-        k = ADE_FLOOR(x * ADE_INV_TWO_PI + ADE_R(0.5));
+        k = ADE_FLOOR(x * ADE_INV_TWO_PI + ADE_SC_HALF);
         x = (x - k * ADE_TWO_PI_HI) - k * ADE_TWO_PI_LO;
     }
     return x;
@@ -191,7 +192,6 @@ static ade_real ade_wrap_pi(ade_real x)
 
 #define ADE_SC_TWO_OVER_PI ADE_R(0.6366197723675814) /* 2/pi, rounded: k may be off by one only
                                                         * where |r| is pi/4 to a rounding sliver */
-#define ADE_SC_HALF ADE_R(0.5)
 #ifdef ADE_SINGLE_PRECISION
 /* pi/2 = PIO2_1 + PIO2_2 + PIO2_3 (+5.1e-14): PIO2_1 and PIO2_2 have 8 significant bits each, so
  * k PIO2_1 and k PIO2_2 are exact for |k| < 2^16; |x| <= ADE_SC_MAX keeps |k| <= 20861. */
@@ -290,31 +290,34 @@ static inline ade_sc ade_sincos_near(ade_real x)
 #define ADE_SC_ARG_MAX ADE_SC_MAX
 #endif
 
-/* x itself if |x| <= ADE_SC_ARG_MAX, else reduced by 2 pi (ade_wrap_pi); 0 for a NaN or an infinity,
- * whose sine and cosine are then set to NaN by the caller (no conversion of a NaN to int: undefined) */
-static ade_real ade_sc_arg(ade_real x, int *nan)
-{
-    *nan = 0;
-    if (!(ADE_FABS(x) <= ADE_SC_ARG_MAX)) { /* also a NaN */
-        x = ade_wrap_pi(x);
-        if (x != x) {
-            *nan = 1;
-            return ADE_R(0.0);
-        }
-    }
-    return x;
-}
-
-/* sin x and cos x (x in rad; any x: a NaN or an infinity gives NaNs) */
+#if defined(__OPTIMIZE_SIZE__) && !defined(ADE_SINCOS_POLY)
+/* sin x and cos x (x in rad; any x: a NaN or an infinity gives NaNs, as libm does) */
 static inline ade_sc ade_sincos(ade_real x)
 {
-    int nan;
-    ade_sc out = ade_sincos_near(ade_sc_arg(x, &nan));
-    if (nan) {
-        out.s = out.c = x - x; /* NaN */
-    }
-    return out;
+    return ade_sincos_near(ADE_FABS(x) <= ADE_SC_ARG_MAX ? x : ade_wrap_pi(x));
 }
+#else
+/* sin x and cos x beyond ADE_SC_ARG_MAX: x reduced by 2 pi first (ade_wrap_pi); NaNs for a NaN or an
+ * infinity (no conversion of a NaN to int: undefined). Out of line: a rare path, kept out of the
+ * bodies. */
+static ADE_NOINLINE ade_sc ade_sincos_far(ade_real x)
+{
+    const ade_real r = ade_wrap_pi(x);
+    ade_sc out;
+    if (r != r) {
+        out.s = out.c = r; /* NaN */
+        return out;
+    }
+    return ade_sincos_near(r);
+}
+
+/* sin x and cos x (x in rad; any x: a NaN or an infinity gives NaNs); one comparison on the path of
+ * every joint angle */
+static inline ade_sc ade_sincos(ade_real x)
+{
+    return ADE_FABS(x) <= ADE_SC_ARG_MAX ? ade_sincos_near(x) : ade_sincos_far(x);
+}
+#endif
 
 /* sc[i] = ade_sincos_near(q[i]), i = 0..3, for |q[i]| <= ADE_SC_MAX (the IK's clamped joints) */
 static inline void ade_sincos4_near(const ade_real q[4], ade_sc sc[4])

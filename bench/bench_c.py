@@ -1,237 +1,319 @@
-"""Benchmark of the generated C library (not a test): ns per call (-O2, double and float) against a
-hand-written 4x4 DH matrix chain (bench/c/dh_chain.c), Pinocchio (C++, same arm built from the model
-numbers) and a general-purpose damped-least-squares IK with restarts (bench/c/ik_dls.c), plus
-valgrind/callgrind instruction counts per call (stable on a noisy machine). All in one run.
+"""Benchmark of the generated C library (not a test), in ONE process with interleaved rounds.
 
-    .venv/bin/python bench/bench_c.py [--n 1000] [--no-pin] [--no-callgrind] [--no-rtb] [--out FILE.md]
+bench/c/bench_all.cpp holds three builds of ade_arm.c side by side (every public symbol renamed by -D
+macros): the issue's baseline "today" (commit 94de798, double), this checkout in double and in float;
+and the peers: Pinocchio C++ (the arm built from the model numbers), Orocos KDL (chain from the URDF by
+kdl_parser: FK, Jacobian, gravity, ChainIkSolverPos_LMA with position-only weights and random in-limit
+restarts), the hand-written 4x4 DH chain and the damped-least-squares IK with restarts (bench/c). In
+each of R rounds every case runs over the same inputs, in an order rotated each round; the report gives
+the minimum and the median of the rounds' ns per call, and callgrind instructions per call (one
+callgrind run of the same executable: per case, counters zeroed, k calls, dumped; minus the dump of 0
+calls). IK cases: random in-limit seeds, tracking seeds (q_true + N(0, 0.01 rad), clipped to the
+limits) and the boundary sets of tests/test_c_ik_boundary.py; success is judged here by the model
+(derive.where) and the limits, not by the solvers' flags. Robotics Toolbox's C++ ik_LM can only be
+called from Python: it runs in this process, interleaved per round with ade_ik through ctypes on the
+same targets, each with its call overhead measured and subtracted. Progress goes to stderr.
 
-Pinocchio: `pip install pin` in the venv (the wheel ships the C++ headers and libraries under
-site-packages/cmeel.prefix; Eigen and urdfdom headers come from cmeel-eigen / cmeel-urdfdom-headers).
+    .venv/bin/python bench/bench_c.py [--quick] [--rounds 15] [--n 1000] [--n-ik 1000] [--n-rtb 300]
+                                      [--no-callgrind] [--no-rtb] [--out FILE.md]
+
+Needs g++, the Pinocchio wheel (`pin`, with cmeel-eigen and cmeel-urdfdom-headers: the `bench` extra),
+Debian's liborocos-kdl-dev and libkdl-parser-dev, git (for the baseline's sources), valgrind for the
+instruction counts and roboticstoolbox-python for ik_LM.
 """
 
 from __future__ import annotations
 
 import argparse
+import ctypes
+import hashlib
 import os
 import re
 import shutil
+import struct
 import subprocess
 import sys
 import sysconfig
 import tempfile
+import time
 from pathlib import Path
 
 import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "tests"))
 
 import derive  # noqa: E402
+from derive.emit.urdf import render_urdf  # noqa: E402
 from derive.symbolic import kinematics as kin  # noqa: E402
 from derive.symbolic.symbols import Q, parameter_values  # noqa: E402
+from test_c_ik_boundary import CLOSE_EPS, TOL, boundary_sets  # noqa: E402
 
 GEN = ROOT / "generated" / "c"
 BENCH_C = ROOT / "bench" / "c"
 ARM = "left"
-CFLAGS = ["-O2", "-std=c99"]
-NAMES = ["fk", "where", "jacobian", "jacobian_tool", "gravity", "point", "check_limits", "ik"]
-COUNT_CALLS = {"ik": 50, "ik_dls_1start": 50, "ik_dls_20restarts": 20}
+BASELINE = "94de798"  # the issue's "today"
+IK_SETS = ["random", "tracking", "at1", "at2", "at3", "near", "elbow"]  # order = bench_all.cpp's SET_NAMES
+#: variant tag -> (label, precision); the tags prefix the renamed symbols (td_ade_ik, ...)
+VARIANTS = {"td": ("today", "double"), "nd": ("new_double", "double"), "nf": ("new_float", "float")}
+PIN_DEFS = ["-DBOOST_MPL_LIMIT_LIST_SIZE=30", "-DBOOST_MPL_LIMIT_VECTOR_SIZE=30", "-DBOOST_MPL_CFG_NO_PREPROCESSED_HEADERS",
+            "-DBOOST_FUSION_INVOKE_MAX_ARITY=12", "-DPINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION", "-DNDEBUG"]
+OPT = "-O2"  # every side: our library, the peers' translation units, the harness
+#: the issue's goals, by headline row
+GOALS = {"ik_random": "<= 15k instr, median <= 2 us, >= 10x RTB C++",
+         "ik_tracking": "<= 4k instr, median <= 0.5 us, >= 10x RTB C++",
+         "where": "<= 450 instr, >= 4x Pinocchio", "jacobian": "<= 600 instr, >= 4x Pinocchio",
+         "gravity": "<= 500 instr, >= 8x Pinocchio"}
 
 
-def _run(cmd: list[str], cwd: Path | None = None) -> str:
-    proc = subprocess.run(cmd, capture_output=True, text=True, cwd=cwd)
+def log(msg: str) -> None:
+    print(f"[bench_c] {msg}", file=sys.stderr, flush=True)
+
+
+def _run(cmd: list[str], cwd: Path | None = None, env: dict | None = None) -> str:
+    proc = subprocess.run(cmd, capture_output=True, text=True, cwd=cwd, env=env)
     if proc.returncode != 0:
         raise RuntimeError(f"{' '.join(map(str, cmd))}\n{proc.stdout}\n{proc.stderr}")
     return proc.stdout
 
 
-def _c_array(name: str, a: np.ndarray, ctype: str = "double") -> str:
-    rows = ",\n".join("{" + ", ".join(repr(float(v)) for v in row) + "}" for row in np.atleast_2d(a))
-    dims = "".join(f"[{d}]" for d in a.shape)
-    return f"static const {ctype} {name}{dims} = {{\n{rows}\n}};\n"
+# ---------------------------------------------------------------- build
 
-
-def _c_vec(name: str, v: object) -> str:
-    return f"static const double {name}[] = {{{', '.join(repr(float(x)) for x in v)}}};\n"
-
-
-def problem(n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    m = derive.load_model(ARM)
-    rng = np.random.default_rng(7)
-    q = rng.uniform(m.q_min, m.q_max, (n, 4))
-    seeds = rng.uniform(m.q_min, m.q_max, (n, 4))
-    return q, derive.where(q, ARM)[:, :3, 3], seeds
-
-
-def write_data(build: Path, n: int) -> None:
-    m = derive.load_model(ARM)
-    q, tgt, seeds = problem(n)
-    dh = []
-    for row in m.dh:
-        dh.append([row.alpha, row.a.evaluate(m.distances), row.d.evaluate(m.distances), row.theta_offset])
-    text = f"#define BENCH_N {n}\n#define BENCH_ARM ADE_{ARM.upper()}\n"
-    text += _c_array("BENCH_Q", q) + _c_array("BENCH_TGT", tgt) + _c_array("BENCH_SEED", seeds)
-    text += "#ifndef ADE_SINGLE_PRECISION\n"
-    text += "static const dh_row BENCH_DH[4] = {" + ", ".join("{" + ", ".join(repr(v) for v in r) + "}" for r in dh) + "};\n"
-    text += f"static const double BENCH_LO[4] = {{{', '.join(map(repr, m.q_min))}}};\n"
-    text += f"static const double BENCH_HI[4] = {{{', '.join(map(repr, m.q_max))}}};\n#endif\n"
-    (build / "bench_data.h").write_text(text)
-
-
-def write_pin_model(build: Path, n: int) -> None:
-    """pin_model.h: joint placements = link transforms at q = 0 (modified DH: T(q) = T(0) RotZ(q)),
-    link inertias (about the COM, in the link frame) and the tool frame, from the model."""
-    m = derive.load_model(ARM)
-    values = parameter_values(m)
-    zero = {s: 0 for s in Q}
-    placements = [np.array(t.xreplace(zero).xreplace(values), dtype=float) for t in kin.link_transforms(ARM)]
-    tool = np.array(kin.fixed_frame(ARM, "tool").xreplace(values), dtype=float)
-    bodies = [m.bodies[b] for b in m.gravity_links]
-    assert [b.frame for b in bodies] == ["1", "2", "3", "4"]
-    q, _, _ = problem(n)
-    text = f"#define PIN_N {n}\n#define PIN_G {m.gravity_g!r}\n"
-    text += _c_array("PIN_PLACEMENT", np.array([p.reshape(16) for p in placements]))
-    text += _c_vec("PIN_TOOL", tool.reshape(16)) + _c_vec("PIN_MASS", [b.mass for b in bodies])
-    text += _c_array("PIN_COM", np.array([b.com for b in bodies]))
-    text += _c_array("PIN_INERTIA", np.array([np.array(b.inertia).reshape(9) for b in bodies]))
-    text += _c_array("PIN_Q", q)
-    (build / "pin_model.h").write_text(text)
-
-
-def build_c(build: Path, precision: str, cc: str, extra: tuple[str, ...] = (), tag: str = "") -> Path:
-    exe = build / f"bench_{precision}{tag}"
-    defs = (["-DADE_SINGLE_PRECISION"] if precision == "float" else []) + list(extra)
-    srcs = [BENCH_C / "bench_main.c", GEN / "ade_arm.c"]
-    if precision == "double":
-        srcs += [BENCH_C / "dh_chain.c", BENCH_C / "ik_dls.c"]
-    _run([cc, *CFLAGS, *defs, "-I", str(GEN), "-I", str(BENCH_C), "-I", str(build), *map(str, srcs), "-o", str(exe), "-lm"])
-    return exe
-
-
-def pin_prefix() -> Path | None:
+def pin_prefix() -> Path:
     p = Path(sysconfig.get_paths()["purelib"]) / "cmeel.prefix"
-    return p if (p / "include" / "pinocchio").is_dir() else None
+    if not (p / "include" / "pinocchio").is_dir():
+        raise SystemExit("bench_c: Pinocchio not installed (pip install -e '.[bench]')")
+    return p
 
 
-def build_pin(build: Path) -> Path | None:
-    prefix = pin_prefix()
-    if prefix is None or shutil.which("g++") is None:
-        return None
-    exe = build / "bench_pin"
-    inc = [f"-I{prefix / 'include'}", f"-I{prefix / 'include' / 'eigen3'}", f"-I{build}"]
-    lib = [f"-L{prefix / 'lib'}", f"-Wl,-rpath,{prefix / 'lib'}", "-lpinocchio_default"]
-    # compile definitions exported by pinocchio's CMake config (INTERFACE_COMPILE_DEFINITIONS)
-    defs = ["-DBOOST_MPL_LIMIT_LIST_SIZE=30", "-DBOOST_MPL_LIMIT_VECTOR_SIZE=30", "-DBOOST_MPL_CFG_NO_PREPROCESSED_HEADERS",
-            "-DBOOST_FUSION_INVOKE_MAX_ARITY=12", "-DPINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION"]
-    _run(["g++", "-O2", "-std=c++17", "-DNDEBUG", *defs, *inc, str(BENCH_C / "bench_pin.cpp"), "-o", str(exe), *lib])
-    return exe
-
-
-def parse_times(text: str) -> dict[str, float]:
-    return {k: float(v) for k, v in (line.split() for line in text.strip().splitlines())}
-
-
-def callgrind_ir(exe: Path, name: str, calls: int, build: Path) -> float:
-    """Instructions per call: (Ir with `calls` calls - Ir with 0 calls) / calls."""
-    def ir(n: int) -> int:
-        out = build / f"cg.{name}.{n}.out"
-        subprocess.run(["valgrind", "--tool=callgrind", f"--callgrind-out-file={out}", str(exe), "count", name, str(n)],
-                       capture_output=True, text=True, check=True)
-        m = re.search(r"^summary:\s+(\d+)", out.read_text(), re.M)
-        return int(m.group(1))
-    return (ir(calls) - ir(0)) / calls
-
-
-def object_size(build: Path, cc: str) -> dict[str, int]:
-    out = {}
-    for precision, defs in (("double", []), ("float", ["-DADE_SINGLE_PRECISION"])):
-        obj = build / f"ade_arm_{precision}.o"
-        _run([cc, "-O2", "-std=c99", *defs, "-c", str(GEN / "ade_arm.c"), "-o", str(obj)])
-        text, data, bss = (int(v) for v in _run(["size", str(obj)]).splitlines()[1].split()[:3])
-        out[precision] = text + data + bss
+def baseline_sources(build: Path) -> Path:
+    """generated/c/ade_arm.{c,h} at the baseline commit, into build/today/."""
+    out = build / "today"
+    out.mkdir(exist_ok=True)
+    for name in ("ade_arm.c", "ade_arm.h"):
+        (out / name).write_text(_run(["git", "-C", str(ROOT), "show", f"{BASELINE}:generated/c/{name}"]))
     return out
 
 
-def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--n", type=int, default=1000, help="configurations / targets (default 1000)")
-    ap.add_argument("--no-pin", action="store_true")
-    ap.add_argument("--no-callgrind", action="store_true")
-    ap.add_argument("--no-rtb", action="store_true", help="skip Robotics Toolbox's ik_LM")
-    ap.add_argument("--out", type=Path, default=None, help="also write the Markdown table here")
-    args = ap.parse_args(argv)
-    cc = os.environ.get("CC", "gcc")
-    build = Path(tempfile.mkdtemp(prefix="ade_bench_c_"))
-    write_data(build, args.n)
-    write_pin_model(build, args.n)
-    exes = {p: build_c(build, p, cc) for p in ("double", "float")}
-    pin = None if args.no_pin else build_pin(build)
-    times = {p: parse_times(_run([str(e), "time"])) for p, e in exes.items()}
-    pin_times = parse_times(_run([str(pin), "time"])) if pin else {}
-    stats = parse_times(_run([str(exes["double"]), "ik_stats"]))
-    stats_f = parse_times(_run([str(exes["float"]), "ik_stats"]))
-    irs: dict[str, dict[str, float]] = {"double": {}, "float": {}, "pin": {}}
-    if not args.no_callgrind and shutil.which("valgrind"):
-        for p, e in exes.items():
-            for name in times[p]:
-                irs[p][name] = callgrind_ir(e, name, COUNT_CALLS.get(name, 500), build)
-        if pin:
-            for name in pin_times:
-                irs["pin"][name] = callgrind_ir(pin, name, 500, build)
-    check = pin_check(pin) if pin else ""
-    sizes = object_size(build, cc)
-    variants = ik_variants(build, cc, not args.no_callgrind and shutil.which("valgrind") is not None)
-    rtb = None if args.no_rtb else rtb_ik(min(args.n, 300))
-    table = report(times, pin_times, irs, stats, stats_f, sizes, check, args.n, rtb) + variants
-    print(table)
-    if args.out:
-        args.out.write_text(table)
-    shutil.rmtree(build, ignore_errors=True)
-    return 0
+def _globals(obj: Path) -> list[str]:
+    """Names of the symbols an object file defines globally."""
+    out = _run(["nm", "-g", "--defined-only", str(obj)])
+    return sorted({ln.split()[-1] for ln in out.splitlines() if ln.strip()})
 
 
-IK_VARIANTS = [("default: 13 samples, no Brent, no crossings, libm atan2, 4 branches moved along the curve", ()),
-               ("Brent 6 (+0.8 KiB .text)", ("-DADE_IK_BRENT=6",)),
-               ("Brent 6, crossings (+1.4 KiB .text)", ("-DADE_IK_BRENT=6", "-DADE_IK_SECANT=6")),
-               ("polynomial atan2 (+0.2 KiB .text)", ("-DADE_IK_FAST_ATAN2=1",)),
-               ("9 samples", ("-DADE_IK_SAMPLES=9",)),
-               ("17 samples, Brent 14", ("-DADE_IK_SAMPLES=17", "-DADE_IK_BRENT=14")),
-               ("2 branches refined", ("-DADE_IK_REFINE=2",))]
+def compile_variant(cc: str, tag: str, src: Path, precision: str, build: Path, pic: bool = False) -> tuple[Path, list[str]]:
+    """ade_arm.c of `src` compiled with every global symbol renamed to tag_NAME (-D macros, found from a
+    first plain compile); returns the object and the original names."""
+    defs = ["-DADE_SINGLE_PRECISION"] if precision == "float" else []
+    plain = build / f"{tag}_plain.o"
+    _run([cc, OPT, "-std=c99", *defs, "-I", str(src), "-c", str(src / "ade_arm.c"), "-o", str(plain)])
+    names = _globals(plain)
+    renames = [f"-D{s}={tag}_{s}" for s in names]
+    obj = build / (f"{tag}_ade_arm" + (".so" if pic else ".o"))
+    extra = ["-fPIC", "-shared"] if pic else ["-c"]
+    _run([cc, OPT, "-std=c99", *defs, *renames, "-I", str(src), *extra, str(src / "ade_arm.c"), "-o", str(obj),
+          *(["-lm"] if pic else [])])
+    if not pic:
+        left = [s for s in _globals(obj) if not s.startswith(f"{tag}_")]
+        assert not left, f"{tag}: symbols not renamed: {left}"
+    return obj, names
 
 
-def ik_variants(build: Path, cc: str, callgrind: bool) -> str:
-    """ade_ik tunings (compile-time macros): success on the bench targets, ns and instructions per call."""
-    rows = ["", "| ade_ik tuning | success | farther than q_true | ns/call | Ir/call |", "| --- | ---: | ---: | ---: | ---: |"]
-    for k, (label, extra) in enumerate(IK_VARIANTS):
-        exe = build_c(build, "double", cc, extra, tag=f"_ik{k}")
-        st = parse_times(_run([str(exe), "ik_stats"]))
-        ns = parse_times(_run([str(exe), "time"]))["ik"]
-        ir = callgrind_ir(exe, "ik", COUNT_CALLS["ik"], build) if callgrind else float("nan")
-        rows.append(f"| {label} | {st['ik_ok'] / st['n']:.2%} | {st['ik_worse'] / st['n']:.2%} | {ns:.0f} | {ir:.0f} |")
-    return "\n".join(rows) + "\n"
+def variants_header(build: Path, variants: dict[str, tuple[Path, str, list[str]]]) -> None:
+    """ade_variants.h: each build's ade_arm.h inside its own namespace (td, nd, nf), its function names
+    mapped to the renamed symbols, its macros undefined afterwards so the next header starts clean."""
+    text = ["// written by bench/bench_c.py: the three builds of ade_arm.h, one namespace each",
+            "#include <stddef.h>", "#include <stdint.h>"]
+    for tag, (src, precision, names) in variants.items():
+        header = (src / "ade_arm.h").read_text()
+        macros = sorted(set(re.findall(r"^\s*#\s*define\s+(\w+)", header, re.M)))
+        text.append(f"// ---- {tag}: {src / 'ade_arm.h'} ({precision})")
+        if precision == "float":
+            text.append("#define ADE_SINGLE_PRECISION")
+        text += [f"#define {s} {tag}_{s}" for s in names]
+        text += [f"namespace {tag} {{", f'#include "{src / "ade_arm.h"}"', "}"]
+        text += [f"#undef {s}" for s in names + macros]
+        if precision == "float":
+            text.append("#undef ADE_SINGLE_PRECISION")
+    (build / "ade_variants.h").write_text("\n".join(text) + "\n")
 
 
-def pin_check(pin: Path) -> str:
-    """Pinocchio vs derive at the first configuration: the bench's URDF-free model is the same arm."""
-    lines = {ln.split()[0]: np.array(ln.split()[1:], dtype=float) for ln in _run([str(pin), "check"]).splitlines()}
-    q, _, _ = problem(1)
-    dp = np.abs(lines["p"] - derive.where(q[0], ARM)[:3, 3]).max()
-    dj = np.abs(lines["J"].reshape(6, 4) - derive.jacobian(q[0], ARM, "base")).max()
-    dg = np.abs(lines["g"] - derive.gravity_torque(q[0], ARM)).max()
-    return f"Pinocchio model vs derive at one configuration: |dp| = {dp:.1e} m, |dJ| = {dj:.1e}, |dtau| = {dg:.1e} N*m"
+def _cache_dir(cc: str, today: str) -> Path:
+    """Builds are cached by the hash of every source and the compilers' versions."""
+    h = hashlib.sha256(today.encode())
+    for f in sorted(BENCH_C.glob("*")) + [GEN / "ade_arm.c", GEN / "ade_arm.h", Path(__file__)]:
+        h.update(f.name.encode() + f.read_bytes())
+    h.update(_run([cc, "--version"]).encode() + _run(["g++", "--version"]).encode())
+    return Path(tempfile.gettempdir()) / f"ade_bench_c_{os.getuid()}" / h.hexdigest()[:16]
 
 
-def rtb_ik(n: int) -> dict[str, float] | None:
-    """Robotics Toolbox's C++ ik_LM (called from Python: the figures include the Python call overhead,
-    estimated by a call on a target its seed already reaches). The arm as an ETS from the same DH rows
-    and tool frame; position-only mask, joint limits on. Success = in limits and |dp| <= 1e-9 m (checked
-    with derive.where)."""
-    try:
-        import roboticstoolbox as rtb
-        from spatialmath import SE3
-    except ImportError:
-        return None
-    import time
+def build_all(cc: str) -> tuple[Path, dict[str, Path]]:
+    """The one-process harness and a ctypes library per variant (for the RTB comparison)."""
+    today = _run(["git", "-C", str(ROOT), "show", f"{BASELINE}:generated/c/ade_arm.c"])
+    build = _cache_dir(cc, today)
+    exe = build / "bench_all"
+    sos = {tag: build / f"{tag}_ade_arm.so" for tag in VARIANTS}
+    if exe.exists() and all(p.exists() for p in sos.values()):
+        log(f"building... cached in {build}")
+        return exe, sos
+    build.mkdir(parents=True, exist_ok=True)
+    srcs = {"td": baseline_sources(build), "nd": GEN, "nf": GEN}
+    variants, objs = {}, []
+    for tag, (label, precision) in VARIANTS.items():
+        log(f"building... ade_arm.c {label} ({precision})")
+        obj, names = compile_variant(cc, tag, srcs[tag], precision, build)
+        compile_variant(cc, tag, srcs[tag], precision, build, pic=True)
+        variants[tag] = (srcs[tag], precision, names)
+        objs.append(obj)
+    variants_header(build, variants)
+    nd_renames = [f"-D{s}=nd_{s}" for s in variants["nd"][2]]
+    for name in ("ik_dls.c", "dh_chain.c"):  # the DLS baseline calls the new double build
+        obj = build / name.replace(".c", ".o")
+        _run([cc, OPT, "-std=c99", *nd_renames, "-I", str(GEN), "-I", str(BENCH_C), "-c", str(BENCH_C / name), "-o", str(obj)])
+        objs.append(obj)
+    prefix = pin_prefix()
+    cxx = ["g++", OPT, "-std=c++17", "-I", str(BENCH_C), "-I", str(build)]
+    log("building... peer_kdl.cpp (Orocos KDL, Debian's Eigen)")
+    _run([*cxx, "-I/usr/include/eigen3", "-c", str(BENCH_C / "peer_kdl.cpp"), "-o", str(build / "peer_kdl.o")])
+    # Pinocchio's TU takes about a minute: cached on its own sources, beside the other builds
+    pin_obj = build.parent / ("peer_pin_" + hashlib.sha256(b"".join(
+        (BENCH_C / f).read_bytes() for f in ("peer_pin.cpp", "peers.h")) + str(prefix).encode() + " ".join(PIN_DEFS).encode()
+        + _run(["g++", "--version"]).encode()).hexdigest()[:16] + ".o")
+    if not pin_obj.exists():
+        log("building... peer_pin.cpp (Pinocchio, the wheel's Eigen; about a minute)")
+        _run([*cxx, *PIN_DEFS, f"-I{prefix / 'include'}", f"-I{prefix / 'include' / 'eigen3'}",
+              "-c", str(BENCH_C / "peer_pin.cpp"), "-o", str(pin_obj)])
+    shutil.copy(pin_obj, build / "peer_pin.o")
+    log("building... bench_all.cpp")
+    _run([*cxx, "-c", str(BENCH_C / "bench_all.cpp"), "-o", str(build / "bench_all.o")])
+    _run(["g++", OPT, *map(str, [build / "bench_all.o", build / "peer_pin.o", build / "peer_kdl.o", *objs]), "-o", str(exe),
+          f"-L{prefix / 'lib'}", f"-Wl,-rpath,{prefix / 'lib'}", "-lpinocchio_default", "-lkdl_parser", "-lorocos-kdl", "-lm"])
+    return exe, sos
+
+
+# ---------------------------------------------------------------- inputs
+
+def ik_sets(n_ik: int) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """(q_true, seeds) per IK set, left arm: uniform q_true with random in-limit seeds, with tracking
+    seeds (q_true + N(0, 0.01 rad), clipped to the limits), and the boundary sets with random seeds."""
+    m = derive.load_model(ARM)
+    lo, hi = np.array(m.q_min), np.array(m.q_max)
+    rng = np.random.default_rng(52)
+    q_u = rng.uniform(lo, hi, (n_ik, 4))
+    sets = {"random": (q_u, rng.uniform(lo, hi, (n_ik, 4))),
+            "tracking": (q_u, np.clip(q_u + rng.normal(0.0, 0.01, (n_ik, 4)), lo, hi))}
+    for name, q in boundary_sets(ARM, n_ik, seed=51).items():
+        sets[name] = (q, rng.uniform(lo, hi, (n_ik, 4)))
+    assert list(sets) == IK_SETS
+    return sets
+
+
+def _record(name: str, a: np.ndarray) -> bytes:
+    a = np.atleast_2d(np.asarray(a, dtype=float))
+    return struct.pack("48s2i", name.encode(), *a.shape) + a.astype("<f8").tobytes()
+
+
+def write_data(path: Path, n: int, sets: dict[str, tuple[np.ndarray, np.ndarray]]) -> np.ndarray:
+    """The harness's inputs (left arm): kernel configurations, IK targets/seeds, limits, DH rows,
+    Pinocchio's model (joint placements = link transforms at q = 0, link inertias about the COM in the
+    link frame, tool frame). Returns the kernel configurations."""
+    m = derive.load_model(ARM)
+    q = np.random.default_rng(7).uniform(m.q_min, m.q_max, (n, 4))
+    values = parameter_values(m)
+    zero = {s: 0 for s in Q}
+    place = [np.array(t.xreplace(zero).xreplace(values), dtype=float).reshape(16) for t in kin.link_transforms(ARM)]
+    tool = np.array(kin.fixed_frame(ARM, "tool").xreplace(values), dtype=float).reshape(16)
+    bodies = [m.bodies[b] for b in m.gravity_links]
+    assert [b.frame for b in bodies] == ["1", "2", "3", "4"]
+    dh = [[r.alpha, r.a.evaluate(m.distances), r.d.evaluate(m.distances), r.theta_offset] for r in m.dh]
+    rec = [_record("kernel/q", q), _record("lo", m.q_min), _record("hi", m.q_max), _record("dh", dh),
+           _record("g", [m.gravity_g]), _record("pin/place", place), _record("pin/tool", tool),
+           _record("pin/mass", [b.mass for b in bodies]), _record("pin/com", [b.com for b in bodies]),
+           _record("pin/inertia", [np.array(b.inertia).reshape(9) for b in bodies]),
+           _record("ik/sets", np.arange(len(sets))[:, None])]
+    for name, (q_true, seeds) in sets.items():
+        rec += [_record(f"ik/{name}/target", derive.where(q_true, ARM)[:, :3, 3]), _record(f"ik/{name}/seed", seeds)]
+    path.write_bytes(b"".join(rec))
+    return q
+
+
+def read_records(path: Path) -> dict[str, np.ndarray]:
+    raw, out, at = path.read_bytes(), {}, 0
+    while at < len(raw):
+        name, r, c = struct.unpack_from("48s2i", raw, at)
+        at += struct.calcsize("48s2i")
+        out[name.rstrip(b"\0").decode()] = np.frombuffer(raw, "<f8", r * c, at).reshape(r, c)
+        at += 8 * r * c
+    return out
+
+
+# ---------------------------------------------------------------- measurements
+
+def judge(sol: dict[str, np.ndarray], sets: dict[str, tuple[np.ndarray, np.ndarray]]) -> dict[str, dict[str, float]]:
+    """Per IK case: success by the model (|where(q) - target| <= tolerance, q in the limits), the share
+    of successes farther from the seed than q_true, OK flags with a larger true error, mean aux
+    (KDL: starts used)."""
+    m = derive.load_model(ARM)
+    lo, hi = np.array(m.q_min), np.array(m.q_max)
+    out = {}
+    for case, a in sol.items():
+        group, who = case.split("/")
+        q_true, seeds = sets[group[3:]]
+        precision = "float" if who == "new_float" else "double"
+        dt = np.float32 if precision == "float" else np.float64
+        target = derive.where(q_true, ARM)[:, :3, 3].astype(dt).astype(float)
+        seeds = seeds.astype(dt).astype(float)
+        q, flag = a[:, :4], a[:, 4]
+        finite = np.all(np.isfinite(q), axis=1)
+        qq = np.where(finite[:, None], q, 0.0)
+        err = np.where(finite, np.linalg.norm(derive.where(qq, ARM)[:, :3, 3] - target, axis=1), np.inf)
+        in_lim = np.all((q >= lo.astype(dt)) & (q <= hi.astype(dt)), axis=1)
+        ok = (err <= TOL[precision]) & in_lim
+        far = np.linalg.norm(q - seeds, axis=1) > np.linalg.norm(q_true - seeds, axis=1) + CLOSE_EPS[precision]
+        res = {"n": len(q), "ok": ok.mean(), "far": far[ok].mean() if ok.any() else float("nan")}
+        if who in ("today", "new_double", "new_float"):
+            res["dishonest"] = int(((flag == 0) & (err > TOL[precision])).sum())
+            res["unreachable"] = int((flag == 4).sum())
+        if who == "kdl_lma":
+            res["starts"] = float(flag.mean())
+        out[case] = res
+    return out
+
+
+def time_rounds(exe: Path, data: Path, urdf: Path, rounds: int) -> dict[str, list[float]]:
+    """ns per call per round, by case (the harness prints progress on stderr)."""
+    proc = subprocess.run([str(exe), str(data), str(urdf), "time", str(rounds)], stdout=subprocess.PIPE, text=True, check=True)
+    out: dict[str, list[float]] = {}
+    for ln in proc.stdout.splitlines():
+        _, case, _, ns = ln.split()
+        out.setdefault(case, []).append(float(ns))
+    return out
+
+
+def callgrind(exe: Path, data: Path, urdf: Path, build: Path, k_kernel: int, k_ik: int) -> dict[str, float]:
+    """Instructions per call by case: (Ir of k calls - Ir of 0 calls) / k, both measured in one
+    callgrind run of the harness (counters zeroed and dumped around each loop by client requests)."""
+    cg = build / "cg"
+    shutil.rmtree(cg, ignore_errors=True)
+    cg.mkdir()
+    env = dict(os.environ, LD_BIND_NOW="1")
+    subprocess.run(["valgrind", "-q", "--tool=callgrind", f"--callgrind-out-file={cg / 'out'}", str(exe), str(data),
+                    str(urdf), "count", str(k_kernel), str(k_ik)], check=True, env=env, stdout=subprocess.DEVNULL)
+    ir: dict[str, dict[int, int]] = {}
+    for f in cg.iterdir():
+        text = f.read_text(errors="replace")
+        m = re.search(r"^desc: Trigger: Client Request: (\S+) (\d+)$", text, re.M)
+        if not m:
+            continue
+        total = re.search(r"^(?:summary|totals):\s+(\d+)", text, re.M)
+        ir.setdefault(m.group(1), {})[int(m.group(2))] = int(total.group(1))
+    return {case: (v[k] - v[0]) / k for case, v in ir.items() for k in v if k != 0}
+
+
+def _rtb_robot():
+    import roboticstoolbox as rtb
+    from spatialmath import SE3
     m = derive.load_model(ARM)
     ets = None
     for j, r in enumerate(m.dh):
@@ -241,70 +323,217 @@ def rtb_ik(n: int) -> dict[str, float] | None:
     tool[:3, :3], tool[:3, 3] = np.array(m.frames["tool"].rotation), m.frames["tool"].origin
     robot = rtb.Robot(ets * rtb.ET.SE3(SE3(tool, check=False)))
     robot.qlim = np.array([m.q_min, m.q_max])
-    q, tgt, seeds = problem(n)
-    assert np.abs(robot.fkine(q[0]).A - derive.where(q[0], ARM)).max() < 1e-12
+    return robot
+
+
+def rtb_compare(sets: dict[str, tuple[np.ndarray, np.ndarray]], sos: dict[str, Path], n: int, rounds: int) -> dict | None:
+    """Robotics Toolbox's C++ ik_LM (from Python: up to 100 searches of 30 iterations, position-only
+    mask, joint limits on, tol 1e-20) interleaved per round with ade_ik through ctypes (today and new
+    double) on the same targets (the first n of the random and tracking sets). Call overheads,
+    subtracted: ik_LM on a target its seed already solves (slimit 1), ade_ik with an invalid arm (its
+    argument check returns at once, same five ctypes arguments)."""
+    try:
+        robot = _rtb_robot()
+    except ImportError:
+        log("roboticstoolbox not installed: no RTB comparison")
+        return None
+    m = derive.load_model(ARM)
     lo, hi = np.array(m.q_min), np.array(m.q_max)
+    assert np.abs(robot.fkine(sets["random"][0][0]).A - derive.where(sets["random"][0][0], ARM)).max() < 1e-12
     mask = np.array([1.0, 1, 1, 0, 0, 0])
-    out: dict[str, float] = {}
-    for label, slimit in (("1start", 1), ("100searches", 100)):
-        ok, iters, elapsed = 0, 0, 0.0
-        for i in range(n):
-            tep = np.eye(4)
-            tep[:3, 3] = tgt[i]
-            t0 = time.perf_counter()
-            sol = robot.ik_LM(tep, q0=seeds[i], ilimit=30, slimit=slimit, tol=1e-20, mask=mask, joint_limits=True)
-            elapsed += time.perf_counter() - t0
-            err = np.linalg.norm(derive.where(sol.q, ARM)[:3, 3] - tgt[i]) if sol.q is not None else np.inf
-            ok += bool(err <= 1e-9 and np.all((sol.q >= lo) & (sol.q <= hi)))
-            iters += sol.iterations
-        out[f"rtb_ik_LM_{label}_us"] = elapsed / n * 1e6
-        out[f"rtb_ik_LM_{label}_ok"] = ok / n
-        out[f"rtb_ik_LM_{label}_iters"] = iters / n
-    t0 = time.perf_counter()
-    for i in range(n):
-        tep = np.eye(4)
-        tep[:3, 3] = tgt[i]
-        robot.ik_LM(tep, q0=q[i], ilimit=30, slimit=1, tol=1e-20, mask=mask, joint_limits=True)
-    out["rtb_call_overhead_us"] = (time.perf_counter() - t0) / n * 1e6
-    out["n"] = n
-    return out
+    dv4, dv3 = ctypes.c_double * 4, ctypes.c_double * 3
+    libs = {}
+    for tag in ("td", "nd"):
+        lib = ctypes.CDLL(str(sos[tag]))
+        fn = getattr(lib, f"{tag}_ade_ik")
+        fn.argtypes = [ctypes.c_int, ctypes.POINTER(ctypes.c_double), ctypes.POINTER(ctypes.c_double),
+                       ctypes.POINTER(ctypes.c_double), ctypes.POINTER(ctypes.c_double)]
+        fn.restype = ctypes.c_int
+        libs[tag] = fn
+    cases = {}
+    for name in ("random", "tracking"):
+        q_true, seeds = sets[name][0][:n], sets[name][1][:n]
+        tgt = derive.where(q_true, ARM)[:, :3, 3]
+        teps = []
+        for p in tgt:
+            t = np.eye(4)
+            t[:3, 3] = p
+            teps.append(t)
+        cases[name] = (q_true, seeds, tgt, teps, [dv3(*p) for p in tgt], [dv4(*s) for s in seeds])
+    out_q, err = dv4(), ctypes.c_double()
+    times: dict[str, list[float]] = {}
+    sols: dict[str, list[np.ndarray]] = {}
+
+    def run(kind: str, name: str) -> float:
+        q_true, seeds, tgt, teps, ct, cs = cases[name]
+        t0 = time.perf_counter()
+        if kind == "rtb":
+            got = [robot.ik_LM(teps[i], q0=seeds[i], ilimit=30, slimit=100, tol=1e-20, mask=mask, joint_limits=True)
+                   for i in range(len(teps))]
+        elif kind == "rtb_overhead":
+            got = [robot.ik_LM(teps[i], q0=q_true[i], ilimit=30, slimit=1, tol=1e-20, mask=mask, joint_limits=True)
+                   for i in range(len(teps))]
+        else:
+            tag, arm = kind.split("_")[0], (7 if kind.endswith("null") else 0)
+            fn = libs[tag]
+            for i in range(len(ct)):
+                fn(arm, ct[i], cs[i], out_q, ctypes.byref(err))
+            got = None
+        dt = (time.perf_counter() - t0) / len(teps) * 1e9
+        if kind == "rtb" and name not in sols:
+            sols[name] = [s.q for s in got]
+        return dt
+
+    kinds = ["rtb", "rtb_overhead", "nd_ik", "nd_null", "td_ik", "td_null"]
+    jobs = [(k, s) for s in cases for k in kinds]
+    for r in range(rounds):
+        t0 = time.perf_counter()
+        for j in range(len(jobs)):
+            k, s = jobs[(j + r) % len(jobs)]  # rotated each round
+            times.setdefault(f"{s}/{k}", []).append(run(k, s))
+        log(f"RTB ik_LM vs ade_ik (ctypes): round {r + 1}/{rounds} ({time.perf_counter() - t0:.1f} s)")
+    res: dict = {"n": n, "rounds": rounds, "times": times}
+    for name, qs in sols.items():
+        q = np.array(qs)
+        e = np.linalg.norm(derive.where(q, ARM)[:, :3, 3] - cases[name][2], axis=1)
+        res[f"{name}/ok"] = float(np.mean((e <= 1e-9) & np.all((q >= lo) & (q <= hi), axis=1)))
+    return res
 
 
-def report(times, pin_times, irs, stats, stats_f, sizes, check, n, rtb=None) -> str:
-    base = times["double"].get("dh_chain_fk")
-    pin_map = {"where": "pin_fk_frame", "jacobian": "pin_frame_jacobian", "gravity": "pin_gravity"}
-    rows = ["| function | double ns | float ns | double Ir | float Ir | vs DH chain (ns) | vs Pinocchio (ns) | vs Pinocchio (Ir) |",
-            "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"]
-    fmt = lambda v, f="{:.0f}": f.format(v) if v is not None else "-"  # noqa: E731
-    for name in NAMES:
-        d, f = times["double"].get(name), times["float"].get(name)
-        pn = pin_map.get(name)
-        pt, pir = pin_times.get(pn), irs["pin"].get(pn)
-        rows.append(f"| ade_{name} | {fmt(d, '{:.1f}')} | {fmt(f, '{:.1f}')} | {fmt(irs['double'].get(name))} | {fmt(irs['float'].get(name))} | "
-                    f"{fmt(base / d if base and name in ('fk', 'where') else None, '{:.2f}x')} | "
-                    f"{fmt(pt / d if pt else None, '{:.1f}x')} | {fmt(pir / irs['double'][name] if pir and name in irs['double'] else None, '{:.1f}x')} |")
-    for name in ("dh_chain_fk", "ik_dls_1start", "ik_dls_20restarts"):
-        rows.append(f"| {name} (bench/c) | {fmt(times['double'].get(name), '{:.1f}')} | - | {fmt(irs['double'].get(name))} | - | - | - | - |")
-    for name, v in pin_times.items():
-        rows.append(f"| {name} (C++) | {v:.1f} | - | {fmt(irs['pin'].get(name))} | - | - | - | - |")
-    ik = stats["ik_ok"] / stats["n"]
-    lines = ["\n".join(rows), "",
-             f"IK success on {int(stats['n'])} reachable targets (left arm, random in-limit seeds): ade_ik {ik:.2%} (double), "
-             f"{stats_f['ik_ok'] / stats_f['n']:.2%} (float); generic DLS from the seed only {stats['ik_dls_1start_ok'] / stats['n']:.2%} "
-             f"(mean {stats['ik_dls_1start_iters'] / stats['n']:.1f} iterations), with up to 20 random restarts "
-             f"{stats['ik_dls_20restarts_ok'] / stats['n']:.2%} (mean {stats['ik_dls_20restarts_iters'] / stats['n']:.1f} iterations).",
-             f"ade_arm.o (x86-64, gcc -O2): {sizes['double']} bytes (double), {sizes['float']} bytes (float).",
-             f"ns: median of 7 timing trials over {n} random in-limit configurations; Ir: callgrind instructions per call. "
-             "Ratios > 1 mean ade_arm is faster.",
-             check]
+# ---------------------------------------------------------------- report
+
+def _fmt_ns(v: float) -> str:
+    return f"{v:,.0f}" if v >= 100 else f"{v:.1f}"
+
+
+def _fmt_ir(v: float | None) -> str:
+    if v is None or not np.isfinite(v):
+        return "-"
+    return f"{v / 1000:.1f}k" if v >= 10000 else f"{v:,.0f}"
+
+
+def report(ns: dict[str, list[float]], ir: dict[str, float], ok: dict[str, dict[str, float]], rtb: dict | None,
+           checks: dict[str, float], args: argparse.Namespace, wall: float) -> str:
+    med = {c: float(np.median(v)) for c, v in ns.items()}
+    mn = {c: float(np.min(v)) for c, v in ns.items()}
+    rtb_net = {}
     if rtb:
-        lines.append(
-            f"Robotics Toolbox ik_LM (C++ core called from Python; {int(rtb['n'])} targets, 30 iterations per search): one search "
-            f"{rtb['rtb_ik_LM_1start_ok']:.2%} success, {rtb['rtb_ik_LM_1start_us']:.0f} us/call; up to 100 searches "
-            f"{rtb['rtb_ik_LM_100searches_ok']:.2%}, {rtb['rtb_ik_LM_100searches_us']:.0f} us/call (mean "
-            f"{rtb['rtb_ik_LM_100searches_iters']:.0f} iterations as reported by RTB); Python call overhead ~{rtb['rtb_call_overhead_us']:.0f} us "
-            f"(a call whose seed already solves the target). ade_ik: {times['double']['ik'] / 1000:.1f} us/call.")
+        t = {k: float(np.median(v)) for k, v in rtb["times"].items()}
+        for s in ("random", "tracking"):
+            rtb_net[s] = {"rtb": t[f"{s}/rtb"] - t[f"{s}/rtb_overhead"], "rtb_raw": t[f"{s}/rtb"],
+                          "rtb_overhead": t[f"{s}/rtb_overhead"], "nd": t[f"{s}/nd_ik"] - t[f"{s}/nd_null"],
+                          "td": t[f"{s}/td_ik"] - t[f"{s}/td_null"], "nd_raw": t[f"{s}/nd_ik"], "ctypes": t[f"{s}/nd_null"]}
+    rows = ["| | today (94de798) Ir | today ns | new Ir (double) | new ns (double) | new Ir (float) | new ns (float) | peer ns | ratio today -> new (double) | goal |",
+            "| --- | ---: | ---: | ---: | ---: | ---: | ---: | --- | --- | --- |"]
+    heads = [("ik_random", "`ade_ik`, random in-limit seeds"), ("ik_tracking", "`ade_ik`, tracking seeds"),
+             ("where", "`ade_where`"), ("jacobian", "`ade_jacobian`"), ("gravity", "`ade_gravity`")]
+    for g, label in heads:
+        t, d, f = med[f"{g}/today"], med[f"{g}/new_double"], med[f"{g}/new_float"]
+        if g.startswith("ik_"):
+            s = g[3:]
+            peers = []
+            if s in rtb_net:
+                peers.append(("RTB C++ ik_LM", rtb_net[s]["rtb"]))
+            peers.append(("KDL LMA", med[f"{g}/kdl_lma"]))
+        else:
+            peers = [("Pinocchio", med[f"{g}/pinocchio"])]
+        peer = "; ".join(f"{p} {_fmt_ns(v)}" for p, v in peers)
+        ratio = "; ".join(f"{p}: {v / t:.2f}x -> {v / d:.1f}x" for p, v in peers)
+        rows.append(f"| {label} | {_fmt_ir(ir.get(f'{g}/today'))} | {_fmt_ns(t)} | {_fmt_ir(ir.get(f'{g}/new_double'))} | {_fmt_ns(d)} | "
+                    f"{_fmt_ir(ir.get(f'{g}/new_float'))} | {_fmt_ns(f)} | {peer} | {ratio} | {GOALS[g]} |")
+    n_k, n_ik = args.n, args.n_ik
+    lines = ["\n".join(rows), "",
+             f"One process (bench/c/bench_all.cpp, gcc/g++ {OPT}, x86-64), left arm; {args.rounds} interleaved rounds, every case over "
+             f"the same inputs each round (order rotated): ns = median of the rounds' ns per call ({n_k} random in-limit configurations "
+             f"for the kernels, {n_ik} targets per IK set). Ir = callgrind instructions per call (Ir of k calls - Ir of 0 calls, "
+             f"k = {args.cg_kernel} for the kernels, {args.cg_ik} for IK; same binary). Ratios = peer ns / ours (> 1: ours is faster). "
+             "RTB: C++ ik_LM called from Python, its call overhead subtracted (see below); KDL: ChainIkSolverPos_LMA in this process. "
+             "`ade_gravity` with no payload (the peers' models carry none).", "",
+             "| case | ns min | ns median | Ir/call | success (model) | farther than q_true | notes |",
+             "| --- | ---: | ---: | ---: | ---: | ---: | --- |"]
+    for case in ns:
+        o = ok.get(case)
+        succ = f"{o['ok']:.2%}" if o else "-"
+        far = f"{o['far']:.2%}" if o and np.isfinite(o["far"]) else "-"
+        note = []
+        if o and "dishonest" in o:
+            note.append(f"UNREACHABLE {o['unreachable']}, OK beyond tol {o['dishonest']}")
+        if o and "starts" in o:
+            note.append(f"mean starts {o['starts']:.2f}")
+        if case in checks:
+            note.append(f"max diff vs new double {checks[case]:.1e}")
+        rows_ir = _fmt_ir(ir.get(case))
+        lines.append(f"| {case} | {_fmt_ns(mn[case])} | {_fmt_ns(med[case])} | {rows_ir} | {succ} | {far} | {'; '.join(note)} |")
+    lines += ["", "IK success is judged by the model (derive.where; |dp| <= 1e-9 m double, 1e-5 m float, measured in double) and "
+              "the joint limits, not by the solver's flag; `farther than q_true`: share of the successes farther from the seed "
+              "than the configuration that generated the target (margins of tests/test_c_ik_boundary.py). IK sets: random "
+              "(uniform q_true, uniform seeds), tracking (seed = q_true + N(0, 0.01 rad), clipped), boundary sets at1..at3 (1-3 "
+              "joints exactly at a limit), near (one joint within 1e-6 rad of a limit), elbow (theta4 at a limit), random seeds. "
+              "KDL LMA: weights (1,1,1,0,0,0), eps 1e-10, 100 iterations per start, the seed then up to 20 random in-limit "
+              "restarts until |dp| <= 1e-9 m in the limits. DLS: bench/c/ik_dls.c on the new double build. fk/dh_chain: four "
+              "4x4 DH products to frame 4 (bench/c/dh_chain.c)."]
+    if rtb:
+        lines += ["", f"Robotics Toolbox ik_LM (C++ core called from Python) vs ade_ik through ctypes, same process, {rtb['rounds']} "
+                  f"interleaved rounds, first {rtb['n']} targets of the random and tracking sets, medians of the rounds (ns per call):", "",
+                  "| seeds | RTB raw | RTB call overhead | RTB net | RTB success | ade_ik new (ctypes raw) | ctypes overhead | ade_ik new net | ade_ik today net | RTB net / new net | RTB net / new (C++ harness) |",
+                  "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"]
+        for s, v in rtb_net.items():
+            lines.append(f"| {s} | {_fmt_ns(v['rtb_raw'])} | {_fmt_ns(v['rtb_overhead'])} | {_fmt_ns(v['rtb'])} | {rtb[f'{s}/ok']:.2%} | "
+                         f"{_fmt_ns(v['nd_raw'])} | {_fmt_ns(v['ctypes'])} | {_fmt_ns(v['nd'])} | {_fmt_ns(v['td'])} | "
+                         f"{v['rtb'] / v['nd']:.1f}x | {v['rtb'] / med[f'ik_{s}/new_double']:.1f}x |")
+        lines += ["", "RTB: up to 100 searches of 30 iterations, position-only mask, joint limits on, tol 1e-20; its overhead = the "
+                  "same call on a target its seed already solves (slimit 1). ade_ik's ctypes overhead = the same call with an invalid "
+                  "arm (the argument check returns at once)."]
+    lines += ["", f"Wall time of this run: {wall:.0f} s."]
     return "\n".join(lines) + "\n"
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--quick", action="store_true", help="smoke run: small N, 3 rounds, few callgrind calls")
+    ap.add_argument("--rounds", type=int, default=15)
+    ap.add_argument("--n", type=int, default=1000, help="kernel configurations (default 1000)")
+    ap.add_argument("--n-ik", type=int, default=1000, help="targets per IK set (default 1000)")
+    ap.add_argument("--n-rtb", type=int, default=300, help="targets per set for RTB ik_LM (default 300)")
+    ap.add_argument("--cg-kernel", type=int, default=500, help="calls per kernel case under callgrind")
+    ap.add_argument("--cg-ik", type=int, default=100, help="calls per IK case under callgrind")
+    ap.add_argument("--no-callgrind", action="store_true")
+    ap.add_argument("--no-rtb", action="store_true", help="skip Robotics Toolbox's ik_LM")
+    ap.add_argument("--out", type=Path, default=None, help="also write the Markdown report here")
+    args = ap.parse_args(argv)
+    if args.quick:
+        args.rounds, args.n, args.n_ik, args.n_rtb, args.cg_kernel, args.cg_ik = 3, 200, 100, 30, 50, 10
+    t_start = time.perf_counter()
+    cc = os.environ.get("CC", "gcc")
+    exe, sos = build_all(cc)
+    work = Path(tempfile.mkdtemp(prefix="ade_bench_c_run_"))
+    try:
+        log("writing inputs (IK sets, URDF, Pinocchio model)")
+        sets = ik_sets(args.n_ik)
+        data, urdf = work / "data.bin", work / f"{ARM}.urdf"
+        write_data(data, args.n, sets)
+        urdf.write_text(render_urdf(ARM))
+        checks = {ln.split()[1]: float(ln.split()[2]) for ln in _run([str(exe), str(data), str(urdf), "check"]).splitlines()}
+        bad = {c: v for c, v in checks.items() if v > (1e-4 if c.endswith("new_float") else 1e-9) and "dh_chain" not in c}
+        if bad:
+            raise SystemExit(f"bench_c: peers disagree with the model: {bad}")
+        log("IK solutions for the success rates")
+        subprocess.run([str(exe), str(data), str(urdf), "solve", str(work / "sol.bin")], check=True)
+        ok = judge(read_records(work / "sol.bin"), sets)
+        log(f"timing: {args.rounds} interleaved rounds")
+        ns = time_rounds(exe, data, urdf, args.rounds)
+        ir: dict[str, float] = {}
+        if not args.no_callgrind and shutil.which("valgrind"):
+            log("callgrind: instructions per call, every case in one run")
+            ir = callgrind(exe, data, urdf, work, args.cg_kernel, args.cg_ik)
+        rtb = None if args.no_rtb else rtb_compare(sets, sos, min(args.n_rtb, args.n_ik), args.rounds)
+        table = report(ns, ir, ok, rtb, checks, args, time.perf_counter() - t_start)
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+    print(table)
+    if args.out:
+        args.out.write_text(table)
+    return 0
 
 
 if __name__ == "__main__":

@@ -71,11 +71,20 @@ def log(msg: str) -> None:
     print(f"[bench_c] {msg}", file=sys.stderr, flush=True)
 
 
-def _run(cmd: list[str], cwd: Path | None = None, env: dict | None = None) -> str:
-    proc = subprocess.run(cmd, capture_output=True, text=True, cwd=cwd, env=env)
+def _run(cmd: list[str], cwd: Path | None = None, env: dict | None = None, beat: str | None = None) -> str:
+    """Run `cmd`, return its stdout; with `beat`, log a line every 15 s while it runs."""
+    with subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=cwd, env=env) as proc:
+        t0 = time.perf_counter()
+        while True:
+            try:
+                out, err = proc.communicate(timeout=15)
+                break
+            except subprocess.TimeoutExpired:
+                if beat:
+                    log(f"... {beat}: {time.perf_counter() - t0:.0f} s")
     if proc.returncode != 0:
-        raise RuntimeError(f"{' '.join(map(str, cmd))}\n{proc.stdout}\n{proc.stderr}")
-    return proc.stdout
+        raise RuntimeError(f"{' '.join(map(str, cmd))}\n{out}\n{err}")
+    return out
 
 
 # ---------------------------------------------------------------- build
@@ -183,7 +192,7 @@ def build_all(cc: str) -> tuple[Path, dict[str, Path]]:
     if not pin_obj.exists():
         log("building... peer_pin.cpp (Pinocchio, the wheel's Eigen; about a minute)")
         _run([*cxx, *PIN_DEFS, f"-I{prefix / 'include'}", f"-I{prefix / 'include' / 'eigen3'}",
-              "-c", str(BENCH_C / "peer_pin.cpp"), "-o", str(pin_obj)])
+              "-c", str(BENCH_C / "peer_pin.cpp"), "-o", str(pin_obj)], beat="compiling peer_pin.cpp")
     shutil.copy(pin_obj, build / "peer_pin.o")
     log("building... bench_all.cpp")
     _run([*cxx, "-c", str(BENCH_C / "bench_all.cpp"), "-o", str(build / "bench_all.o")])
@@ -207,6 +216,16 @@ def ik_sets(n_ik: int) -> dict[str, tuple[np.ndarray, np.ndarray]]:
         sets[name] = (q, rng.uniform(lo, hi, (n_ik, 4)))
     assert list(sets) == IK_SETS
     return sets
+
+
+def kdl_urdf() -> str:
+    """The arm's URDF with a massless root link above the base: KDL cannot give a root link an inertia
+    (kdl_parser warns and drops it); the chain used starts at the base either way."""
+    text = render_urdf(ARM)
+    root = (f'<link name="bench_root"/><joint name="bench_root_joint" type="fixed"><parent link="bench_root"/>'
+            f'<child link="{ARM}_base"/></joint>')
+    at = text.index("<link ")
+    return text[:at] + root + "\n  " + text[at:]
 
 
 def _record(name: str, a: np.ndarray) -> bytes:
@@ -512,7 +531,7 @@ def main(argv: list[str] | None = None) -> int:
         sets = ik_sets(args.n_ik)
         data, urdf = work / "data.bin", work / f"{ARM}.urdf"
         write_data(data, args.n, sets)
-        urdf.write_text(render_urdf(ARM))
+        urdf.write_text(kdl_urdf())
         checks = {ln.split()[1]: float(ln.split()[2]) for ln in _run([str(exe), str(data), str(urdf), "check"]).splitlines()}
         bad = {c: v for c, v in checks.items() if v > (1e-4 if c.endswith("new_float") else 1e-9) and "dh_chain" not in c}
         if bad:

@@ -166,6 +166,9 @@ def build_all(cc: str) -> tuple[Path, dict[str, Path]]:
     if exe.exists() and all(p.exists() for p in sos.values()):
         log(f"building... cached in {build}")
         return exe, sos
+    for old in build.parent.glob("*"):  # earlier builds of other sources (the Pinocchio objects stay)
+        if old.is_dir() and old != build:
+            shutil.rmtree(old, ignore_errors=True)
     build.mkdir(parents=True, exist_ok=True)
     srcs = {"td": baseline_sources(build), "nd": GEN, "nf": GEN}
     variants, objs = {}, []
@@ -331,6 +334,7 @@ def callgrind(exe: Path, data: Path, urdf: Path, build: Path, k_kernel: int, k_i
 
 
 def _rtb_robot():
+    """The arm as a Robotics Toolbox ETS from the same DH rows and tool frame, with the joint limits."""
     import roboticstoolbox as rtb
     from spatialmath import SE3
     m = derive.load_model(ARM)
@@ -342,7 +346,7 @@ def _rtb_robot():
     tool[:3, :3], tool[:3, 3] = np.array(m.frames["tool"].rotation), m.frames["tool"].origin
     robot = rtb.Robot(ets * rtb.ET.SE3(SE3(tool, check=False)))
     robot.qlim = np.array([m.q_min, m.q_max])
-    return robot
+    return robot.ets()  # ETS.ik_LM: the same C++ solver as Robot.ik_LM with fewer Python layers per call
 
 
 def rtb_compare(sets: dict[str, tuple[np.ndarray, np.ndarray]], sos: dict[str, Path], n: int, rounds: int) -> dict | None:
@@ -352,13 +356,13 @@ def rtb_compare(sets: dict[str, tuple[np.ndarray, np.ndarray]], sos: dict[str, P
     subtracted: ik_LM on a target its seed already solves (slimit 1), ade_ik with an invalid arm (its
     argument check returns at once, same five ctypes arguments)."""
     try:
-        robot = _rtb_robot()
+        ets = _rtb_robot()
     except ImportError:
         log("roboticstoolbox not installed: no RTB comparison")
         return None
     m = derive.load_model(ARM)
     lo, hi = np.array(m.q_min), np.array(m.q_max)
-    assert np.abs(robot.fkine(sets["random"][0][0]).A - derive.where(sets["random"][0][0], ARM)).max() < 1e-12
+    assert np.abs(ets.fkine(sets["random"][0][0]).A - derive.where(sets["random"][0][0], ARM)).max() < 1e-12
     mask = np.array([1.0, 1, 1, 0, 0, 0])
     dv4, dv3 = ctypes.c_double * 4, ctypes.c_double * 3
     libs = {}
@@ -387,10 +391,10 @@ def rtb_compare(sets: dict[str, tuple[np.ndarray, np.ndarray]], sos: dict[str, P
         q_true, seeds, tgt, teps, ct, cs = cases[name]
         t0 = time.perf_counter()
         if kind == "rtb":
-            got = [robot.ik_LM(teps[i], q0=seeds[i], ilimit=30, slimit=100, tol=1e-20, mask=mask, joint_limits=True)
+            got = [ets.ik_LM(teps[i], q0=seeds[i], ilimit=30, slimit=100, tol=1e-20, mask=mask, joint_limits=True)
                    for i in range(len(teps))]
         elif kind == "rtb_overhead":
-            got = [robot.ik_LM(teps[i], q0=q_true[i], ilimit=30, slimit=1, tol=1e-20, mask=mask, joint_limits=True)
+            got = [ets.ik_LM(teps[i], q0=q_true[i], ilimit=30, slimit=1, tol=1e-20, mask=mask, joint_limits=True)
                    for i in range(len(teps))]
         else:
             tag, arm = kind.split("_")[0], (7 if kind.endswith("null") else 0)
@@ -450,14 +454,13 @@ def report(ns: dict[str, list[float]], ir: dict[str, float], ok: dict[str, dict[
         t, d, f = med[f"{g}/today"], med[f"{g}/new_double"], med[f"{g}/new_float"]
         if g.startswith("ik_"):
             s = g[3:]
-            peers = []
-            if s in rtb_net:
-                peers.append(("RTB C++ ik_LM", rtb_net[s]["rtb"]))
-            peers.append(("KDL LMA", med[f"{g}/kdl_lma"]))
+            # RTB against ade_ik called the same way (from Python, both overheads subtracted)
+            peers = [("RTB C++ ik_LM", rtb_net[s]["rtb"], rtb_net[s]["td"], rtb_net[s]["nd"])] if s in rtb_net else []
+            peers.append(("KDL LMA", med[f"{g}/kdl_lma"], t, d))
         else:
-            peers = [("Pinocchio", med[f"{g}/pinocchio"])]
-        peer = "; ".join(f"{p} {_fmt_ns(v)}" for p, v in peers)
-        ratio = "; ".join(f"{p}: {v / t:.2f}x -> {v / d:.1f}x" for p, v in peers)
+            peers = [("Pinocchio", med[f"{g}/pinocchio"], t, d)]
+        peer = "; ".join(f"{p} {_fmt_ns(v)}" for p, v, _, _ in peers)
+        ratio = "; ".join(f"{p}: {v / vt:.2f}x -> {v / vd:.1f}x" for p, v, vt, vd in peers)
         rows.append(f"| {label} | {_fmt_ir(ir.get(f'{g}/today'))} | {_fmt_ns(t)} | {_fmt_ir(ir.get(f'{g}/new_double'))} | {_fmt_ns(d)} | "
                     f"{_fmt_ir(ir.get(f'{g}/new_float'))} | {_fmt_ns(f)} | {peer} | {ratio} | {GOALS[g]} |")
     n_k, n_ik = args.n, args.n_ik
@@ -466,7 +469,8 @@ def report(ns: dict[str, list[float]], ir: dict[str, float], ok: dict[str, dict[
              f"the same inputs each round (order rotated): ns = median of the rounds' ns per call ({n_k} random in-limit configurations "
              f"for the kernels, {n_ik} targets per IK set). Ir = callgrind instructions per call (Ir of k calls - Ir of 0 calls, "
              f"k = {args.cg_kernel} for the kernels, {args.cg_ik} for IK; same binary). Ratios = peer ns / ours (> 1: ours is faster). "
-             "RTB: C++ ik_LM called from Python, its call overhead subtracted (see below); KDL: ChainIkSolverPos_LMA in this process. "
+             "RTB: C++ ik_LM called from Python, its ns and ratios against ade_ik called from Python too (ctypes), both call "
+             "overheads subtracted (table below); KDL: ChainIkSolverPos_LMA in this process. "
              "`ade_gravity` with no payload (the peers' models carry none).", "",
              "| case | ns min | ns median | Ir/call | success (model) | farther than q_true | notes |",
              "| --- | ---: | ---: | ---: | ---: | ---: | --- |"]

@@ -117,7 +117,9 @@ def compile_variant(cc: str, tag: str, src: Path, precision: str, build: Path, p
     defs = ["-DADE_SINGLE_PRECISION"] if precision == "float" else []
     plain = build / f"{tag}_plain.o"
     _run([cc, OPT, "-std=c99", *defs, "-I", str(src), "-c", str(src / "ade_arm.c"), "-o", str(plain)])
-    names = _globals(plain)
+    # and every function the header declares (it also declares the other units' functions)
+    declared = re.findall(r"^\s*ade_status\s+(ade_\w+)\s*\(", (src / "ade_arm.h").read_text(), re.M)
+    names = sorted(set(_globals(plain)) | set(declared))
     renames = [f"-D{s}={tag}_{s}" for s in names]
     obj = build / (f"{tag}_ade_arm" + (".so" if pic else ".o"))
     extra = ["-fPIC", "-shared"] if pic else ["-c"]
@@ -468,7 +470,7 @@ def report(ns: dict[str, list[float]], ir: dict[str, float], ok: dict[str, dict[
              f"One process (bench/c/bench_all.cpp, gcc/g++ {OPT}, x86-64), left arm; {args.rounds} interleaved rounds, every case over "
              f"the same inputs each round (order rotated): ns = median of the rounds' ns per call ({n_k} random in-limit configurations "
              f"for the kernels, {n_ik} targets per IK set). Ir = callgrind instructions per call (Ir of k calls - Ir of 0 calls, "
-             f"k = {args.cg_kernel} for the kernels, {args.cg_ik} for IK; same binary). Ratios = peer ns / ours (> 1: ours is faster). "
+             f"over the first k inputs, k = {args.cg_kernel} for the kernels, {args.cg_ik} per IK case; same binary). Ratios = peer ns / ours (> 1: ours is faster). "
              "RTB: C++ ik_LM called from Python, its ns and ratios against ade_ik called from Python too (ctypes), both call "
              "overheads subtracted (table below); KDL: ChainIkSolverPos_LMA in this process. "
              "`ade_gravity` with no payload (the peers' models carry none).", "",

@@ -1,7 +1,7 @@
 """Benchmark of the generated C library (not a test), in ONE process with interleaved rounds.
 
 bench/c/bench_all.cpp holds three builds of ade_arm.c side by side (every public symbol renamed by -D
-macros): the issue's baseline "today" (commit 94de798, double), this checkout in double and in float;
+macros): "today", the library before the IK search redesign (commit 94de798, double), this checkout in double and in float;
 and the peers: Pinocchio C++ (the arm built from the model numbers), Orocos KDL (chain from the URDF by
 kdl_parser: FK, Jacobian, gravity, ChainIkSolverPos_LMA with position-only weights and random in-limit
 restarts), the hand-written 4x4 DH chain and the damped-least-squares IK with restarts (bench/c). In
@@ -53,14 +53,14 @@ from test_c_ik_boundary import CLOSE_EPS, TOL, boundary_sets  # noqa: E402
 GEN = ROOT / "generated" / "c"
 BENCH_C = ROOT / "bench" / "c"
 ARM = "left"
-BASELINE = "94de798"  # the issue's "today"
+BASELINE = "94de798"  # "today": the library before the IK search redesign and the kernels
 IK_SETS = ["random", "tracking", "at1", "at2", "at3", "near", "elbow"]  # order = bench_all.cpp's SET_NAMES
 #: variant tag -> (label, precision); the tags prefix the renamed symbols (td_ade_ik, ...)
 VARIANTS = {"td": ("today", "double"), "nd": ("new_double", "double"), "nf": ("new_float", "float")}
 PIN_DEFS = ["-DBOOST_MPL_LIMIT_LIST_SIZE=30", "-DBOOST_MPL_LIMIT_VECTOR_SIZE=30", "-DBOOST_MPL_CFG_NO_PREPROCESSED_HEADERS",
             "-DBOOST_FUSION_INVOKE_MAX_ARITY=12", "-DPINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION", "-DNDEBUG"]
 OPT = "-O2"  # every side: our library, the peers' translation units, the harness
-#: the issue's goals, by headline row
+#: the goals set for the redesign (docs/c-ik.md), by headline row
 GOALS = {"ik_random": "<= 15k instr, median <= 2 us, >= 10x RTB C++",
          "ik_tracking": "<= 4k instr, median <= 0.5 us, >= 10x RTB C++",
          "where": "<= 450 instr, >= 4x Pinocchio", "jacobian": "<= 600 instr, >= 4x Pinocchio",

@@ -1,6 +1,6 @@
 // One-process benchmark of the generated C library against its peers (bench/bench_c.py builds and runs
 // it; not a test). Three builds of ade_arm.c live side by side, every public symbol renamed by -D
-// macros (ade_variants.h, written by bench_c.py): td = the baseline (commit 94de798, double),
+// macros (ade_variants.h, written by bench_c.py): td = the library before the IK search redesign (commit 94de798, double),
 // nd = this checkout in double, nf = this checkout in float (ADE_SINGLE_PRECISION). Peers: Pinocchio
 // and Orocos KDL (peers.h), the hand-written 4x4 DH chain and the damped-least-squares IK with restarts
 // (dh_chain.c, ik_dls.c, on the nd build). Inputs come from the data file bench_c.py writes (left arm):

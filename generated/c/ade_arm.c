@@ -935,8 +935,10 @@ ade_status ade_check_limits(ade_arm arm, const ade_real q[4])
 #define ADE_IK_REFINE 4 /* branches refined (the most promising first) */
 #endif
 #ifndef ADE_IK_REFINE_RATIO
-#define ADE_IK_REFINE_RATIO ADE_R(1.0) /* a further branch is refined only if its best sampled cost is
-                                         * below this many times the best refined cost */
+#define ADE_IK_REFINE_RATIO ADE_R(1.25) /* a further branch is refined only if its best sampled cost is
+                                          * below this many times the best refined cost (1.0: 20 % fewer
+                                          * instructions from random seeds, 2.5 times as many answers
+                                          * farther from the seed than the generating q; docs/c-ik.md) */
 #endif
 #ifndef ADE_IK_SECANT
 #define ADE_IK_SECANT 0 /* regula falsi steps locating a joint-limit crossing */
@@ -956,6 +958,7 @@ ade_status ade_check_limits(ade_arm arm, const ade_real q[4])
 #define ADE_IK_LAMBDA0 ADE_R(1e-3)  /* m^2: initial LM damping of the fallback */
 #define ADE_IK_FAR ADE_R(100.0)     /* m: farther targets are solved for their direction (see ade_ik) */
 #define ADE_IK_CG ADE_R(0.3819660112501051) /* golden-section fraction (3 - sqrt 5) / 2 */
+#define ADE_IK_HALF ADE_R(0.5)
 #define ADE_IK_STEP_MAX ADE_R(0.2) /* rad: longest step along the solution curve's tangent */
 #define ADE_IK_BACKTRACK ADE_R(0.25) /* step factor along the curve after a rejected step */
 #define ADE_IK_CURV_MIN ADE_R(0.2) /* trusted range of the cost's second derivative along the curve / 2 */
@@ -1324,14 +1327,14 @@ static void ik_crossing(const ik_ctx *c, int branch, int j, ade_real lim, ade_re
             ta = t;
             ga = g;
             if (side == -1) {
-                gb *= ADE_HALF;
+                gb *= ADE_IK_HALF;
             }
             side = -1;
         } else {
             tb = t;
             gb = g;
             if (side == 1) {
-                ga *= ADE_HALF;
+                ga *= ADE_IK_HALF;
             }
             side = 1;
         }
@@ -1416,11 +1419,11 @@ static ADE_NOINLINE void ik_brent(const ik_ctx *c, int branch, ade_real a, ade_r
     ade_real w = x, v = x, fw = fx, fv = fx, d = ADE_R(0.0), e = ADE_R(0.0);
     int it;
     for (it = 0; it < ADE_IK_BRENT; ++it) {
-        const ade_real m = ADE_HALF * (a + b);
+        const ade_real m = ADE_IK_HALF * (a + b);
         const ade_real tol = ADE_IK_PAN_TOL;
         ade_real u, fu;
         int golden = 1;
-        if (ADE_FABS(x - m) <= ADE_R(2.0) * tol - ADE_HALF * (b - a)) {
+        if (ADE_FABS(x - m) <= ADE_R(2.0) * tol - ADE_IK_HALF * (b - a)) {
             break;
         }
         if (ADE_FABS(e) > tol) {
@@ -1433,7 +1436,7 @@ static ADE_NOINLINE void ik_brent(const ik_ctx *c, int branch, ade_real a, ade_r
                 pp = -pp;
             }
             q = ADE_FABS(q);
-            if (ADE_FABS(pp) < ADE_FABS(ADE_HALF * q * etemp) && pp > q * (a - x) && pp < q * (b - x)) {
+            if (ADE_FABS(pp) < ADE_FABS(ADE_IK_HALF * q * etemp) && pp > q * (a - x) && pp < q * (b - x)) {
                 e = d;
                 d = pp / q;
                 u = x + d;

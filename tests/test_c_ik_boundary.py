@@ -151,3 +151,22 @@ def test_closeness_random_and_tracking(arm: str, precision: str) -> None:
         assert ok.all(), f"{name}: {np.sum(~ok)} misses"
         share = _farther(q, q_true, s, precision).mean()
         assert share <= 0.005, f"{arm} {precision} {name}: {share:.4f} farther from the seed than q_true"
+
+
+@pytest.mark.parametrize("precision", ["double", "float"])
+def test_optional_search_steps_build_and_solve(precision: str) -> None:
+    """The search's compile-time options (Brent in the pan, regula falsi on the limit crossings, and the
+    size-optimised choices: no branch skipping, libm atan2, no secant curvature) build with the
+    library's warnings as errors and still reach every boundary target of a small set."""
+    extra = ("-DADE_IK_BRENT=6", "-DADE_IK_SECANT=6", "-DADE_IK_SKIP=0", "-DADE_IK_FAST_ATAN2=0",
+             "-DADE_IK_SECANT_CURV=0")
+    lib = cbridge.CLib(precision, extra=extra)
+    arm = "left"
+    lo, hi = _limits(arm)
+    q_true = np.vstack(list(boundary_sets(arm, 60, seed=77).values()))
+    targets = derive.where(q_true, arm)[:, :3, 3].astype(lib.dtype)
+    seeds = np.random.default_rng(78).uniform(lo, hi, q_true.shape).astype(lib.dtype)
+    q, _, status = lib.ik(targets, seeds, arm)
+    true_err = np.linalg.norm(derive.where(q.astype(float), arm)[:, :3, 3] - targets.astype(float), axis=1)
+    ok = (status == OK) & (true_err <= TOL[precision])
+    assert ok.all(), f"{precision}: {np.sum(~ok)} of {len(ok)} missed with {extra}"

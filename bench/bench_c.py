@@ -48,7 +48,7 @@ import derive  # noqa: E402
 from derive.emit.urdf import render_urdf  # noqa: E402
 from derive.symbolic import kinematics as kin  # noqa: E402
 from derive.symbolic.symbols import Q, parameter_values  # noqa: E402
-from test_c_ik_boundary import CLOSE_EPS, TOL, boundary_sets  # noqa: E402
+from ik_support import CLOSE_EPS, TOL, boundary_sets  # noqa: E402
 
 GEN = ROOT / "generated" / "c"
 BENCH_C = ROOT / "bench" / "c"

@@ -23,7 +23,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests"))
 import derive  # noqa: E402
 from derive.native import cbridge  # noqa: E402
-from test_c_ik_boundary import CLOSE_EPS, TOL, boundary_sets  # noqa: E402
+from ik_support import CLOSE_EPS, TOL, boundary_sets  # noqa: E402
 
 
 def log(msg: str) -> None:

@@ -11,42 +11,8 @@ import pytest
 import derive
 from derive.native import cbridge
 
-OK = 0
-N_SET = 1500  # per arm and set here; bench/bench_ik_boundary.py runs >= 20k
-TOL = {"double": 1e-9, "float": 1e-5}
-#: rad: a solution counts as farther from the seed than q_true only beyond this joint-distance margin.
-#: float: 1e-4 rad moves the tool by ~30 um, the scale of the float tolerance (1e-5 m) over the arm's
-#: lever arms (0.3 m): below it, "closer" is within the float solution's own freedom.
-CLOSE_EPS = {"double": 1e-6, "float": 1e-4}
-
-
-def _limits(arm: str) -> tuple[np.ndarray, np.ndarray]:
-    m = derive.load_model(arm)
-    return np.array(m.q_min), np.array(m.q_max)
-
-
-def boundary_sets(arm: str, n: int, seed: int) -> dict[str, np.ndarray]:
-    """q_true (n, 4) per set: 'at1'..'at3' (k random joints exactly at a random limit), 'near' (one
-    joint within 1e-6 rad inside a limit), 'elbow' (theta4 exactly at either limit)."""
-    lo, hi = _limits(arm)
-    rng = np.random.default_rng(seed)
-    out = {}
-    for k in (1, 2, 3):
-        q = rng.uniform(lo, hi, (n, 4))
-        for row in q:
-            for j in rng.choice(4, k, replace=False):
-                row[j] = lo[j] if rng.random() < 0.5 else hi[j]
-        out[f"at{k}"] = q
-    q = rng.uniform(lo, hi, (n, 4))
-    j = rng.integers(0, 4, n)
-    inside = rng.uniform(0.0, 1e-6, n)
-    low = rng.random(n) < 0.5
-    q[np.arange(n), j] = np.where(low, lo[j] + inside, hi[j] - inside)
-    out["near"] = q
-    q = rng.uniform(lo, hi, (n, 4))
-    q[:, 3] = np.where(rng.random(n) < 0.5, lo[3], hi[3])
-    out["elbow"] = q
-    return out
+from tests.ik_support import CLOSE_EPS, N_SET, OK, TOL, boundary_sets
+from tests.ik_support import limits as _limits
 
 
 def _solve(arm: str, precision: str, targets: np.ndarray, seeds: np.ndarray):

@@ -143,7 +143,8 @@
  * ade_arm.c.j2 and ade_dynamics.c.j2; the error bound is proven in docs/kernels.md) ====
  *
  * ade_sincos(x) returns sin x and cos x (an ade_sc: two reals, returned in registers by the ARM
- * hard-float and x86-64 calling conventions) with one range reduction and no libm call:
+ * hard-float and x86-64 calling conventions) with one range reduction and no libm call (size-optimised
+ * builds call libm sin/cos instead, below):
  *   1. quadrant k = nearest integer of x 2/pi;
  *   2. r = x - k pi/2, |r| <= pi/4 (plus a rounding sliver), with pi/2 split Cody-Waite style into
  *      parts whose products with k are exact up to ADE_SC_MAX, so r is accurate to about one ulp;
@@ -896,10 +897,11 @@ ade_status ade_check_limits(ade_arm arm, const ade_real q[4])
 #endif
 #ifndef ADE_IK_BRENT
 #define ADE_IK_BRENT 0 /* evaluations of the Brent minimisation in the pan, per refined branch
-                         * (0: off, -0.8 KiB of .text; closeness to the seed then suffers: docs/c-ik.md) */
+                         * (0: off, 0.8 KiB less .text; the steps along the curve do its job) */
 #endif
 /* Size-optimised builds (-Os: GCC and Clang define __OPTIMIZE_SIZE__) take the compact variants: libm
- * atan2 in the search, and the small helpers of the branch evaluation out of line. */
+ * atan2 in the search, no branch skipping (ADE_IK_SKIP), no secant curvature (ADE_IK_SECANT_CURV), and
+ * the small helpers of the branch evaluation out of line (the 8 KiB firmware budget). */
 #ifndef ADE_IK_FAST_ATAN2
 #if defined(__OPTIMIZE_SIZE__)
 #define ADE_IK_FAST_ATAN2 0
@@ -936,9 +938,9 @@ ade_status ade_check_limits(ade_arm arm, const ade_real q[4])
 #endif
 #ifndef ADE_IK_REFINE_RATIO
 #define ADE_IK_REFINE_RATIO ADE_R(1.25) /* a further branch is refined only if its best sampled cost is
-                                          * below this many times the best refined cost (1.0: 20 % fewer
-                                          * instructions from random seeds, 2.5 times as many answers
-                                          * farther from the seed than the generating q; docs/c-ik.md) */
+                                          * below this many times the best refined cost (1.0: about 20 %
+                                          * fewer instructions from random seeds, 2.5 times as many
+                                          * answers farther from the seed than the generating q) */
 #endif
 #ifndef ADE_IK_SECANT
 #define ADE_IK_SECANT 0 /* regula falsi steps locating a joint-limit crossing */
@@ -1825,7 +1827,7 @@ static ADE_NOINLINE void ik_recall(const ik_ctx *c, ade_real t1, int b, ade_real
 
 /* The search turned into q (left-arm joints) and its distance to the target (m): the ADE_IK_REFINE
  * best branches' best points, each polished by Newton steps and moved along its curve towards the
- * seed (ik_closest), the lowest cost winning; if none reaches the acceptance bound, projected LM from
+ * seed (ik_descend), the lowest cost winning; if none reaches the acceptance bound, projected LM from
  * each branch's best or least violating point, least violating first, keeping the closest. */
 static IK_FINISH ade_real ik_finish(const ik_ctx *c, const ik_best *best, ade_real q[4], ade_real err)
 {

@@ -97,9 +97,10 @@ ade_status ade_point(ade_arm arm, const ade_real target[3], int solution, ade_re
  *     100 m is solved for its direction at 100 m; its distance is capped at the largest finite value.
  *   ADE_E_ARG, ADE_E_NONFINITE: outputs untouched.
  * Work is bounded (fixed sample counts and iteration caps); q_out and *pos_err_m are always finite.
- * q_out may be the same array as q_seed. Stack: the deepest call of the library; measured 568 B (-Os) /
- * 536 B (-O2) on a Cortex-M4F in float, libm included (gcc 12; docs/c-ik.md; the 512 B budget is not
- * met yet). */
+ * q_out may be the same array as q_seed. Stack: the deepest call of the library; measured 512 B (-Os) /
+ * 488 B (-O2) on a Cortex-M4F in float, libm included (gcc 12; docs/firmware.md). Cost on that MCU,
+ * float: about 7-11k instructions per call when tracking (seed within 0.01 rad), 41-80k from a random
+ * seed (-O2 / -Os; docs/c-ik.md). */
 ade_status ade_ik(ade_arm arm, const ade_real target[3], const ade_real q_seed[4],
                   ade_real q_out[4], ade_real *pos_err_m);
 

@@ -131,7 +131,8 @@ static void to_left(ade_arm arm, const ade_real *src, ade_real dst[4])
  * ade_arm.c.j2 and ade_dynamics.c.j2; the error bound is proven in docs/kernels.md) ====
  *
  * ade_sincos(x) returns sin x and cos x (an ade_sc: two reals, returned in registers by the ARM
- * hard-float and x86-64 calling conventions) with one range reduction and no libm call:
+ * hard-float and x86-64 calling conventions) with one range reduction and no libm call (size-optimised
+ * builds call libm sin/cos instead, below):
  *   1. quadrant k = nearest integer of x 2/pi;
  *   2. r = x - k pi/2, |r| <= pi/4 (plus a rounding sliver), with pi/2 split Cody-Waite style into
  *      parts whose products with k are exact up to ADE_SC_MAX, so r is accurate to about one ulp;

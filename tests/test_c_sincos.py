@@ -123,7 +123,7 @@ def test_kernel_is_in_the_generated_units() -> None:
     """Both units paste the kernel verbatim, and their bodies call it instead of libm sin/cos."""
     kernel = KERNEL.read_text(encoding="utf-8")
     for unit, bodies in (("ade_arm.c", ("fk_left", "jac_axes_left", "gravity_left")),
-                         ("ade_dynamics.c", ("inverse_dynamics_left", "bias_left", "mass_matrix_left"))):
+                         ("ade_dynamics.c", ("inverse_dynamics_left", "mass_matrix_left"))):
         text = (GENERATED_C / unit).read_text(encoding="utf-8")
         assert kernel in text, unit
         for name in bodies:

@@ -1,9 +1,9 @@
 """Context of the generated C unit ade_dynamics.c (templates/c/ade_dynamics.c.j2, .h.j2).
 
 The bodies are the left arm's SymPy recursive Newton-Euler (derive.symbolic.dynamics) after
-``sympy.cse``, every model number a named constant ``ADE_DYN_<SYMBOL>``: inverse dynamics and bias as
-the recursion's straight-line program (rnea_program, linear in the links), the mass matrix as the
-composed expression (fewer operations there); the right arm is
+``sympy.cse``, every model number a named constant ``ADE_DYN_<SYMBOL>``: inverse dynamics as the
+recursion's straight-line program (rnea_program, linear in the links; the bias is the inverse dynamics
+at qdd = 0, in C), the mass matrix as the composed expression (fewer operations there); the right arm is
 computed through the sagittal mirror (derive.symbolic.arms.mirror_map): with S = diag(s),
 tau_right(q, qd, qdd) = S tau_left(S q, S qd, S qdd) and M_right(q) = S M_left(S q) S, because the
 mirror maps the right arm's motion onto the left's with the same kinetic and potential energy
@@ -122,7 +122,7 @@ def _program_body(prog: list[tuple[sp.Symbol, sp.Expr]], exprs: list[sp.Expr], o
 
 
 def dynamics_context(models: Mapping[str, ArmModel]) -> dict[str, object]:
-    """Constants, bodies (inverse dynamics, bias, lower-triangular M) and the mirror signs, for the
+    """Constants, bodies (inverse dynamics, lower-triangular M) and the mirror signs, for the
     arms ``models`` ({"left": ..., "right": ...}: the left arm's bodies, the right arm by the mirror)."""
     return _context(models["left"], models["right"])
 
@@ -142,8 +142,6 @@ def _context(left: ArmModel, right: ArmModel) -> dict[str, object]:
     bodies = {
         "id": _program_body(*dyn.rnea_program(model, list(dyn.QD), list(dyn.QDD), names),
                             [f"tau[{i}]" for i in range(4)], q_in + qd_in + qdd_in + pay),
-        "bias": _program_body(*dyn.rnea_program(model, list(dyn.QD), [0] * 4, names),
-                              [f"h[{i}]" for i in range(4)], q_in + qd_in + pay),
         "mass": _body([m[r, c] for r, c in lower], [f"M[{4 * r + c}]" for r, c in lower], q_in + pay, names),
     }
     text = " ".join(e for b in bodies.values() for _, e in b["temps"] + b["outputs"])

@@ -6,10 +6,10 @@
  * Model data (derive/data/model.toml) sha256: ebaefc23cfe5b312d2d2f5c89bc836944f0d140ca80da9a9e72098f93368a729
  *
  * Bodies: the left arm's recursive Newton-Euler (derive/symbolic/dynamics.py) after common-subexpression
- * elimination. Inverse dynamics and bias follow the recursion: w<i>, wd<i>, a<i> (angular velocity and
- * acceleration, origin acceleration of link i in frame i), f<i>, n<i> (force and moment on link i),
+ * elimination. Inverse dynamics follows the recursion (the bias is it at qdd = 0): w<i>, wd<i>, a<i>
+ * (angular velocity and acceleration, origin acceleration of link i in frame i), f<i>, n<i> (force and moment on link i),
  * F<i>, N<i> (their sums from link i outwards), R<i>F (F<i> in frame i-1); the mass matrix is the
- * composed expression. t<n>: shared subexpressions (304 definitions in all); s<i> / c<i>:
+ * composed expression. t<n>: shared subexpressions (192 definitions in all); s<i> / c<i>:
  * the sine / cosine of joint i, from one ade_sincos call. The right arm
  * goes through the sagittal mirror: with S = diag(-1, 1, -1, 1),
  * tau_right(q, qd, qdd) = S tau_left(S q, S qd, S qdd), M_right(q) = S M_left(S q) S.
@@ -469,135 +469,11 @@ static void inverse_dynamics_left(const ade_real q[4], const ade_real qd[4], con
     tau[3] = n4z;
 }
 
+/* h = C(q, qd) qd + g(q): the inverse dynamics at qdd = 0 (one Newton-Euler body serves both) */
 static void bias_left(const ade_real q[4], const ade_real qd[4], ade_real payload_kg, ade_real h[4])
 {
-    const ade_sc sc2 = ade_sincos(q[1]);
-    const ade_real s2 = sc2.s, c2 = sc2.c;
-    const ade_sc sc3 = ade_sincos(q[2]);
-    const ade_real s3 = sc3.s, c3 = sc3.c;
-    const ade_sc sc4 = ade_sincos(q[3]);
-    const ade_real s4 = sc4.s, c4 = sc4.c;
-    const ade_real dtheta1 = qd[0];
-    const ade_real dtheta2 = qd[1];
-    const ade_real dtheta3 = qd[2];
-    const ade_real dtheta4 = qd[3];
-    const ade_real m_payload = payload_kg;
-    const ade_real a2x = -ADE_DYN_G*s2;
-    const ade_real a2y = -ADE_DYN_G*c2;
-    const ade_real t0 = (dtheta1*dtheta1);
-    const ade_real a2z = -ADE_DYN_D2*t0;
-    const ade_real t3 = dtheta1*s2;
-    const ade_real w2x = -t3;
-    const ade_real t4 = c2*dtheta1;
-    const ade_real w2y = -t4;
-    const ade_real wd2x = -dtheta2*t4;
-    const ade_real wd2y = dtheta2*t3;
-    const ade_real t5 = ADE_DYN_M_TILT*a2x;
-    const ade_real t6 = ADE_DYN_C_TILT_Z*ADE_DYN_M_TILT;
-    const ade_real t7 = ADE_DYN_C_TILT_X*ADE_DYN_M_TILT;
-    const ade_real t8 = ADE_DYN_C_TILT_Y*ADE_DYN_M_TILT*w2x - t7*w2y;
-    const ade_real t9 = -ADE_DYN_C_TILT_Z*ADE_DYN_M_TILT*w2x + dtheta2*t7;
-    const ade_real f2x = -dtheta2*t9 + t5 + t6*wd2y + t8*w2y;
-    const ade_real t10 = ADE_DYN_C_TILT_Y*ADE_DYN_M_TILT;
-    const ade_real t11 = ADE_DYN_C_TILT_Z*ADE_DYN_M_TILT*w2y - dtheta2*t10;
-    const ade_real f2y = ADE_DYN_M_TILT*a2y + dtheta2*t11 - t6*wd2x - t8*w2x;
-    const ade_real t12 = ADE_DYN_M_TILT*a2z;
-    const ade_real t13 = ADE_DYN_M_TILT*a2y;
-    const ade_real t14 = ADE_DYN_I_TILT_XZ*w2x + ADE_DYN_I_TILT_YZ*w2y + ADE_DYN_I_TILT_ZZ*dtheta2;
-    const ade_real t15 = ADE_DYN_I_TILT_XY*w2x + ADE_DYN_I_TILT_YY*w2y + ADE_DYN_I_TILT_YZ*dtheta2;
-    const ade_real n2x = ADE_DYN_C_TILT_Y*t12 - ADE_DYN_C_TILT_Z*t13 + ADE_DYN_I_TILT_XX*wd2x + ADE_DYN_I_TILT_XY*wd2y - dtheta2*t15 + t14*w2y;
-    const ade_real t16 = ADE_DYN_I_TILT_XX*w2x + ADE_DYN_I_TILT_XY*w2y + ADE_DYN_I_TILT_XZ*dtheta2;
-    const ade_real n2y = -ADE_DYN_C_TILT_X*t12 + ADE_DYN_C_TILT_Z*t5 + ADE_DYN_I_TILT_XY*wd2x + ADE_DYN_I_TILT_YY*wd2y + dtheta2*t16 - t14*w2x;
-    const ade_real n2z = ADE_DYN_C_TILT_X*t13 - ADE_DYN_C_TILT_Y*t5 + ADE_DYN_I_TILT_XZ*wd2x + ADE_DYN_I_TILT_YZ*wd2y + t15*w2x - t16*w2y;
-    const ade_real t17 = ADE_DYN_D3*w2y;
-    const ade_real t18 = a2x + t17*w2x;
-    const ade_real t19 = ADE_DYN_D3*wd2x + a2z + dtheta2*t17;
-    const ade_real a3x = -c3*t18 - s3*t19;
-    const ade_real a3y = -c3*t19 + s3*t18;
-    const ade_real a3z = ADE_DYN_D3*(dtheta2*dtheta2) + ADE_DYN_D3*(w2x*w2x) - a2y;
-    const ade_real t20 = -c3*w2x - dtheta2*s3;
-    const ade_real w3x = t20;
-    const ade_real t21 = -c3*dtheta2 + s3*w2x;
-    const ade_real w3y = t21;
-    const ade_real w3z = dtheta3 - w2y;
-    const ade_real wd3x = -c3*wd2x + dtheta3*t21;
-    const ade_real wd3y = -dtheta3*t20 + s3*wd2x;
-    const ade_real t22 = ADE_DYN_M_ROLL*a3x;
-    const ade_real t23 = ADE_DYN_C_ROLL_Y*ADE_DYN_M_ROLL;
-    const ade_real t24 = ADE_DYN_C_ROLL_Z*ADE_DYN_M_ROLL;
-    const ade_real t25 = ADE_DYN_C_ROLL_X*ADE_DYN_M_ROLL;
-    const ade_real t26 = ADE_DYN_C_ROLL_Y*ADE_DYN_M_ROLL*w3x - t25*w3y;
-    const ade_real t27 = -ADE_DYN_C_ROLL_Z*ADE_DYN_M_ROLL*w3x + t25*w3z;
-    const ade_real f3x = t22 + t23*wd2y + t24*wd3y + t26*w3y - t27*w3z;
-    const ade_real t28 = ADE_DYN_C_ROLL_Z*ADE_DYN_M_ROLL*w3y - t23*w3z;
-    const ade_real f3y = ADE_DYN_M_ROLL*a3y - t24*wd3x - t25*wd2y - t26*w3x + t28*w3z;
-    const ade_real t29 = ADE_DYN_M_ROLL*a3z;
-    const ade_real f3z = t23*wd3x - t25*wd3y + t27*w3x - t28*w3y + t29;
-    const ade_real t30 = ADE_DYN_M_ROLL*a3y;
-    const ade_real t31 = ADE_DYN_I_ROLL_XZ*w3x + ADE_DYN_I_ROLL_YZ*w3y + ADE_DYN_I_ROLL_ZZ*w3z;
-    const ade_real t32 = ADE_DYN_I_ROLL_XY*w3x + ADE_DYN_I_ROLL_YY*w3y + ADE_DYN_I_ROLL_YZ*w3z;
-    const ade_real n3x = ADE_DYN_C_ROLL_Y*t29 - ADE_DYN_C_ROLL_Z*t30 + ADE_DYN_I_ROLL_XX*wd3x + ADE_DYN_I_ROLL_XY*wd3y - ADE_DYN_I_ROLL_XZ*wd2y + t31*w3y - t32*w3z;
-    const ade_real t33 = ADE_DYN_I_ROLL_XX*w3x + ADE_DYN_I_ROLL_XY*w3y + ADE_DYN_I_ROLL_XZ*w3z;
-    const ade_real n3y = -ADE_DYN_C_ROLL_X*t29 + ADE_DYN_C_ROLL_Z*t22 + ADE_DYN_I_ROLL_XY*wd3x + ADE_DYN_I_ROLL_YY*wd3y - ADE_DYN_I_ROLL_YZ*wd2y - t31*w3x + t33*w3z;
-    const ade_real n3z = ADE_DYN_C_ROLL_X*t30 - ADE_DYN_C_ROLL_Y*t22 + ADE_DYN_I_ROLL_XZ*wd3x + ADE_DYN_I_ROLL_YZ*wd3y - ADE_DYN_I_ROLL_ZZ*wd2y + t32*w3x - t33*w3y;
-    const ade_real t34 = ADE_DYN_A3*w3x*w3z - ADE_DYN_A3*wd3y + ADE_DYN_D4*w3y*w3z + ADE_DYN_D4*wd3x + a3z;
-    const ade_real t35 = (w3z*w3z);
-    const ade_real t36 = -ADE_DYN_A3*w3y + ADE_DYN_D4*w3x;
-    const ade_real t37 = -ADE_DYN_A3*t35 + ADE_DYN_D4*wd2y + a3x + t36*w3y;
-    const ade_real a4x = -c4*t37 - s4*t34;
-    const ade_real a4y = -c4*t34 + s4*t37;
-    const ade_real a4z = ADE_DYN_A3*wd2y + ADE_DYN_D4*t35 - a3y + t36*w3x;
-    const ade_real t38 = -c4*w3x - s4*w3z;
-    const ade_real w4x = t38;
-    const ade_real t39 = -c4*w3z + s4*w3x;
-    const ade_real w4y = t39;
-    const ade_real w4z = dtheta4 - w3y;
-    const ade_real wd4x = -c4*wd3x + dtheta4*t39 + s4*wd2y;
-    const ade_real wd4y = c4*wd2y - dtheta4*t38 + s4*wd3x;
-    const ade_real t40 = ADE_DYN_M_FOREARM + m_payload;
-    const ade_real t41 = ADE_DYN_TOOL_Y*m_payload;
-    const ade_real t42 = ADE_DYN_C_FOREARM_Y*ADE_DYN_M_FOREARM + t41;
-    const ade_real t43 = ADE_DYN_C_FOREARM_Z*ADE_DYN_M_FOREARM + ADE_DYN_TOOL_Z*m_payload;
-    const ade_real t44 = ADE_DYN_C_FOREARM_X*ADE_DYN_M_FOREARM;
-    const ade_real t45 = t42*w4x - t44*w4y;
-    const ade_real t46 = -t43*w4x + t44*w4z;
-    const ade_real f4x = a4x*t40 + t42*wd3y + t43*wd4y + t45*w4y - t46*w4z;
-    const ade_real t47 = -t42*w4z + t43*w4y;
-    const ade_real f4y = a4y*t40 - t43*wd4x - t44*wd3y - t45*w4x + t47*w4z;
-    const ade_real f4z = a4z*t40 + t42*wd4x - t44*wd4y + t46*w4x - t47*w4y;
-    const ade_real t48 = (ADE_DYN_TOOL_Y*ADE_DYN_TOOL_Y)*m_payload;
-    const ade_real t49 = (ADE_DYN_TOOL_Z*ADE_DYN_TOOL_Z)*m_payload;
-    const ade_real t50 = ADE_DYN_I_FOREARM_XX + t48 + t49;
-    const ade_real t51 = ADE_DYN_I_FOREARM_YZ - ADE_DYN_TOOL_Z*t41;
-    const ade_real t52 = ADE_DYN_I_FOREARM_ZZ + t48;
-    const ade_real t53 = ADE_DYN_I_FOREARM_XZ*w4x + t51*w4y + t52*w4z;
-    const ade_real t54 = ADE_DYN_I_FOREARM_YY + t49;
-    const ade_real t55 = ADE_DYN_I_FOREARM_XY*w4x + t51*w4z + t54*w4y;
-    const ade_real n4x = ADE_DYN_I_FOREARM_XY*wd4y - ADE_DYN_I_FOREARM_XZ*wd3y - a4y*t43 + a4z*t42 + t50*wd4x + t53*w4y - t55*w4z;
-    const ade_real t56 = ADE_DYN_I_FOREARM_XY*w4y + ADE_DYN_I_FOREARM_XZ*w4z + t50*w4x;
-    const ade_real n4y = ADE_DYN_I_FOREARM_XY*wd4x + a4x*t43 - a4z*t44 - t51*wd3y - t53*w4x + t54*wd4y + t56*w4z;
-    const ade_real n4z = ADE_DYN_I_FOREARM_XZ*wd4x - a4x*t42 + a4y*t44 + t51*wd4y - t52*wd3y + t55*w4x - t56*w4y;
-    const ade_real R4Fx = -c4*f4x + f4y*s4;
-    const ade_real R4Fz = -c4*f4y - f4x*s4;
-    const ade_real N3x = ADE_DYN_D4*R4Fz - c4*n4x + n3x + n4y*s4;
-    const ade_real N3y = -ADE_DYN_A3*R4Fz + n3y - n4z;
-    const ade_real N3z = -ADE_DYN_A3*f4z - ADE_DYN_D4*R4Fx - c4*n4y + n3z - n4x*s4;
-    const ade_real F3x = R4Fx + f3x;
-    const ade_real F3y = f3y - f4z;
-    const ade_real F3z = R4Fz + f3z;
-    const ade_real R3Fx = -F3x*c3 + F3y*s3;
-    const ade_real R3Fz = -F3x*s3 - F3y*c3;
-    const ade_real N2x = ADE_DYN_D3*R3Fz - N3x*c3 + N3y*s3 + n2x;
-    const ade_real N2y = -N3z + n2y;
-    const ade_real N2z = -ADE_DYN_D3*R3Fx - N3x*s3 - N3y*c3 + n2z;
-    const ade_real F2x = R3Fx + f2x;
-    const ade_real F2y = -F3z + f2y;
-    const ade_real R2Fx = F2x*c2 - F2y*s2;
-    const ade_real N1z = -ADE_DYN_D2*R2Fx - N2x*s2 - N2y*c2;
-    h[0] = N1z;
-    h[1] = N2z;
-    h[2] = N3z;
-    h[3] = n4z;
+    const ade_real zero[4] = {ADE_R(0.0), ADE_R(0.0), ADE_R(0.0), ADE_R(0.0)};
+    inverse_dynamics_left(q, qd, zero, payload_kg, h);
 }
 
 /* Lower triangle of M (row >= col), then mirrored into the upper triangle (unrolled: it is a third

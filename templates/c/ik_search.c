@@ -698,7 +698,6 @@ static ADE_NOINLINE void ik_search(ik_ctx *c, ik_best *best, ade_real c_local)
     }
 #else
     (void)h;
-    (void)k;
     (void)done;
 #endif
 }

@@ -15,7 +15,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pinocchio as pin
 
-import nbhelpers  # noqa: F401 - reproducible inline Matplotlib (notebooks/nbhelpers.py)
+from nbhelpers import below  # reproducible inline Matplotlib, round-off as bounds (notebooks/nbhelpers.py)
 
 import derive
 from derive.emit.urdf import render_urdf
@@ -74,7 +74,7 @@ for arm in ARMS:
         tt[idx] = tau[k]
         err["aba"] = max(err["aba"], np.abs(pin.aba(model, data, qq, vv, tt)[idx] - qdd[k]).max())
         err["C"] = max(err["C"], np.abs(c_call(LIB.ade_inverse_dynamics, arm, q[k], qd[k], qdd[k]) - tau[k]).max())
-    print(arm, {k: f"{v:.1e}" for k, v in err.items()})
+    print(arm, {k: below(v, 1e-10 if k == "aba" else 1e-12) for k, v in err.items()})  # aba: solves with M
     assert max(err.values()) <= 1e-10
     eig = np.linalg.eigvalsh(mass)
     assert np.abs(mass - np.swapaxes(mass, 1, 2)).max() <= 1e-15 and eig.min() > 0

@@ -115,7 +115,7 @@ doc_zero, ours_zero = printed("fk.T04.zero"), OURS["fk.T04.zero"]
 display(Markdown("document:"), doc_zero, Markdown("ours:"), ours_zero, Markdown("document − ours:"),
         (doc_zero - ours_zero).applyfunc(sp.simplify))
 num_zero = derive.fk(np.zeros(4), "left")
-print("ours at q = 0, numeric (derive.fk):\n", np.round(num_zero, 9))
+print("ours at q = 0, numeric (derive.fk):\n", np.round(num_zero, 9) + 0.0)  # + 0.0: no -0 from round-off
 print("document at q = 0 with the model numbers:\n", np.array(doc_zero.xreplace(VALUES), dtype=float))
 assert np.allclose(np.array(ours_zero.xreplace(VALUES), dtype=float), num_zero, atol=1e-12)
 
@@ -179,7 +179,7 @@ for arm in ARMS:
     plain = np.array([chain(q, m)[3] for q in qs])
     err_fk = np.abs(derive.fk(qs, arm) - plain).max()
     err_where = np.abs(derive.where(qs, arm) - plain @ fixed(m, "tool")).max()
-    print(f"{arm}: max |derive.fk - plain product| = {err_fk:.2e}, max |derive.where - plain product * 4_TT| = {err_where:.2e}")
+    print(f"{arm}: max |derive.fk - plain product| {below(err_fk, 1e-13)}, max |derive.where - plain product * 4_TT| {below(err_where, 1e-13)}")
     assert err_fk < 1e-12 and err_where < 1e-12
 
 # %% [markdown]
@@ -211,7 +211,7 @@ for q in rng.uniform(-np.pi, np.pi, (100, 4)):
         worst_origin = max(worst_origin, np.abs(pr - M_ @ pl).max())
     pw = derive.where(s * q, "right")[:3, 3] - M_ @ derive.where(q, "left")[:3, 3]
     worst_origin = max(worst_origin, np.abs(pw).max())
-print(f"max |right origin - M left origin| = {worst_origin:.2e} m; max |R'_i - M R_i D_i| = {worst_axes:.2e}")
+print(f"max |right origin - M left origin| {below(worst_origin, 1e-13, 'm')}; max |R'_i - M R_i D_i| {below(worst_axes, 1e-13)}")
 assert worst_origin < 1e-12 and worst_axes < 1e-12
 
 # %%

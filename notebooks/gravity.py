@@ -41,8 +41,8 @@ labels = [f"({', '.join(f'{v:g}' for v in np.degrees(p))})°" for p in poses]
 rows = []
 for k, lab in enumerate(labels):
     for axis in range(4):
-        rows.append([lab if axis == 0 else "", f"M{axis + 1}z", f"{doc_M[k, axis]:.6g}", f"{ours_M[k, axis]:.6g}",
-                     f"{measured[k, axis]:.6g}", f"{doc_nm[k, axis]:.6g}"])
+        rows.append([lab if axis == 0 else "", f"M{axis + 1}z", f"{doc_M[k, axis]:.6g}", value(ours_M[k, axis]),
+                     value(measured[k, axis]), f"{doc_nm[k, axis]:.6g}"])
 display(Markdown(md_table(["pose (θ1..θ4)", "axis", "document model", "ours (−τ)", "measured × factor", "document's converted"], rows)))
 
 # %% [markdown]
@@ -116,7 +116,7 @@ for arm in ARMS:
                    for e in np.eye(4)], axis=1)
     api = np.stack([derive.gravity_torque(q, arm, p) for q, p in zip(q_rand[:20], payload[:20])])
     e1, e2, e3 = np.abs(tau + mom).max(), np.abs(fd - tau).max(), np.abs(api - tau[:20]).max()
-    rows.append([arm, f"{e1:.1e}", f"{e2:.1e}", f"{e3:.1e}"])
+    rows.append([arm, below(e1, 1e-12), below(e2, 1e-7), below(e3, 1e-12)])  # FD of V: round-off / h ~ 1e-9
     assert e1 < 1e-10 and e2 < 1e-7 and e3 < 1e-10
 display(Markdown(md_table(["arm", "max abs(τ_potential + M_document)", "max abs(FD of V − τ)", "max abs(derive.gravity_torque − τ)"], rows)))
 

@@ -110,8 +110,13 @@ plan = plan_poses(cad, 8)
 print("planned poses (deg):")
 print(np.degrees(plan).round(1))
 mine, doc = conditioning(cad, plan), conditioning(cad, np.radians(DOCUMENT_POSES_DEG))
-print("plan:", mine)
-print("document's poses:", doc)
+def rounded(c):
+    """The conditioning record with its condition number at 4 digits (the rest is round-off)."""
+    return {k: float(f"{v:.4g}") if isinstance(v, float) else v for k, v in c.items()}
+
+
+print("plan:", rounded(mine))
+print("document's poses:", rounded(doc))
 assert mine["rank"] == mine["unknowns"] and doc["condition_number"] is None
 fig, ax = plt.subplots(figsize=(5, 4))
 ax.scatter(np.degrees(plan[:, 1]), np.degrees(plan[:, 2]), c=np.degrees(plan[:, 3]), cmap="viridis", label="plan")

@@ -16,7 +16,7 @@
 # CasADi functions the solvers use). Units: m, rad (degrees only in labels).
 
 # %%
-import nbhelpers  # noqa: F401 - inline figures, reproducible PNGs (notebooks/nbhelpers.py)
+from nbhelpers import below  # inline figures, reproducible PNGs, round-off as bounds (notebooks/nbhelpers.py)
 import matplotlib.pyplot as plt
 import numpy as np
 
@@ -59,7 +59,7 @@ for arm in ARMS:
     starts = {s: sum(r.start == s for r in res) for s in sorted({r.start for r in res})}
     rows.append((arm, len(res), err.max(), starts))
 for arm, n, e, s in rows:
-    print(f"{arm:>5}: {n} reachable targets, 100 % success, max error {e:.1e} m; winning starts {s}")
+    print(f"{arm:>5}: {n} reachable targets, 100 % success, max error {below(e, 1e-12, 'm')}; winning starts {s}")
 
 # %% [markdown]
 # A vertical slice of the left arm's workspace (the plane y = 0.07 m, through the shoulder): a grid of targets,
@@ -196,7 +196,7 @@ for name, q_raw in usable.items():
     note = "inside the limits" if in_limits(q_raw, arm) else "OUTSIDE the limits (clipped for the warm start)"
     print(f"{name}: simplified IK q = {np.round(np.degrees(q_raw), 2)} deg, {note}; misses the target by "
           f"{miss * 1e3:.1f} mm on the full model\n    solve_ik from it: q = {np.round(np.degrees(r.q), 2)} deg, "
-          f"error {r.position_error_m:.1e} m")
+          f"error {below(r.position_error_m, 1e-12, 'm')}")
     if in_limits(q_raw, arm):
         assert 1e-3 < miss < 0.1  # the neglected offsets a3, d4, tool x/z are centimetres
 
@@ -211,7 +211,8 @@ for arm in ARMS:
     q_true = np.random.default_rng(6).uniform(*LIMITS[arm], 4)
     r = derive.solve(derive.where(q_true, arm), arm)
     assert r.attainable and r.position_error_m <= 1e-8 and r.orientation_error_rad <= 1e-8
-    print(f"{arm}: attainable pose recovered, residuals {r.position_error_m:.1e} m, {r.orientation_error_rad:.1e} rad")
+    print(f"{arm}: attainable pose recovered, residuals {below(r.position_error_m, 1e-12, 'm')}, "
+          f"{below(r.orientation_error_rad, 1e-12, 'rad')}")
 goal = np.eye(4)
 goal[:3, 3] = position(np.array([0.3, 0.6, 0.2, 0.8]), "left")
 r = derive.solve(goal, "left")
@@ -245,13 +246,15 @@ has_doc = np.isfinite(rows[:, 1])  # NaN: target within |d2| of the pan axis, no
 assert has_doc.sum() >= 40 and np.all(rows[has_doc, 1] > 1e-3)
 fig, ax = plt.subplots(figsize=(6, 3.5))
 ax.semilogy(rows[:, 0], np.degrees(rows[:, 1]), "o", ms=3, label="document pan/tilt on the full model")
-ax.semilogy(rows[:, 0], np.degrees(np.maximum(rows[:, 2], 1e-17)), "x", ms=3, label="point_tool (IPOPT)")
+FLOOR_RAD = 1e-9  # point_tool's residuals are far below it (round-off of IPOPT's optimum): drawn at the floor
+ax.semilogy(rows[:, 0], np.degrees(np.maximum(rows[:, 2], FLOOR_RAD)), "x", ms=3,
+            label=f"point_tool (IPOPT), at the floor when < {FLOOR_RAD:g} rad")
 ax.set(xlabel="target distance from the tool origin (m)", ylabel="pointing error of x_T (deg)")
 ax.legend(fontsize=8)
 plt.show()
 print(f"{len(rows)} targets: the document's pan/tilt misses by {np.degrees(np.median(rows[has_doc, 1])):.2f} deg (median; "
       f"max {np.degrees(rows[has_doc, 1].max()):.2f} deg, {int((~has_doc).sum())} target(s) without a document solution); "
-      f"point_tool: max {rows[:, 2].max():.1e} rad")
+      f"point_tool: max {below(rows[:, 2].max(), FLOOR_RAD, 'rad')}")
 
 # %% [markdown]
 # ## 5. Workspace bounds
@@ -274,4 +277,5 @@ for arm in ARMS:
           f"sampled [{samples.min():.6f}, {samples.max():.6f}] m, thickness {thickness:.4f} m "
           f"('une vingtaine de centimètres')")
     for name, e in b.items():
-        print(f"   {name} at q = {np.round(np.degrees(e.q), 3)} deg")
+        # theta1, theta2 do not change the distance, so the optimiser's values for them are arbitrary
+        print(f"   {name} at theta3, theta4 = {np.round(np.degrees(e.q[2:]), 3)} deg (any theta1, theta2)")

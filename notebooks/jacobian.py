@@ -55,7 +55,7 @@ for arm in ARMS:
     fd_base, fd_tool = fd_jacobians(q_rand, arm)
     e_base = np.abs(derive.jacobian(q_rand, arm, frame="base") - fd_base).max()
     e_tool = np.abs(derive.jacobian(q_rand, arm, frame="tool") - fd_tool).max()
-    rows.append([arm, f"{e_base:.2e}", f"{e_tool:.2e}"])
+    rows.append([arm, below(e_base, 1e-8), below(e_tool, 1e-8)])  # central differences: round-off / H ~ 1e-10
     assert e_base < 1e-7 and e_tool < 1e-7, (arm, e_base, e_tool)
 display(Markdown(md_table(["arm", "max abs(J_base − FD)", "max abs(J_tool − FD)"], rows)))
 
@@ -74,7 +74,7 @@ q_b = q_a.copy()
 q_b[:, 0] = rng.uniform(m.q_min[0], m.q_max[0], 50)
 sv = lambda q: np.linalg.svd(derive.jacobian(q, arm), compute_uv=False)
 d_pan = np.abs(sv(q_a) - sv(q_b)).max()
-print(f"max change of the singular values when theta1 alone changes: {d_pan:.1e}")
+print(f"max change of the singular values when theta1 alone changes: {below(d_pan, 1e-13)}")
 assert d_pan < 1e-12
 
 shoulder = np.radians([0.0, -45.0, 30.0])
@@ -199,7 +199,7 @@ q_sing = at(t2_roots, t3_roots)
 s_sing = np.linalg.svd(derive.jacobian(q_sing, arm)[:, :3], compute_uv=False)
 s_full_sing = np.linalg.svd(derive.jacobian(q_sing, arm), compute_uv=False)
 print(f"{len(curve)} singular configurations found within the limits at theta4* = {np.degrees(t4s):.4f} deg; "
-      f"max sigma_3(J_v) there = {s_sing[:, -1].max():.1e} m; the 6x4 J keeps sigma_4 >= {s_full_sing[:, -1].min():.3f}")
+      f"max sigma_3(J_v) there {below(s_sing[:, -1].max(), 1e-12, 'm')}; the 6x4 J keeps sigma_4 >= {s_full_sing[:, -1].min():.3f}")
 assert len(curve) > 0 and s_sing[:, -1].max() < 1e-9
 
 # %%

@@ -5,6 +5,9 @@ models (MODELS), Markdown tables, the report's items from generated/verification
 Matplotlib configuration whose PNGs are byte-reproducible (fixed DPI, no "Software" metadata, fixed SVG
 hash salt), so the committed notebooks' outputs do not change from one `derive all` to the next.
 Seeds: every notebook draws from ``rng`` (seeded with SEED in each kernel), never from NumPy's global state.
+Figures that are round-off (differences between two routes, residuals at machine precision) are printed
+as bounds with ``below`` and computed values with ``value``, never as their last digits: those differ
+from one machine to another (libm, SIMD kernels, BLAS), and the committed outputs must not.
 """
 
 from __future__ import annotations
@@ -22,11 +25,12 @@ from IPython.display import Markdown, display
 
 import derive
 from derive.numeric import api as numeric
+from derive.verify.common import ROUND_OFF, below
 from derive.symbolic import kinematics as kin
 from derive.symbolic.arms import load_model
 from derive.symbolic.symbols import DISTANCES, FRAME_ORIGIN, Q, parameter_values
 
-__all__ = ["DISTANCES", "DOCUMENT", "FRAME_ORIGIN", "MODELS", "Markdown", "ARMS", "Q", "ROOT", "SEED", "STATUSES",
+__all__ = ["ROUND_OFF", "below", "value", "DISTANCES", "DOCUMENT", "FRAME_ORIGIN", "MODELS", "Markdown", "ARMS", "Q", "ROOT", "SEED", "STATUSES",
            "VERIFICATION_FILE", "derive", "display", "kin", "md_table", "np", "numeric", "parameter_values", "plt",
            "rng", "show_verification", "sp", "verification_items"]
 
@@ -62,6 +66,12 @@ def _reproducible_matplotlib() -> None:
 
 _reproducible_matplotlib()
 sp.init_printing(use_latex="mathjax")
+
+
+def value(x: float, digits: int = 6) -> str:
+    """A computed figure as text: ``digits`` significant digits, and 0 when |x| < ROUND_OFF (its sign and
+    digits there would be round-off, which differs between machines)."""
+    return "0" if abs(x) < ROUND_OFF else f"{x:.{digits}g}"
 
 
 def md_table(header: Iterable, rows: Iterable[Iterable]) -> str:

@@ -46,7 +46,7 @@ rows = []
 for arm in ARMS:
     for (sx, sy), tg in TARGETS.items():
         errs = [pointing_error(derive.point(tg, arm, sol), tg, arm).max() for sol in (1, 2)]
-        rows.append([arm, f"x {'+' if sx > 0 else '−'}, y {'+' if sy > 0 else '−'}", f"{errs[0]:.1e}", f"{errs[1]:.1e}"])
+        rows.append([arm, f"x {'+' if sx > 0 else '−'}, y {'+' if sy > 0 else '−'}", below(errs[0], 1e-13), below(errs[1], 1e-13)])
         assert max(errs) < 1e-9, (arm, sx, sy, errs)
 display(Markdown(md_table(["arm", "quadrant", "max angle y2 ↔ target, solution 1 (rad)", "solution 2 (rad)"], rows)))
 
@@ -69,8 +69,8 @@ for (sx, sy), tg in TARGETS.items():
         pan, tilt = DOC_POINT[sol](tg[:, 0], tg[:, 1], tg[:, 2], d2_left)
         DOC_ERR[(sx, sy, sol)] = pointing_error(np.column_stack([pan, tilt]), tg, "left")
     e1, e2 = DOC_ERR[(sx, sy, 1)], DOC_ERR[(sx, sy, 2)]
-    rows.append([f"x {'+' if sx > 0 else '−'}, y {'+' if sy > 0 else '−'}",
-                 f"{np.degrees(e1.min()):.3g} … {np.degrees(e1.max()):.3g}", f"{np.degrees(e2.min()):.3g} … {np.degrees(e2.max()):.3g}"])
+    span = lambda e: " … ".join(below(v, 1e-9) if v < 1e-9 else f"{v:.3g}" for v in np.degrees([e.min(), e.max()]))
+    rows.append([f"x {'+' if sx > 0 else '−'}, y {'+' if sy > 0 else '−'}", span(e1), span(e2)])
 display(Markdown(md_table(["quadrant", "document solution 1: angle y2 ↔ target (deg, min … max)", "document solution 2 (deg)"], rows)))
 for (sx, sy) in QUADRANTS:
     if sy < 0:
@@ -181,7 +181,7 @@ for arm in ARMS:
             qz = evaluate(ik_zero, *tz.T)
         ok = np.all(np.isfinite(qz), axis=1)
         exact = np.abs(evaluate(p_zero, *qz[ok].T) - tz[ok]).max()
-        print(f"   offsets set to 0: {ok.mean():.1%} of that model's targets solved, max error {exact:.1e} m")
+        print(f"   offsets set to 0: {ok.mean():.1%} of that model's targets solved, max error {below(exact, 1e-12, 'm')}")
         assert ok.mean() > 0.5 and exact < 1e-9
 
 # %%

@@ -59,11 +59,11 @@ for k in (0, 1):
     q2 = q[:2000].copy()
     q2[:, k] = rng.uniform(m.q_min[k], m.q_max[k], 2000)
     change = np.abs(np.linalg.norm(derive.where(q2, arm)[:, :3, 3], axis=1) - r[:2000]).max()
-    print(f"max change of |p_T| when theta{k + 1} alone is redrawn: {change:.1e} m")
+    print(f"max change of |p_T| when theta{k + 1} alone is redrawn: {below(change, 1e-13, 'm')}")
     assert change < 1e-12
 s = np.array(mirror_map().joint_signs, dtype=float)
 mirror_gap = np.abs(np.linalg.norm(derive.where(q[:2000] * s, "right")[:, :3, 3], axis=1) - r[:2000]).max()
-print(f"max | |p_T right(s q)| - |p_T left(q)| | = {mirror_gap:.1e} m")
+print(f"max | |p_T right(s q)| - |p_T left(q)| | {below(mirror_gap, 1e-13, 'm')}")
 assert mirror_gap < 1e-12
 
 
@@ -100,9 +100,11 @@ from derive.ik import workspace as ws
 
 exact = ws.optimize_bounds(arm)
 lo_x, hi_x = exact["min"], exact["max"]
-rows = [["min", f"{DOC_MIN}", f"{lo_x.distance:.6f}", f"{grid_min:.6f}", f"{r.min():.6f}", np.degrees(lo_x.q).round(3)],
-        ["max", f"{DOC_MAX}", f"{hi_x.distance:.6f}", f"{grid_max:.6f}", f"{r.max():.6f}", np.degrees(hi_x.q).round(3)]]
-display(Markdown(md_table(["bound", "document (m)", "derive.ik.workspace, IPOPT (m)", "dense grid here (m)", "random samples (m)", "at q (deg)"], rows)))
+# theta1, theta2 do not change the distance (asserted above): IPOPT's values for them are arbitrary, not shown
+rows = [["min", f"{DOC_MIN}", f"{lo_x.distance:.6f}", f"{grid_min:.6f}", f"{r.min():.6f}", np.degrees(lo_x.q[2:]).round(3)],
+        ["max", f"{DOC_MAX}", f"{hi_x.distance:.6f}", f"{grid_max:.6f}", f"{r.max():.6f}", np.degrees(hi_x.q[2:]).round(3)]]
+display(Markdown(md_table(["bound", "document (m)", "derive.ik.workspace, IPOPT (m)", "dense grid here (m)", "random samples (m)",
+                           "at (θ3, θ4) (deg), any θ1, θ2"], rows)))
 assert abs(lo_x.distance - grid_min) < 1e-7 and abs(hi_x.distance - grid_max) < 1e-7
 for ext in (lo_x, hi_x):
     assert np.all(np.array(ext.q) >= np.array(m.q_min) - 1e-9) and np.all(np.array(ext.q) <= np.array(m.q_max) + 1e-9)

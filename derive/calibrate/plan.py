@@ -17,6 +17,10 @@ from derive.calibrate.fit import design, normalized_condition, prior_scale
 
 LIMIT_MARGIN_DEG = 10.0
 GRID_STEP_DEG = 10.0
+#: Gains (log det) within this of the best tie. Poses related by a symmetry of the arm (theta3 -> -theta3,
+#: say) give equal information: the first such candidate in grid order is taken, so that round-off, which
+#: differs between machines, never picks the plan.
+GAIN_TIE = 1e-9
 
 
 def candidate_poses(model: ArmModel, margin_deg: float = LIMIT_MARGIN_DEG, step_deg: float = GRID_STEP_DEG) -> np.ndarray:
@@ -31,7 +35,8 @@ def candidate_poses(model: ArmModel, margin_deg: float = LIMIT_MARGIN_DEG, step_
 
 def plan_poses(arm: str | ArmModel, n: int) -> np.ndarray:
     """``n`` distinct poses (rad), (n, 4), chosen greedily to maximise log det of the scaled
-    information matrix of (beta, offsets). Raises ValueError if n cannot identify every unknown."""
+    information matrix of (beta, offsets); of equal gains (within GAIN_TIE) the first candidate of the
+    grid. Raises ValueError if n cannot identify every unknown."""
     model = resolve(arm)
     cand = candidate_poses(model)
     s = prior_scale(base_values(model))
@@ -44,7 +49,7 @@ def plan_poses(arm: str | ArmModel, n: int) -> np.ndarray:
     for _ in range(n):
         gain = np.linalg.slogdet(info + np.einsum("kri,krj->kij", blocks, blocks))[1]
         gain[chosen] = -np.inf  # distinct poses
-        best = int(np.argmax(gain))
+        best = int(np.flatnonzero(gain >= gain.max() - GAIN_TIE)[0])
         chosen.append(best)
         info = info + blocks[best].T @ blocks[best]
     return cand[chosen]

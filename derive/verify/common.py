@@ -54,27 +54,51 @@ def using_model(model: ArmModel) -> Iterator[ArmModel]:
 
 
 # ----------------------------------------------------------------------------- report numbers
-def num(x: float, digits: int = 9) -> float:
-    """Deterministic float for the reports: ``digits`` significant digits, |x| < 1e-12 (round-off
-    level for the m, rad, N*m quantities here) shown as 0, no negative zero."""
-    if abs(float(x)) < 1e-12:
-        return 0.0
-    v = float(f"{float(x):.{digits}g}")
+#: The report's figures must not depend on the machine: another CPU's libm, SIMD kernels or BLAS differ
+#: in the last ulp, so every figure is printed at a resolution far above its floating-point noise.
+#: Significant digits of a figure (round-off of the arithmetic here is ~1e-16 relative).
+DIGITS = 9
+#: Digits of a least-squares fit's figures: one-ulp perturbations of libm move those of the document's
+#: 5 poses by up to 4e-12 relative (its conditioning), five orders below 1e-6.
+FIT_DIGITS = 6
+#: Absolute resolution (SI units: m, rad, kg, N*m, kg*m^2) of every figure; below it a figure is 0. A
+#: difference of two larger numbers is round-off below it, whatever its significant digits say.
+ROUND_OFF = 1e-12
+_ROUND_OFF_DECIMALS = 12
+
+
+def num(x: float, digits: int = DIGITS) -> float | None:
+    """A report figure: ``digits`` significant digits at most and a resolution of ROUND_OFF (so
+    |x| < ROUND_OFF is 0, with no negative zero); None (JSON null) for NaN; an infinity raises
+    ValueError (a report never claims one)."""
+    x = float(x)
+    if x != x:
+        return None
+    if x in (float("inf"), float("-inf")):
+        raise ValueError("a report figure is infinite")
+    v = float(f"{round(x, _ROUND_OFF_DECIMALS):.{digits}g}")
     return 0.0 if v == 0 else v
 
 
-def clean(obj: Any) -> Any:
+def below(x: float, bound: float, unit: str = "") -> str:
+    """Text for a figure expected at round-off level: "< bound" when it is (its noise is never printed),
+    else its value at two digits. ``bound`` must sit orders of magnitude above the figure's noise."""
+    suffix = f" {unit}" if unit else ""
+    return f"< {bound:g}{suffix}" if abs(x) < bound else f"{x:.1e}{suffix}"
+
+
+def clean(obj: Any, digits: int = DIGITS) -> Any:
     """``obj`` with NumPy scalars/arrays-as-lists turned into JSON types and floats passed through num()."""
     if isinstance(obj, dict):
-        return {str(k): clean(v) for k, v in obj.items()}
+        return {str(k): clean(v, digits) for k, v in obj.items()}
     if isinstance(obj, (list, tuple)):
-        return [clean(v) for v in obj]
+        return [clean(v, digits) for v in obj]
     if isinstance(obj, (bool, np.bool_)):
         return bool(obj)
     if isinstance(obj, (int, np.integer)):
         return int(obj)
     if isinstance(obj, (float, np.floating)):
-        return num(obj)
+        return num(obj, digits)
     return obj
 
 
@@ -106,14 +130,15 @@ def matrix_rows(m: sp.Matrix) -> list[list[str]]:
 
 # ----------------------------------------------------------------------------- items
 def make_item(item_id: str, doc_item: Mapping[str, Any], status: str, document: Any, derived: dict,
-              detail: str) -> dict:
-    """The report record of one item (ValueError for an unknown status or a missing 'correct')."""
+              detail: str, digits: int = DIGITS) -> dict:
+    """The report record of one item (ValueError for an unknown status or a missing 'correct'); the
+    derived figures at ``digits`` significant digits (see num)."""
     if status not in STATUSES:
         raise ValueError(f"{item_id}: status {status!r} not in {STATUSES}")
     if "correct" not in derived:
         raise ValueError(f"{item_id}: derived needs a 'correct' field")
     return {"id": item_id, "section": str(doc_item.get("section", "")), "status": status,
-            "document": clean(document), "derived": clean(derived), "detail": detail}
+            "document": clean(document), "derived": clean(derived, digits), "detail": detail}
 
 
 # ----------------------------------------------------------------------------- transforms and bodies

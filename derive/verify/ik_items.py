@@ -21,7 +21,7 @@ from derive.verify import document as docmod
 from derive.symbolic import pointing as pnt
 from derive.numeric.api import compile_matrix
 from derive.symbolic.symbols import parameter_values
-from derive.verify.common import Doc, left_model, make_item
+from derive.verify.common import Doc, below, left_model, make_item
 from derive.verify.pointing_items import t02
 
 Branch = tuple[int, int]  # (theta2 solution, theta4 solution) of the document, 1 or 2 each
@@ -102,18 +102,25 @@ def _stats(e: np.ndarray) -> dict[str, float]:
     return {"median_m": float(np.median(e)), "p95_m": float(np.percentile(e, 95)), "max_m": float(np.max(e))}
 
 
+#: Two branches whose full-model errors differ by less than this (m) tie: which one is "better" would be
+#: decided by round-off (e.g. where the clipped acos makes both branches the same q).
+TIE_M = 1e-9
+
+
 def _pairings(res: dict[str, Any]) -> dict[str, Any]:
     """Statistics of the printed pairing (1,1)/(2,2) and the swapped one (1,2)/(2,1), better branch per
-    target, and the fraction of targets whose better (resp. either) branch is within the joint limits."""
+    target, and the fraction of targets whose better (resp. either) branch is within the joint limits.
+    The better branch has the smaller error; on a tie (errors within TIE_M) it is the in-limit one."""
     e, lim = res["errors"], res["in_limits"]
     printed = np.minimum(e[(1, 1)], e[(2, 2)])   # the document's pairing: solution 1 and solution 2
     swapped = np.minimum(e[(1, 2)], e[(2, 1)])   # the other sign pairing
-    pick1 = e[(1, 1)] <= e[(2, 2)]
+    tie = np.abs(e[(1, 1)] - e[(2, 2)]) <= TIE_M
+    better_in_limits = np.where(tie, lim[(1, 1)] | lim[(2, 2)],
+                                np.where(e[(1, 1)] < e[(2, 2)], lim[(1, 1)], lim[(2, 2)]))
     st, sw = _stats(printed), _stats(swapped)
     return {"printed": st, "swapped": sw, "better": "printed" if st["median_m"] <= sw["median_m"] else "swapped",
-            "printed_errors": printed,
-            "in_limits": float(np.mean(np.where(pick1, lim[(1, 1)], lim[(2, 2)]))),
-            "either": float(np.mean(lim[(1, 1)] | lim[(2, 2)]))}
+            "printed_errors": printed, "in_limits": float(np.mean(better_in_limits)),
+            "either": float(np.mean(lim[(1, 1)] | lim[(2, 2)])), "ties": int(tie.sum())}
 
 
 def derived_route_errors(targets: np.ndarray) -> dict[int, np.ndarray]:
@@ -165,8 +172,9 @@ def _ik_detail(p: dict[str, Any], res: dict[str, Any], d: dict[str, Any], tol: f
             f"{tol * 1e3:.1f} mm; signs ('attention aux signes'): the printed pairing (theta2 = theta2' -/+ theta2'' "
             f"with theta4 = +/-(180 - theta4')) has median {st['median_m'] * 1e3:.1f} mm, the swapped pairing "
             f"{sw['median_m'] * 1e3:.1f} mm, so the {p['better']} pairing is the right one; acos clipped for "
-            f"{res['acos_clipped']} targets; the better branch's q is within the joint limits for {p['in_limits']:.0%} of "
-            f"targets (either branch: {p['either']:.0%}); " + _routes_clause(d, res))
+            f"{res['acos_clipped']} targets; the two branches' errors tie (within {TIE_M:g} m) at {p['ties']} of "
+            f"{res['targets']} targets; the better branch's q (the in-limit one on a tie) is within the joint limits "
+            f"for {p['in_limits']:.0%} of targets (either branch: {p['either']:.0%}); " + _routes_clause(d, res))
 
 
 def _routes_clause(d: dict[str, Any], res: dict[str, Any]) -> str:
@@ -176,9 +184,9 @@ def _routes_clause(d: dict[str, Any], res: dict[str, Any]) -> str:
     clipped = d["printed_on_clipped"]
     return ("printed formulas vs derive.symbolic.pointing.simplified_ik: same formulas and pairing, both with pan and tilt' "
             "from pointing solution 1 and l = |target - O_2| (the document's 0_2T at theta2 = 0 gives the same O_2: "
-            f"|O_2(tilt') - O_2(0)| <= {res['o2_theta2_dependence_m']:.1e} m); on the {d['solved_targets']} targets the "
+            f"|O_2(tilt') - O_2(0)| {below(res['o2_theta2_dependence_m'], 1e-12, 'm')}); on the {d['solved_targets']} targets the "
             f"simplified arm (d3, dy) reaches they {'agree' if agree else 'DISAGREE'} (max difference "
-            f"{d['max_difference_to_printed_m'] * 1e3:.1e} mm) and the error is "
+            f"{below(d['max_difference_to_printed_m'], 1e-12, 'm')}) and the error is "
             + (f"the constant sqrt(a3^2 + (d4 - dz)^2) = {d['rigid_offset_m'] * 1e3:.3f} mm (the neglected offsets are one "
                "vector fixed in frame 3: a3 along x_3, -d4 + dz along z_4)" if rigid else
                f"NOT the constant sqrt(a3^2 + (d4 - dz)^2) = {d['rigid_offset_m'] * 1e3:.3f} mm "
@@ -208,6 +216,7 @@ def check_ik(doc: Doc, rng: np.random.Generator) -> dict:
                "swapped_pairing": p["swapped"],
                "per_branch": {f"theta2_sol{a}_theta4_sol{b}": _stats(v) for (a, b), v in res["errors"].items()},
                "in_limits_better_branch": p["in_limits"], "in_limits_either_branch": p["either"],
+               "branch_ties": p["ties"],
                "targets": res["targets"], "excluded_near_axis": res["excluded_near_axis"],
                "acos_clipped": res["acos_clipped"], "derived_route_simplified_ik": d}
     document = {k: it[k] for k in ("theta2_solution1", "theta2_solution2", "theta2pp", "theta4_solution1",

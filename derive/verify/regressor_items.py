@@ -25,7 +25,7 @@ from derive.numeric.api import compile_matrix
 from derive.symbolic.arms import load_model
 from derive.symbolic.regressor import PARAMETERS, base_parameters, base_values, standard_regressor
 from derive.symbolic.symbols import Q
-from derive.verify.common import ARM, Doc, left_model, make_item
+from derive.verify.common import FIT_DIGITS, below, ARM, Doc, left_model, make_item
 
 SECTION = "Valeurs calculées vs valeurs mesurées, p. 21"
 N_RANDOM_POSES = 200
@@ -98,7 +98,7 @@ def check_base_parameters(doc: Doc, rng: np.random.Generator) -> dict:
     t = data["model_table"]
     detail = (
         f"{left['count']} base parameters per arm (symbolic, checked numerically: rank over "
-        f"{N_RANDOM_POSES} random poses and Y_B beta = Y theta to {max(a['max_difference_nm'] for a in arms):.1e} N*m): "
+        f"{N_RANDOM_POSES} random poses and Y_B beta = Y theta to {below(max(a['max_difference_nm'] for a in arms), 1e-9, 'N*m')}): "
         + "; ".join(f"{p['name']} = {p['expression']}" for p in left["base_parameters"])
         + f"; never identifiable from static torques: {', '.join(left['never_identifiable'])}. "
         f"The document's {data['poses']} poses ({data['readings']} readings) with 4 torque offsets: rank "
@@ -118,7 +118,7 @@ def check_base_parameters(doc: Doc, rng: np.random.Generator) -> dict:
     derived = {"correct": "the base parameters of derive.symbolic.regressor", "arms": arms,
                "document_data": data, "plan": plan, "document_poses": docc}
     return make_item("regressor.base_parameters", {"section": SECTION}, "match" if ok else "mismatch",
-                     doc["gravity.table.measured"]["rows"], derived, detail)
+                     doc["gravity.table.measured"]["rows"], derived, detail, digits=FIT_DIGITS)
 
 
 def check_torque_sign(doc: Doc) -> dict:
@@ -137,4 +137,5 @@ def check_torque_sign(doc: Doc) -> dict:
               + (f"; axes {hyp} are hypotheses (the right arm's signs are all hypotheses: no data)" if hyp else ""))
     derived = {"correct": "torque_sign of the model data", "choices": choices, "hypothesis_axes": hyp,
                "contradicted_axes": wrong, "model_torque_sign": {a: list(load_model(a).torque_sign) for a in ARMS}}
-    return make_item("sensors.torque_sign", {"section": SECTION}, "mismatch" if wrong else "match", rows, derived, detail)
+    return make_item("sensors.torque_sign", {"section": SECTION}, "mismatch" if wrong else "match", rows, derived, detail,
+                     digits=FIT_DIGITS)

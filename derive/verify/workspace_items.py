@@ -18,7 +18,7 @@ from derive.model.parse import ArmModel
 from derive.verify import document as docmod
 from derive.ik import workspace as ws
 from derive.symbolic.symbols import parameter_values
-from derive.verify.common import Doc, left_model, make_item, num
+from derive.verify.common import Doc, below, left_model, make_item
 
 WORKSPACE_TOLERANCE_M = 0.005
 ROUNDING_M = 0.0005
@@ -51,8 +51,10 @@ def _rounds_to(value: float, printed: str | float) -> bool:
     return round(value, decimals) == float(text)
 
 
-def _tiny(x: float) -> str:
-    return "< 1e-12" if abs(x) < 1e-12 else f"{x:.1e}"
+def _free_joints(q: Any) -> list[float | None]:
+    """``q`` (rad) with theta1 and theta2 as None: they do not change the distance (tested by the
+    invariance check), so the optimiser's or the grid's values for them are arbitrary, not results."""
+    return [None, None, *(float(v) for v in q[2:])]
 
 
 def _status(diff: float) -> str:
@@ -69,7 +71,7 @@ def _workspace_detail(which: str, opt: Any, printed: float, closed: float, w: di
     detail = (head + "; "
               f"exact {which} distance of the tool origin from the base origin within the limits: {opt.distance:.6f} m "
               f"at theta3 = {qdeg[2]} deg, theta4 = {qdeg[3]} deg (theta1, theta2 do not change it: max change "
-              f"{_tiny(max(w['invariance'].values()))} m over random redraws); printed {printed} m, difference "
+              f"{below(max(w['invariance'].values()), 1e-12, 'm')} over random redraws); printed {printed} m, difference "
               f"{diff * 1e3:+.2f} mm (match if within the printed rounding {ROUNDING_M * 1e3} mm, approximate within "
               f"{WORKSPACE_TOLERANCE_M * 1e3} mm); the printed closed form with its numbers gives {closed:.6f} m; "
               f"grid check {w['grid'][which].distance:.6f} m")
@@ -90,8 +92,8 @@ def check_workspace(item_id: str, doc: Doc) -> dict:
     closed = document_closed_form(it)
     qdeg = [round(math.degrees(v), 3) for v in opt.q]
     derived = {"correct": f"{opt.distance:.6f} m at theta3 = {qdeg[2]} deg, theta4 = {qdeg[3]} deg (any theta1, theta2)",
-               "distance_m": opt.distance, "q_rad": [num(v, 6) for v in opt.q],
-               "q_deg": qdeg, "grid_distance_m": grid.distance, "grid_q_rad": list(grid.q),
+               "distance_m": opt.distance, "q_rad": _free_joints(opt.q),
+               "q_deg": _free_joints(qdeg), "grid_distance_m": grid.distance, "grid_q_rad": _free_joints(grid.q),
                "grid_tolerance_m": w["grid_tolerance"], "invariance_m": w["invariance"],
                "document_closed_form_m": closed, "difference_m": opt.distance - printed,
                "document_closed_form_rounds_to_printed": _rounds_to(closed, it["value"])}

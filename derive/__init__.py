@@ -29,10 +29,17 @@ _EXPORTS = {
     "point_tool": "derive.ik.tool_pointing",
     "solve": "derive.ik.solve_pose",
     "solve_ik": "derive.ik.position",
+    "inverse_dynamics": "derive.numeric.dynamics",
+    "mass_matrix": "derive.numeric.dynamics",
+    "bias": "derive.numeric.dynamics",
+    "forward_dynamics": "derive.numeric.dynamics",
+    "gripper_joints": "derive.numeric.gripper",
+    "gripper_opening": "derive.numeric.gripper",
 }
 
 __all__ = ["ArmModel", "IKResult", "load_model", "fk", "where", "jacobian", "gravity_torque", "point",
-           "point_tool", "sensors", "solve", "solve_ik", "__version__"]
+           "point_tool", "sensors", "solve", "solve_ik", "inverse_dynamics", "mass_matrix", "bias",
+           "forward_dynamics", "gripper_joints", "gripper_opening", "__version__"]
 
 if TYPE_CHECKING:
     from derive.ik.position import IKResult, solve_ik
@@ -41,6 +48,8 @@ if TYPE_CHECKING:
     from derive.model.parse import ArmModel
     from derive.numeric import sensors
     from derive.numeric.api import fk, gravity_torque, jacobian, point, where
+    from derive.numeric.dynamics import bias, forward_dynamics, inverse_dynamics, mass_matrix
+    from derive.numeric.gripper import gripper_joints, gripper_opening
     from derive.symbolic.arms import load_model
 
 
@@ -57,4 +66,5 @@ def __getattr__(name: str) -> Any:
 
 
 def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(__all__))
+    """The public names (not this module's imports: ``annotations``, ``Any``, ``import_module``...)."""
+    return sorted(__all__)

@@ -42,3 +42,22 @@ def test_generated_code_is_refused_for_another_model():
 
 def test_numeric_mirror_map_is_the_proved_one():
     assert numeric_map(derive.load_model("left"), derive.load_model("right")) == mirror_map()
+
+
+@pytest.mark.parametrize("name", ("id", "bias", "M"))
+def test_generated_dynamics_equals_the_sympy_route(arm, name):
+    """derive.inverse_dynamics / bias / mass_matrix evaluate the generated code for the shipped model: the
+    same numbers as the SymPy expressions compiled for a copy of the model (equal content, other data
+    hash: the generated code is refused for it, so it takes the SymPy route)."""
+    import dataclasses
+
+    from derive.numeric import dynamics as nd
+
+    model = load_model(arm)
+    copy = dataclasses.replace(model, data_hash="not the shipped file")
+    assert generated.function(copy, "bias") is None and generated.function(model, "bias") is not None
+    rng = np.random.default_rng(7)
+    cols = [*rng.uniform(-1.5, 1.5, (4, 30)), *rng.uniform(-2, 2, (8, 30)), 0.35]
+    k = {"id": 12, "bias": 8, "M": 4}[name]
+    fast, slow = nd._compiled(model, name), nd._compiled(copy, name)
+    np.testing.assert_allclose(fast(*cols[:k], cols[-1]), slow(*cols[:k], cols[-1]), rtol=0, atol=1e-12)

@@ -172,6 +172,19 @@ BAD_DATA = [
     (_set(("gravity", "links"), "pan"), "gravity.links", "expected 4 body names"),
     (_set(("arms", "left", "dh", 0, "a"), 0), "arms.left.dh[0].a", "expected an expression string"),
     (_set(("bodies", "roll", "mass"), True), "bodies.roll.mass", "expected a number"),
+    # the inertia reading is required: a default would read a user's tensors wrongly without a word
+    (_pop(("inertia",)), "inertia", "missing field"),
+    (_pop(("inertia", "products")), "inertia.products", "missing field"),
+    (_set(("inertia", "reference"), "centre"), "inertia.reference", "expected one of"),
+    # actuator limits
+    (_pop(("actuators", "placeholder")), "actuators.placeholder", "missing field"),
+    (_set(("actuators", "placeholder"), "yes"), "actuators.placeholder", "true or false"),
+    (_set(("actuators", "effort_nm", 1), 0.0), "actuators.effort_nm[1]", "> 0"),
+    (_set(("actuators", "velocity_rad_s", 3), -2.0), "actuators.velocity_rad_s[3]", "> 0"),
+    (_set(("actuators", "jerk_rad_s3"), [1.0, 2.0]), "actuators.jerk_rad_s3", ""),
+    (_set(("actuators", "acceleration_rad_s2", 0), float("inf")), "actuators.acceleration_rad_s2[0]", ""),
+    (_set(("actuators", "effort_nm", 0), 3e4), "actuators.effort_nm[0]", "<= 10000"),
+    (_set(("actuators", "torque_nm"), [1.0] * 4), "actuators.torque_nm", "unknown key"),
 ]
 
 
@@ -427,3 +440,14 @@ def test_right_arm_that_is_no_mirror_names_the_table(tmp_path):
     assert derive.load_model("left", path).distances["d2"] == D["d2"]
     with pytest.raises(ValueError, match=r"arms\.right\.dh"):
         derive.load_model("right", path)
+
+
+def test_a_file_without_actuators_gets_the_placeholders_marked_as_such(raw):
+    """[actuators] is optional: without it the limits are the placeholders, flagged as placeholders."""
+    from derive.model.parse import ACTUATOR_PLACEHOLDERS
+
+    bare = copy.deepcopy(raw)
+    del bare["actuators"]
+    acts = parse_model_data(bare)["actuators"]
+    assert acts["placeholder"] is True
+    assert {k: acts[k] for k in ACTUATOR_PLACEHOLDERS} == ACTUATOR_PLACEHOLDERS

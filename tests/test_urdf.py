@@ -13,7 +13,7 @@ import pytest
 import sympy as sp
 
 import derive
-from derive.emit.urdf import EFFORT_PLACEHOLDER_NM, MOUNT_Y_M, URDF_FILES, render_both, render_urdf, urdf_texts
+from derive.emit.urdf import MOUNT_Y_M, URDF_FILES, render_both, render_urdf, urdf_texts
 from derive.numeric import api as numeric
 from derive.symbolic import kinematics
 from derive.symbolic.inertia import com_tensor
@@ -103,9 +103,8 @@ def test_geometry_names_and_placeholders():
         assert len(shaped) >= 7 * (2 if name == "ade_arms.urdf" else 1)
         names = [e.get("name") for e in robot.findall("link") + robot.findall("joint")]
         assert len(names) == len(set(names))
-        assert "UNKNOWN" in text and "PLACEHOLDER" in text
-        for lim in robot.iter("limit"):
-            assert float(lim.get("effort")) == EFFORT_PLACEHOLDER_NM
+        assert "PLACEHOLDERS" in text  # the shipped actuator limits are placeholders, and say so
+        assert_limits_are_the_models(robot, name)
     left = {e.get("name") for e in ET.fromstring(texts["ade_left.urdf"]).iter() if e.tag in ("link", "joint")}
     right = {e.get("name") for e in ET.fromstring(texts["ade_right.urdf"]).iter() if e.tag in ("link", "joint")}
     assert not left & right
@@ -179,3 +178,38 @@ def test_kdl_fk_and_jacobian(arm, kdl_check, tmp_path):
     assert rows.shape == (200, 12 + 24)
     np.testing.assert_allclose(rows[:, :12].reshape(-1, 3, 4), derive.where(qs, arm)[:, :3, :], atol=1e-12, rtol=0)
     np.testing.assert_allclose(rows[:, 12:].reshape(-1, 6, 4), derive.jacobian(qs, arm), atol=1e-12, rtol=0)
+
+
+def assert_limits_are_the_models(robot: ET.Element, name: str, model_path=None) -> None:
+    """Every revolute joint of a URDF carries its model's limits: position (rad) and the actuators'
+    effort (N*m) and velocity (rad/s), arm joints and finger joints."""
+    arms = ["left", "right"] if name == "ade_arms.urdf" else [name[len("ade_"):-len(".urdf")]]
+    seen = 0
+    for arm in arms:
+        m = derive.load_model(arm, model_path)
+        want = {f"{arm}_{j}_joint": (m.q_min[i], m.q_max[i], m.effort_max[i], m.velocity_max[i])
+                for i, j in enumerate(("pan", "tilt", "roll", "elbow"))}
+        want |= {f"{arm}_{f}_joint": (m.gripper_min[k], m.gripper_max[k], m.gripper_effort_max, m.gripper_velocity_max)
+                 for k, f in enumerate(("finger_upper", "finger_lower"))}
+        for joint in robot.iter("joint"):
+            if joint.get("name") in want:
+                lim = joint.find("limit")
+                have = tuple(float(lim.get(k)) for k in ("lower", "upper", "effort", "velocity"))
+                assert have == pytest.approx(want[joint.get("name")], rel=1e-14, abs=1e-15), joint.get("name")
+                seen += 1
+    assert seen == 6 * len(arms)
+
+
+def test_actuator_limits_come_from_the_model_file(tmp_path):
+    """A model file with the motors' ratings: the URDF carries them, and no placeholder warning."""
+    text = (Path(derive.__file__).parent / "model" / "data" / "model.toml").read_text(encoding="utf-8")
+    text = text.replace("placeholder = true", "placeholder = false").replace(
+        "effort_nm = [30.0, 30.0, 30.0, 30.0]", "effort_nm = [11.0, 22.0, 8.5, 6.25]").replace(
+        "velocity_rad_s = [2.0, 2.0, 2.0, 2.0]", "velocity_rad_s = [1.5, 1.25, 3.0, 3.5]").replace(
+        "gripper_effort_nm = 1.0", "gripper_effort_nm = 0.75")
+    path = tmp_path / "rated.toml"
+    path.write_text(text, encoding="utf-8")
+    for name, urdf in urdf_texts(path).items():
+        assert "placeholder" not in urdf.lower()
+        assert_limits_are_the_models(ET.fromstring(urdf), name, path)
+    assert derive.load_model("right", path).effort_max == (11.0, 22.0, 8.5, 6.25)

@@ -125,11 +125,26 @@ def constants(arm: str | ArmModel) -> list[Constant]:
     model = resolve(arm)
     arm = model.arm
     values = parameter_values(model)
-    out = [Constant(const_name(arm, s), f"ADE_R({values[s]!r})", _symbol_source(arm, s)) for s in model_symbols()]
+    return [Constant(const_name(arm, s), f"ADE_R({values[s]!r})", _symbol_source(arm, s)) for s in model_symbols()]
+
+
+#: The actuator limits of the header: (macro suffix, ArmModel field, unit).
+ACTUATOR_MACROS = (("EFFORT_MAX", "effort_max", "N*m"), ("VELOCITY_MAX", "velocity_max", "rad/s"),
+                   ("ACCEL_MAX", "acceleration_max", "rad/s^2"), ("JERK_MAX", "jerk_max", "rad/s^3"))
+
+
+def public_constants(model: ArmModel) -> list[Constant]:
+    """The model numbers ade_arm.h exposes to callers, per joint: the joint limits (rad) and the
+    actuator limits of the model file's [actuators] table (magnitudes, both directions)."""
+    arm, out = model.arm.upper(), []
+    source = "placeholder of the model file" if model.actuator_placeholder else "the model file's [actuators]"
     for i in range(4):
         for kind, lim in (("MIN", model.q_min), ("MAX", model.q_max)):
-            out.append(Constant(f"ADE_{arm.upper()}_Q{i + 1}_{kind}", f"ADE_R({lim[i]!r})",
+            out.append(Constant(f"ADE_{arm}_Q{i + 1}_{kind}", f"ADE_REAL({lim[i]!r})",
                                 f"rad, joint {i + 1} {kind.lower()} limit, 'Limitations des axes' (p. 5)"))
+        for suffix, field, unit in ACTUATOR_MACROS:
+            out.append(Constant(f"ADE_{arm}_Q{i + 1}_{suffix}", f"ADE_REAL({getattr(model, field)[i]!r})",
+                                f"{unit}, joint {i + 1}, {source}"))
     return out
 
 
@@ -409,6 +424,9 @@ def spec(models: Models | None = None, model_file: str = SHIPPED_FILE) -> dict[s
         "model_file": model_file,
         "data_hash": ", ".join(hashes),
         "constants": [{"name": a, "upper": a.upper(), "constants": constants(models[a])} for a in ARMS],
+        "public_constants": [{"name": a, "upper": a.upper(), "constants": public_constants(models[a])} for a in ARMS],
+        "model_sha256": hashes[0] if len(hashes) == 1 else ", ".join(hashes),
+        "actuator_placeholder": int(any(models[a].actuator_placeholder for a in ARMS)),
         "arm": arm_spec(models["left"]),
         "mirror": mirror_spec(models),
         **{name.replace(".", "_"): (TEMPLATE_DIR / name).read_text(encoding="utf-8") for name in HAND_WRITTEN_C},

@@ -27,15 +27,16 @@ import sympy as sp
 from sympy.printing.pycode import PythonCodePrinter
 
 from derive.model.parse import ARMS, ArmModel
+from derive.symbolic import dynamics as dyn
 from derive.symbolic import gravity as grav
 from derive.symbolic import kinematics as kin
 from derive.symbolic import pointing as pnt
 from derive.ik.position import analytic_expr
 from derive.symbolic.arms import load_model
-from derive.symbolic.symbols import PAYLOAD, Q, parameter_values
+from derive.symbolic.symbols import PAYLOAD, Q
 
 #: Bump when the generated Python changes for a reason other than the model data.
-GENERATOR_VERSION = "python-1"
+GENERATOR_VERSION = "python-2"
 OUTPUT = Path("python") / "ade_model.py"
 #: name -> (the expression's builder, its input symbols in order, the input names of the signature)
 FUNCTIONS = {
@@ -47,7 +48,12 @@ FUNCTIONS = {
     "point1": (lambda arm: sp.Matrix(pnt.pointing(arm)[1]), pnt.TARGET, ("target",)),
     "point2": (lambda arm: sp.Matrix(pnt.pointing(arm)[2]), pnt.TARGET, ("target",)),
     "simplified_ik": (analytic_expr, pnt.TARGET, ("target",)),
+    "inverse_dynamics": (dyn.inverse_dynamics, tuple(Q) + dyn.QD + dyn.QDD + (PAYLOAD,), ("q", "qd", "qdd", "payload_kg")),
+    "mass_matrix": (dyn.mass_matrix, tuple(Q) + (PAYLOAD,), ("q", "payload_kg")),
+    "bias": (dyn.bias, tuple(Q) + dyn.QD + (PAYLOAD,), ("q", "qd", "payload_kg")),
 }
+#: The inputs that are one number; every other input is a vector (q, qd, qdd: 4 entries, target: 3).
+SCALAR_INPUTS = ("payload_kg",)
 
 
 class _Printer(PythonCodePrinter):
@@ -78,15 +84,16 @@ def _function_source(arm: ArmModel, name: str) -> str:
     substituted, common subexpressions first, returning the entries row-major as a tuple."""
     build, symbols, names = FUNCTIONS[name]
     expr = build(arm)
-    flat = [e.xreplace(parameter_values(arm)) for e in expr]
+    flat = [e.xreplace(dyn.dynamics_values(arm)) for e in expr]  # every model number (inertias included)
     subs, reduced = sp.cse(flat, symbols=sp.numbered_symbols("x"), order="canonical")
     p = _Printer({"fully_qualified_modules": True, "standard": "python3"})
     lines = [f"def {name}_{arm.arm}({', '.join(names)}, m):",
              f'    """{name} of the {arm.arm} arm: {expr.shape[0]}x{expr.shape[1]} entries, row-major."""']
-    unpack = [(s, f"{names[0]}[{i}]") for i, s in enumerate(symbols[:len(symbols) - (len(names) - 1)])]
-    lines += [f"    {s} = {src}" for s, src in unpack]
-    if len(names) == 2:
-        lines.append(f"    {symbols[-1]} = {names[1]}")
+    rest = list(symbols)
+    for arg in names:  # the symbols in order: a vector input takes its entries, a scalar one symbol
+        count = 1 if arg in SCALAR_INPUTS else (3 if arg == "target" else 4)
+        taken, rest = rest[:count], rest[count:]
+        lines += [f"    {taken[0]} = {arg}"] if arg in SCALAR_INPUTS else [f"    {s} = {arg}[{i}]" for i, s in enumerate(taken)]
     lines += [f"    {s} = {p.doprint(e)}" for s, e in subs]
     lines.append("    return (" + ", ".join(p.doprint(e) for e in reduced) + ",)")
     return "\n".join(lines)
@@ -97,14 +104,16 @@ def render(models: dict[str, ArmModel], model_file: str) -> str:
     sha = models["left"].data_hash
     shapes = {name: tuple(FUNCTIONS[name][0](models["left"]).shape) for name in FUNCTIONS}
     head = [
-        '"""ade_model.py -- the ADE arms\' numeric model as straight-line Python (fk, where, jacobians, gravity, pointing).',
+        '"""ade_model.py -- the ADE arms\' numeric model as straight-line Python (fk, where, jacobians, gravity, pointing,',
+        "dynamics).",
         "",
         "GENERATED FILE -- do not edit. Regenerate with `derive all` (derive/emit/numpy_code.py).",
         f"Model data ({model_file}) sha256: {sha}",
         "",
         "Every function takes its inputs and a math namespace m (NumPy-like: sin, cos, atan2, acos, sqrt, pi;",
         "or casadi) and returns the entries of its matrix row-major (SHAPES). q = (theta1..theta4) in rad,",
-        "lengths in m, torques in N*m (holding torque tau = dV/dq), payload in kg, target in m (base frame).",
+        "lengths in m, torques in N*m (holding torque tau = dV/dq), payload in kg, target in m (base frame);",
+        "dynamics: qd rad/s, qdd rad/s^2, tau = M(q) qdd + C(q, qd) qd + g(q) N*m, M kg*m^2.",
         '"""',
         "",
         f"MODEL_SHA256 = {sha!r}",

@@ -28,10 +28,6 @@ from derive.symbolic.inertia import com_tensor, link_bodies
 
 TEMPLATES = templates_dir()
 GENERATOR_VERSION = "derive-urdf 2"
-#: Effort (N*m) and velocity (rad/s) limits: NOT in the document, but URDF requires them. These are
-#: placeholders that a user must replace with the actuators' values; the URDF marks every one.
-EFFORT_PLACEHOLDER_NM = 30.0
-VELOCITY_PLACEHOLDER_RAD_S = 2.0
 #: Mounting of the two arms on the common body frame (ade_arms.urdf): each base frame has the body's
 #: orientation, the left one at +MOUNT_Y_M along the body y axis, the right one at -MOUNT_Y_M (the
 #: arms are mirror images through the body's x-z plane, which is their sagittal mirror plane,
@@ -141,16 +137,17 @@ def arm_elements(model: ArmModel, prefix: str) -> tuple[list[dict], list[dict]]:
     bodies = ["shoulder_fixed", *link_bodies(model)]
     links = [{"name": prefix + n, "inertial": _inertial(model, b), "geometry": geo[n]} for n, b in zip(names, bodies)]
     links += [{"name": prefix + n, "inertial": None, "geometry": geo[n]} for n in (*FINGERS, "tool")]
-    limit = {"effort": _num(EFFORT_PLACEHOLDER_NM), "velocity": _num(VELOCITY_PLACEHOLDER_RAD_S)}
     joints = [
         {"name": f"{prefix}{JOINTS[i]}_joint", "type": "revolute", "parent": prefix + names[i], "child": prefix + names[i + 1],
-         **_origin(dh_origin(model, i)), "lower": _num(model.q_min[i]), "upper": _num(model.q_max[i]), **limit}
+         **_origin(dh_origin(model, i)), "lower": _num(model.q_min[i]), "upper": _num(model.q_max[i]),
+         "effort": _num(model.effort_max[i]), "velocity": _num(model.velocity_max[i])}
         for i in range(4)
     ]
     for k, finger in enumerate(FINGERS):
         joints.append({"name": f"{prefix}{finger}_joint", "type": "revolute", "parent": prefix + "link4",
                        "child": prefix + finger, **_origin(fixed_transform(model, finger)),
-                       "lower": _num(model.gripper_min[k]), "upper": _num(model.gripper_max[k]), **limit})
+                       "lower": _num(model.gripper_min[k]), "upper": _num(model.gripper_max[k]),
+                       "effort": _num(model.gripper_effort_max), "velocity": _num(model.gripper_velocity_max)})
     joints.append({"name": f"{prefix}tool_joint", "type": "fixed", "parent": prefix + "link4", "child": prefix + "tool",
                    **_origin(fixed_transform(model, "tool"))})
     return links, joints
@@ -165,7 +162,7 @@ def urdf_context(model: ArmModel) -> dict:
     """Links and joints of one arm (prefix ``<arm>_``) for the template."""
     links, joints = arm_elements(model, f"{model.arm}_")
     return {"robot": f"ade_{model.arm}_arm", "arms": model.arm, "links": links, "joints": joints, "banner": _banner([model]),
-            "effort": _num(EFFORT_PLACEHOLDER_NM), "velocity": _num(VELOCITY_PLACEHOLDER_RAD_S), "mount": None}
+            "placeholder": model.actuator_placeholder, "mount": None}
 
 
 def both_context(mount_y_m: float = MOUNT_Y_M, model_path: str | Path | None = None) -> dict:
@@ -181,7 +178,7 @@ def both_context(mount_y_m: float = MOUNT_Y_M, model_path: str | Path | None = N
         links += l
         joints += j
     return {"robot": "ade_arms", "arms": "left and right", "links": links, "joints": joints, "banner": _banner(models),
-            "effort": _num(EFFORT_PLACEHOLDER_NM), "velocity": _num(VELOCITY_PLACEHOLDER_RAD_S), "mount": _num(mount_y_m)}
+            "placeholder": any(m.actuator_placeholder for m in models), "mount": _num(mount_y_m)}
 
 
 def _render(context: dict) -> str:

@@ -33,9 +33,9 @@ DISTANCE_NAMES = ("d2", "d3", "a3", "d4")
 #: The bodies of [bodies]: the links (URDF, gravity), the fingers and the document's two checks.
 BODY_NAMES = ("shoulder_fixed", "pan", "tilt", "roll", "forearm", "forearm_with_gripper", "finger_lower",
               "finger_upper", "gripper_block")
-TOP_LEVEL = ("schema", "distances", "arms", "gripper", "frames", "bodies", "gravity", "sensors")
+TOP_LEVEL = ("schema", "distances", "arms", "gripper", "frames", "bodies", "inertia", "gravity", "sensors")
 #: Optional top-level tables.
-OPTIONAL_TOP_LEVEL = ("inertia",)
+OPTIONAL_TOP_LEVEL = ("actuators",)
 _INERTIA_KEYS = ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
 
 Vec3 = tuple[float, float, float]
@@ -107,8 +107,18 @@ class ArmModel:
     torque_offset_units: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
     #: How Body.inertia (as printed) is read: about "com" or "frame_origin"; printed products are the
     #: tensor's entries ("tensor") or +integral(x y dm) ("integral"). derive.symbolic.inertia applies it.
-    inertia_reference: str = "com"
-    inertia_products: str = "tensor"
+    inertia_reference: str = "frame_origin"
+    inertia_products: str = "integral"
+    #: Actuator limits per joint (magnitudes, both directions): effort N*m, velocity rad/s,
+    #: acceleration rad/s^2, jerk rad/s^3; the fingers' effort and velocity. ``actuator_placeholder``:
+    #: the numbers are placeholders (the document gives no motor data), not the motors' ratings.
+    effort_max: tuple[float, float, float, float] = (30.0, 30.0, 30.0, 30.0)
+    velocity_max: tuple[float, float, float, float] = (2.0, 2.0, 2.0, 2.0)
+    acceleration_max: tuple[float, float, float, float] = (10.0, 10.0, 10.0, 10.0)
+    jerk_max: tuple[float, float, float, float] = (100.0, 100.0, 100.0, 100.0)
+    gripper_effort_max: float = 1.0
+    gripper_velocity_max: float = 2.0
+    actuator_placeholder: bool = True
 
     @cached_property
     def key(self) -> tuple:
@@ -285,15 +295,52 @@ INERTIA_PRODUCTS = ("tensor", "integral")
 
 
 def _parse_inertia_convention(raw: Mapping[str, Any]) -> tuple[str, str]:
-    """The optional [inertia] table: (reference, products); absent means ("com", "tensor")."""
-    table = ck.table(raw.get("inertia", {}), "inertia", (), ("reference", "products"))
-    ref = table.get("reference", "com")
-    prod = table.get("products", "tensor")
+    """The [inertia] table: (reference, products), both required: how the printed tensors are read is
+    physics, and a default would read a user's numbers wrongly without a word."""
+    table = ck.table(raw["inertia"], "inertia", ("reference", "products"))
+    ref, prod = table["reference"], table["products"]
     if ref not in INERTIA_REFERENCES:
         raise ck.fail("inertia.reference", f"expected one of {INERTIA_REFERENCES}, got {ref!r}")
     if prod not in INERTIA_PRODUCTS:
         raise ck.fail("inertia.products", f"expected one of {INERTIA_PRODUCTS}, got {prod!r}")
     return ref, prod
+
+
+#: [actuators] when the file has none: PLACEHOLDERS (the document gives no motor data), marked as such
+#: in every emitted file. Per joint: effort N*m, velocity rad/s, acceleration rad/s^2, jerk rad/s^3.
+ACTUATOR_PLACEHOLDERS = {"effort_nm": (30.0,) * 4, "velocity_rad_s": (2.0,) * 4,
+                         "acceleration_rad_s2": (10.0,) * 4, "jerk_rad_s3": (100.0,) * 4,
+                         "gripper_effort_nm": 1.0, "gripper_velocity_rad_s": 2.0}
+_ACTUATOR_VECTORS = ("effort_nm", "velocity_rad_s", "acceleration_rad_s2", "jerk_rad_s3")
+#: Largest accepted actuator limit of each kind (a unit slip guard, like MAX_LENGTH_M).
+MAX_ACTUATOR = {"effort_nm": 1e4, "velocity_rad_s": 1e3, "acceleration_rad_s2": 1e5, "jerk_rad_s3": 1e7,
+                "gripper_effort_nm": 1e4, "gripper_velocity_rad_s": 1e3}
+
+
+def _actuator_limit(value: Any, field: str, key: str) -> float:
+    x = ck.real(value, field)
+    if not 0.0 < x <= MAX_ACTUATOR[key]:
+        raise ck.fail(field, f"an actuator limit is > 0 and <= {MAX_ACTUATOR[key]:g}, got {value!r}")
+    return x
+
+
+def _parse_actuators(raw: Mapping[str, Any]) -> dict[str, Any]:
+    """The optional [actuators] table: per-joint limits (both arms: they are magnitudes, which the
+    mirror keeps) and ``placeholder`` (required in the table: does it hold the motors' ratings?).
+    Absent: ACTUATOR_PLACEHOLDERS, placeholder = true."""
+    if "actuators" not in raw:
+        return {**ACTUATOR_PLACEHOLDERS, "placeholder": True}
+    t = ck.table(raw["actuators"], "actuators", ("placeholder", *ACTUATOR_PLACEHOLDERS))
+    if not isinstance(t["placeholder"], bool):
+        raise ck.fail("actuators.placeholder", f"expected true or false, got {t['placeholder']!r}")
+    out: dict[str, Any] = {"placeholder": t["placeholder"]}
+    for key in ACTUATOR_PLACEHOLDERS:
+        field = f"actuators.{key}"
+        if key in _ACTUATOR_VECTORS:
+            out[key] = ck.vector(t[key], 4, field, lambda v, f, k=key: _actuator_limit(v, f, k))
+        else:
+            out[key] = _actuator_limit(t[key], field, key)
+    return out
 
 
 def _check_inertias(bodies: Mapping[str, Body], convention: tuple[str, str]) -> None:
@@ -341,6 +388,7 @@ def parse_model_data(raw: Mapping[str, Any], data_hash: str = "") -> dict[str, A
         "direction": direction,
         "links": links,
         **_parse_sensors(raw),
+        "actuators": _parse_actuators(raw),
         "hash": data_hash,
         "inertia_convention": convention,
     }
@@ -389,6 +437,13 @@ def arm_model(arm: str, p: Mapping[str, Any], frames: Mapping[str, FixedFrame], 
         torque_offset_units=p["torque_offset_units"][arm],
         inertia_reference=p["inertia_convention"][0],
         inertia_products=p["inertia_convention"][1],
+        effort_max=p["actuators"]["effort_nm"],
+        velocity_max=p["actuators"]["velocity_rad_s"],
+        acceleration_max=p["actuators"]["acceleration_rad_s2"],
+        jerk_max=p["actuators"]["jerk_rad_s3"],
+        gripper_effort_max=p["actuators"]["gripper_effort_nm"],
+        gripper_velocity_max=p["actuators"]["gripper_velocity_rad_s"],
+        actuator_placeholder=p["actuators"]["placeholder"],
     )
 
 

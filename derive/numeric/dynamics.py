@@ -1,7 +1,9 @@
 """NumPy evaluation of the rigid-body dynamics (derive.symbolic.dynamics), batched like derive.numeric.api.
 
-q, qd, qdd, tau: shape (4,) or (N, 4) (rad, rad/s, rad/s^2, N*m); payload_kg >= 0 at the tool origin.
-Bad shapes, non-finite values or a negative payload: ValueError.
+q, qd, qdd, tau: shape (4,) or (N, 4) (rad, rad/s, rad/s^2, N*m); payload_kg >= 0, a point mass at the
+tool origin. Bad shapes, non-finite values or a negative payload: ValueError. As in derive.numeric.api,
+the shipped model evaluates the committed generated code (no SymPy at call time); another model
+compiles its SymPy expressions once.
 """
 
 from __future__ import annotations
@@ -9,19 +11,35 @@ from __future__ import annotations
 import numpy as np
 
 from derive.model.parse import ArmModel
+from derive.numeric import generated
 from derive.numeric.api import ArrayFn, as_joint_array, compile_with_values
 from derive.numeric.inputs import payload as _payload
-from derive.symbolic import dynamics as dyn
 from derive.symbolic.arms import per_model, resolve
-from derive.symbolic.symbols import PAYLOAD, Q
 
-_SOURCES = {"id": dyn.inverse_dynamics, "bias": dyn.bias, "M": dyn.mass_matrix}
-_ARGS = {"id": Q + dyn.QD + dyn.QDD + (PAYLOAD,), "bias": Q + dyn.QD + (PAYLOAD,), "M": Q + (PAYLOAD,)}
+#: short name -> the generated function's name (derive.emit.numpy_code); its vector inputs
+_GENERATED = {"id": ("inverse_dynamics", 3), "bias": ("bias", 2), "M": ("mass_matrix", 1)}
 
 
 @per_model
 def _compiled(arm: ArmModel, name: str) -> ArrayFn:
-    return compile_with_values(_SOURCES[name](arm), _ARGS[name], dyn.dynamics_values(arm))
+    """f(*columns, payload) -> (N, rows, cols): the generated code for the shipped model, else the SymPy
+    expression compiled for ``arm`` (SymPy imported then)."""
+    fn_name, vectors = _GENERATED[name]
+    fn = generated.function(arm, fn_name)
+    if fn is not None:
+        def evaluate(*cols: np.ndarray) -> np.ndarray:
+            groups = [np.asarray(cols[4 * k:4 * k + 4], dtype=float) for k in range(vectors)]
+            entries = fn(*groups, cols[-1], generated.NUMPY)
+            n = groups[0].shape[1]
+            return np.stack([np.broadcast_to(np.asarray(e, dtype=float), (n,)) for e in entries], axis=-1).reshape(
+                (n, *generated.shape(fn_name)))
+        return evaluate
+    from derive.symbolic import dynamics as dyn
+    from derive.symbolic.symbols import PAYLOAD, Q
+
+    sources = {"id": (dyn.inverse_dynamics, Q + dyn.QD + dyn.QDD), "bias": (dyn.bias, Q + dyn.QD), "M": (dyn.mass_matrix, Q)}
+    build, args = sources[name]
+    return compile_with_values(build(arm), tuple(args) + (PAYLOAD,), dyn.dynamics_values(arm))
 
 
 def _batch(*named: tuple[object, str]) -> tuple[list[np.ndarray], bool]:

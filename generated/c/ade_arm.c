@@ -3,7 +3,7 @@
  *
  * GENERATED FILE -- do not edit. Regenerate with `derive all` (templates/c/ade_arm.c.j2).
  * Generator: derive 0.1.0 / codegen c-4
- * Model data (derive/model/data/model.toml) sha256: ebaefc23cfe5b312d2d2f5c89bc836944f0d140ca80da9a9e72098f93368a729
+ * Model data (derive/model/data/model.toml) sha256: c3988c34094467a24d8bdbca9296e3cb77f679cffbbabd4194c16bda0d0beb41
  *
  * Expression bodies: the SymPy expressions of derive.symbolic.kinematics, derive.symbolic.gravity and derive.symbolic.pointing
  * after common-subexpression elimination (sympy.cse); t<n> are the shared subexpressions, s<i> / c<i>
@@ -79,14 +79,6 @@
 #define ADE_LEFT_C_FOREARM_Y (ADE_R(0.16211087)) /* m, COM of the forearm link in its frame, 'Proprietes de masse' 'Avant bras (avec la pince)' p. 27 */
 #define ADE_LEFT_C_FOREARM_Z (ADE_R(0.00670877)) /* m, COM of the forearm link in its frame, 'Proprietes de masse' 'Avant bras (avec la pince)' p. 27 */
 #define ADE_LEFT_G (ADE_R(9.81)) /* m/s^2, 'Compensation de gravite' (p. 17) */
-#define ADE_LEFT_Q1_MIN (ADE_R(-1.5707963267948966)) /* rad, joint 1 min limit, 'Limitations des axes' (p. 5) */
-#define ADE_LEFT_Q1_MAX (ADE_R(1.5707963267948966)) /* rad, joint 1 max limit, 'Limitations des axes' (p. 5) */
-#define ADE_LEFT_Q2_MIN (ADE_R(-1.5707963267948966)) /* rad, joint 2 min limit, 'Limitations des axes' (p. 5) */
-#define ADE_LEFT_Q2_MAX (ADE_R(3.141592653589793)) /* rad, joint 2 max limit, 'Limitations des axes' (p. 5) */
-#define ADE_LEFT_Q3_MIN (ADE_R(-1.5707963267948966)) /* rad, joint 3 min limit, 'Limitations des axes' (p. 5) */
-#define ADE_LEFT_Q3_MAX (ADE_R(1.5707963267948966)) /* rad, joint 3 max limit, 'Limitations des axes' (p. 5) */
-#define ADE_LEFT_Q4_MIN (ADE_R(-0.7504915783575616)) /* rad, joint 4 min limit, 'Limitations des axes' (p. 5) */
-#define ADE_LEFT_Q4_MAX (ADE_R(1.3962634015954636)) /* rad, joint 4 max limit, 'Limitations des axes' (p. 5) */
 
 /* ==== Model constants, right arm (SI units; source: derive/model/data/model.toml) ==== */
 #define ADE_RIGHT_D2 (ADE_R(0.09471141)) /* m, 'Distance entre le repere 1 et le repere 2' (p. 32-34) */
@@ -119,14 +111,6 @@
 #define ADE_RIGHT_C_FOREARM_Y (ADE_R(0.16211087)) /* m, COM of the forearm link in its frame, 'Proprietes de masse' 'Avant bras (avec la pince)' p. 27 -- right arm: sagittal mirror of the left value (derive/symbolic/mirror.py) */
 #define ADE_RIGHT_C_FOREARM_Z (ADE_R(-0.00670877)) /* m, COM of the forearm link in its frame, 'Proprietes de masse' 'Avant bras (avec la pince)' p. 27 -- right arm: sagittal mirror of the left value (derive/symbolic/mirror.py) */
 #define ADE_RIGHT_G (ADE_R(9.81)) /* m/s^2, 'Compensation de gravite' (p. 17) */
-#define ADE_RIGHT_Q1_MIN (ADE_R(-1.5707963267948966)) /* rad, joint 1 min limit, 'Limitations des axes' (p. 5) */
-#define ADE_RIGHT_Q1_MAX (ADE_R(1.5707963267948966)) /* rad, joint 1 max limit, 'Limitations des axes' (p. 5) */
-#define ADE_RIGHT_Q2_MIN (ADE_R(-1.5707963267948966)) /* rad, joint 2 min limit, 'Limitations des axes' (p. 5) */
-#define ADE_RIGHT_Q2_MAX (ADE_R(3.141592653589793)) /* rad, joint 2 max limit, 'Limitations des axes' (p. 5) */
-#define ADE_RIGHT_Q3_MIN (ADE_R(-1.5707963267948966)) /* rad, joint 3 min limit, 'Limitations des axes' (p. 5) */
-#define ADE_RIGHT_Q3_MAX (ADE_R(1.5707963267948966)) /* rad, joint 3 max limit, 'Limitations des axes' (p. 5) */
-#define ADE_RIGHT_Q4_MIN (ADE_R(-0.7504915783575616)) /* rad, joint 4 min limit, 'Limitations des axes' (p. 5) */
-#define ADE_RIGHT_Q4_MAX (ADE_R(1.3962634015954636)) /* rad, joint 4 max limit, 'Limitations des axes' (p. 5) */
 
 /* ==== Sagittal mirror (derive/mirror.py; every relation checked at generation time against the
  * right arm's own SymPy expressions by derive.emit.codegen.mirror_spec) ====

@@ -3,7 +3,7 @@
  *
  * GENERATED FILE -- do not edit. Regenerate with `derive all` (templates/c/ade_arm.h.j2).
  * Generator: derive 0.1.0 / codegen c-4
- * Model data (derive/model/data/model.toml) sha256: ebaefc23cfe5b312d2d2f5c89bc836944f0d140ca80da9a9e72098f93368a729
+ * Model data (derive/model/data/model.toml) sha256: c3988c34094467a24d8bdbca9296e3cb77f679cffbbabd4194c16bda0d0beb41
  *
  * C99; needs only <math.h> (libm). No heap, no I/O, no global mutable state, re-entrant,
  * bounded loops, no recursion.
@@ -36,6 +36,78 @@ typedef double ade_real;
 #endif
 
 typedef enum { ADE_LEFT = 0, ADE_RIGHT = 1 } ade_arm;
+
+/* ---- Model numbers a caller needs (from the model file; docs/model-file.md) ----
+ * ADE_REAL(x): the literal x in the library's precision (x##f when ADE_SINGLE_PRECISION is defined). */
+#ifdef ADE_SINGLE_PRECISION
+#define ADE_REAL(x) x##f
+#else
+#define ADE_REAL(x) x
+#endif
+
+/* sha256 of the model file this library was generated from, so a firmware can report which model it
+ * carries (the same digest as the header comment above and `derive.load_model(...).data_hash`). */
+#define ADE_MODEL_SHA256 "c3988c34094467a24d8bdbca9296e3cb77f679cffbbabd4194c16bda0d0beb41"
+
+/* 1: the actuator limits below are the model file's PLACEHOLDERS (the document gives no motor data:
+ * they are not motor ratings); 0: the model file gives the motors' values. */
+#define ADE_ACTUATOR_LIMITS_PLACEHOLDER 1
+
+/* left arm, per joint i = 1..4 (pan, tilt, roll, elbow): joint limits ADE_LEFT_Qi_MIN/_MAX (rad,
+ * bounds included by ade_check_limits) and actuator limits (magnitudes, both directions): effort
+ * _EFFORT_MAX (N*m), velocity _VELOCITY_MAX (rad/s), acceleration _ACCEL_MAX (rad/s^2), jerk _JERK_MAX (rad/s^3). */
+#define ADE_LEFT_Q1_MIN (ADE_REAL(-1.5707963267948966)) /* rad, joint 1 min limit, 'Limitations des axes' (p. 5) */
+#define ADE_LEFT_Q1_MAX (ADE_REAL(1.5707963267948966)) /* rad, joint 1 max limit, 'Limitations des axes' (p. 5) */
+#define ADE_LEFT_Q1_EFFORT_MAX (ADE_REAL(30.0)) /* N*m, joint 1, placeholder of the model file */
+#define ADE_LEFT_Q1_VELOCITY_MAX (ADE_REAL(2.0)) /* rad/s, joint 1, placeholder of the model file */
+#define ADE_LEFT_Q1_ACCEL_MAX (ADE_REAL(10.0)) /* rad/s^2, joint 1, placeholder of the model file */
+#define ADE_LEFT_Q1_JERK_MAX (ADE_REAL(100.0)) /* rad/s^3, joint 1, placeholder of the model file */
+#define ADE_LEFT_Q2_MIN (ADE_REAL(-1.5707963267948966)) /* rad, joint 2 min limit, 'Limitations des axes' (p. 5) */
+#define ADE_LEFT_Q2_MAX (ADE_REAL(3.141592653589793)) /* rad, joint 2 max limit, 'Limitations des axes' (p. 5) */
+#define ADE_LEFT_Q2_EFFORT_MAX (ADE_REAL(30.0)) /* N*m, joint 2, placeholder of the model file */
+#define ADE_LEFT_Q2_VELOCITY_MAX (ADE_REAL(2.0)) /* rad/s, joint 2, placeholder of the model file */
+#define ADE_LEFT_Q2_ACCEL_MAX (ADE_REAL(10.0)) /* rad/s^2, joint 2, placeholder of the model file */
+#define ADE_LEFT_Q2_JERK_MAX (ADE_REAL(100.0)) /* rad/s^3, joint 2, placeholder of the model file */
+#define ADE_LEFT_Q3_MIN (ADE_REAL(-1.5707963267948966)) /* rad, joint 3 min limit, 'Limitations des axes' (p. 5) */
+#define ADE_LEFT_Q3_MAX (ADE_REAL(1.5707963267948966)) /* rad, joint 3 max limit, 'Limitations des axes' (p. 5) */
+#define ADE_LEFT_Q3_EFFORT_MAX (ADE_REAL(30.0)) /* N*m, joint 3, placeholder of the model file */
+#define ADE_LEFT_Q3_VELOCITY_MAX (ADE_REAL(2.0)) /* rad/s, joint 3, placeholder of the model file */
+#define ADE_LEFT_Q3_ACCEL_MAX (ADE_REAL(10.0)) /* rad/s^2, joint 3, placeholder of the model file */
+#define ADE_LEFT_Q3_JERK_MAX (ADE_REAL(100.0)) /* rad/s^3, joint 3, placeholder of the model file */
+#define ADE_LEFT_Q4_MIN (ADE_REAL(-0.7504915783575616)) /* rad, joint 4 min limit, 'Limitations des axes' (p. 5) */
+#define ADE_LEFT_Q4_MAX (ADE_REAL(1.3962634015954636)) /* rad, joint 4 max limit, 'Limitations des axes' (p. 5) */
+#define ADE_LEFT_Q4_EFFORT_MAX (ADE_REAL(30.0)) /* N*m, joint 4, placeholder of the model file */
+#define ADE_LEFT_Q4_VELOCITY_MAX (ADE_REAL(2.0)) /* rad/s, joint 4, placeholder of the model file */
+#define ADE_LEFT_Q4_ACCEL_MAX (ADE_REAL(10.0)) /* rad/s^2, joint 4, placeholder of the model file */
+#define ADE_LEFT_Q4_JERK_MAX (ADE_REAL(100.0)) /* rad/s^3, joint 4, placeholder of the model file */
+
+/* right arm, per joint i = 1..4 (pan, tilt, roll, elbow): joint limits ADE_RIGHT_Qi_MIN/_MAX (rad,
+ * bounds included by ade_check_limits) and actuator limits (magnitudes, both directions): effort
+ * _EFFORT_MAX (N*m), velocity _VELOCITY_MAX (rad/s), acceleration _ACCEL_MAX (rad/s^2), jerk _JERK_MAX (rad/s^3). */
+#define ADE_RIGHT_Q1_MIN (ADE_REAL(-1.5707963267948966)) /* rad, joint 1 min limit, 'Limitations des axes' (p. 5) */
+#define ADE_RIGHT_Q1_MAX (ADE_REAL(1.5707963267948966)) /* rad, joint 1 max limit, 'Limitations des axes' (p. 5) */
+#define ADE_RIGHT_Q1_EFFORT_MAX (ADE_REAL(30.0)) /* N*m, joint 1, placeholder of the model file */
+#define ADE_RIGHT_Q1_VELOCITY_MAX (ADE_REAL(2.0)) /* rad/s, joint 1, placeholder of the model file */
+#define ADE_RIGHT_Q1_ACCEL_MAX (ADE_REAL(10.0)) /* rad/s^2, joint 1, placeholder of the model file */
+#define ADE_RIGHT_Q1_JERK_MAX (ADE_REAL(100.0)) /* rad/s^3, joint 1, placeholder of the model file */
+#define ADE_RIGHT_Q2_MIN (ADE_REAL(-1.5707963267948966)) /* rad, joint 2 min limit, 'Limitations des axes' (p. 5) */
+#define ADE_RIGHT_Q2_MAX (ADE_REAL(3.141592653589793)) /* rad, joint 2 max limit, 'Limitations des axes' (p. 5) */
+#define ADE_RIGHT_Q2_EFFORT_MAX (ADE_REAL(30.0)) /* N*m, joint 2, placeholder of the model file */
+#define ADE_RIGHT_Q2_VELOCITY_MAX (ADE_REAL(2.0)) /* rad/s, joint 2, placeholder of the model file */
+#define ADE_RIGHT_Q2_ACCEL_MAX (ADE_REAL(10.0)) /* rad/s^2, joint 2, placeholder of the model file */
+#define ADE_RIGHT_Q2_JERK_MAX (ADE_REAL(100.0)) /* rad/s^3, joint 2, placeholder of the model file */
+#define ADE_RIGHT_Q3_MIN (ADE_REAL(-1.5707963267948966)) /* rad, joint 3 min limit, 'Limitations des axes' (p. 5) */
+#define ADE_RIGHT_Q3_MAX (ADE_REAL(1.5707963267948966)) /* rad, joint 3 max limit, 'Limitations des axes' (p. 5) */
+#define ADE_RIGHT_Q3_EFFORT_MAX (ADE_REAL(30.0)) /* N*m, joint 3, placeholder of the model file */
+#define ADE_RIGHT_Q3_VELOCITY_MAX (ADE_REAL(2.0)) /* rad/s, joint 3, placeholder of the model file */
+#define ADE_RIGHT_Q3_ACCEL_MAX (ADE_REAL(10.0)) /* rad/s^2, joint 3, placeholder of the model file */
+#define ADE_RIGHT_Q3_JERK_MAX (ADE_REAL(100.0)) /* rad/s^3, joint 3, placeholder of the model file */
+#define ADE_RIGHT_Q4_MIN (ADE_REAL(-0.7504915783575616)) /* rad, joint 4 min limit, 'Limitations des axes' (p. 5) */
+#define ADE_RIGHT_Q4_MAX (ADE_REAL(1.3962634015954636)) /* rad, joint 4 max limit, 'Limitations des axes' (p. 5) */
+#define ADE_RIGHT_Q4_EFFORT_MAX (ADE_REAL(30.0)) /* N*m, joint 4, placeholder of the model file */
+#define ADE_RIGHT_Q4_VELOCITY_MAX (ADE_REAL(2.0)) /* rad/s, joint 4, placeholder of the model file */
+#define ADE_RIGHT_Q4_ACCEL_MAX (ADE_REAL(10.0)) /* rad/s^2, joint 4, placeholder of the model file */
+#define ADE_RIGHT_Q4_JERK_MAX (ADE_REAL(100.0)) /* rad/s^3, joint 4, placeholder of the model file */
 
 typedef enum {
     ADE_OK = 0,        /* success */

@@ -223,6 +223,18 @@ def _cmd_all(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _cmd_export(args: argparse.Namespace) -> int:
+    from derive.emit.export import export
+
+    out = check_output_dir(args.dir)
+    if args.model is not None:
+        _model(args)  # the file exists and parses, before anything is written
+    for name, paths in export(out, model_path=args.model).items():
+        print(f"{name:>10}: {len(paths)} file(s)")
+    print(f"derive export: {out}")
+    return EXIT_OK
+
+
 def _cmd_matrix(args: argparse.Namespace) -> int:
     """fk / where / jacobian / gravity at one joint vector."""
     from derive.numeric import api
@@ -492,6 +504,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--no-notebooks", action="store_true",
                    help="do not execute notebooks/*.py into notebooks/*.ipynb (they run only for the repository's generated/)")
     p.set_defaults(func=_cmd_all, arm="left")
+    p = _sub(sub, "export", "write the C library, URDF, ROS 2 package, model file and example readings into DIR")
+    p.add_argument("dir", metavar="DIR", help="output folder (created if needed)")
+    p.add_argument("--model", metavar="FILE", help="model file instead of the shipped one")
+    p.set_defaults(func=_cmd_export, arm="left")
     _add_eval_commands(sub)
     _add_tool_commands(sub)
     from derive.calibrate.parser import add_parser as add_identify  # derive identify

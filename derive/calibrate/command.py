@@ -23,7 +23,6 @@ from derive.model.parse import ARMS, DATA_FILE, ArmModel
 from derive.symbolic.arms import load_model
 from derive.symbolic.regressor import base_parameters
 
-EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "document_readings.csv"
 #: The document's five poses (p. 21), deg: the reference of the plan's conditioning.
 DOCUMENT_POSES_DEG = ((0, 0, 0, 0), (0, -90, 0, 0), (0, -90, -90, -80), (0, -90, -90, 0), (0, -90, 0, -80))
 

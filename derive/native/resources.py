@@ -17,7 +17,7 @@ PACKAGE_DIR = Path(__file__).resolve().parents[1]
 #: The wheel's copy of the repository's templates/ and generated/ (written by setup.py's build_py).
 PACKAGED = PACKAGE_DIR / "_resources"
 #: The folders shipped into PACKAGED, by their names in the repository.
-SHIPPED = ("templates", "generated")
+SHIPPED = ("templates", "generated", "examples")
 #: What a local build leaves in them (make -C generated/c, an in-tree CMake build): not resources,
 #: never shipped, not compared by the staleness test (fnmatch patterns on a file or folder name).
 BUILD_PRODUCTS = ("*.o", "*.a", "*.so", "*.elf", "*.d", "*.map", ".*", "__pycache__", "build", "build-*",
@@ -60,6 +60,11 @@ def generated_dir() -> Path:
     """The committed generated files (generated/c, generated/urdf, verification.*): read them, do not
     write them when installed."""
     return _resource("generated")
+
+
+def examples_dir() -> Path:
+    """The example inputs (examples/document_readings.csv: the document's torque readings)."""
+    return _resource("examples")
 
 
 def default_out() -> Path:

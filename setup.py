@@ -37,7 +37,7 @@ resources = _load("resources")
 
 #: The compiled-in ade_ik seeds derive.solve_ik's NLP, where tens of microseconds do not matter: it
 #: refines every branch within 4x the best cost and takes up to 24 steps along the solution curve (the
-#: library's defaults, 1x and 8, are the firmware's fast tuning; docs/c-ik.md).
+#: library's defaults, 1.25x and 8 steps, are the firmware's tuning; docs/c-ik.md).
 IK_TUNING = [("ADE_IK_REFINE_RATIO", "ADE_R(4.0)"), ("ADE_IK_CLOSEST", "24")]
 
 

@@ -7,11 +7,12 @@
 # ---
 
 # %% [markdown]
-# # Inverse kinematics, SOLVE and tool pointing (issue 4)
+# # Inverse kinematics, SOLVE and tool pointing
 #
 # The document leaves "CINÉMATIQUE INVERSE" and "FONCTION SOLVE" as *to do* and stops the pointing at the
-# upper-arm axis. This notebook exercises `derive.solve_ik`, `derive.solve` and `derive.point_tool`
-# (CasADi + IPOPT on the model converted from the SymPy expressions) and **asserts** every claim it shows.
+# upper-arm axis. This notebook exercises `derive.solve_ik` (the compiled closed-form search `ade_ik` as the
+# seed of one CasADi SQP solve, an IPOPT multistart when that fails; docs/ik.md), `derive.solve` and
+# `derive.point_tool` (CasADi + IPOPT on the model's expressions) and **asserts** every claim it shows.
 # Judging is always done with the NumPy model `derive.where` (an evaluation route independent of the
 # CasADi functions the solvers use). Units: m, rad (degrees only in labels).
 

@@ -43,6 +43,9 @@ def test_the_documents_default_examples_run_outside_a_checkout(doc: str, tmp_pat
     env = dx.environment(BIN)
     examples = [e for e in EXAMPLES if e.doc == doc and e.mode == "default"]
     python = [e for e in examples if e.lang == "python"]
+    unrunnable = [f"{e.name} needs {', '.join(dx.missing(e))}" for e in examples if dx.missing(e)]
+    if unrunnable:  # the examples of a document build on each other: all or none
+        pytest.skip("; ".join(unrunnable))
     for e in examples:
         if e.lang == "sh":
             dx.run_shell(e, tmp_path, env)

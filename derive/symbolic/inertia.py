@@ -4,7 +4,7 @@ The document prints, per body, a mass, a COM and six inertia numbers "relative t
 Two things are not stated: the reference point (the COM, or the frame origin) and the sign of a
 printed product (the tensor entry I_xy = -integral(x y dm), or +integral(x y dm) as CAD tools print).
 A *reading* is the pair (reference, products); the model data declare theirs in [inertia]
-(ArmModel.inertia_reference / inertia_products), and derive verify checks the declared reading
+(ArmModel.inertia_reference / inertia_products), and the verification (derive all) checks the declared reading
 against the evidence (mass.inertia_reference). Everything downstream (URDF, dynamics, C) goes
 through :func:`about_com` / :func:`about_origin`, so it follows the declared reading.
 

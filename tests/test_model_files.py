@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import ast
 import copy
+import re
 import math
 import subprocess
 import sys
@@ -166,6 +167,13 @@ BAD_DATA = [
     (_set(("bodies", "forearm", "inertia", "ixx"), 1e6), "bodies.forearm.inertia", ""),
     (_set(("sensors", "position_sign", "left", 1), 0.5), "sensors.position_sign.left[1]", "1 or -1"),
     (_set(("sensors", "torque_nm_per_unit", 0), -0.00086029), "sensors.torque_nm_per_unit[0]", "positive"),
+    (_set(("sensors", "torque_nm_per_unit", 0), 1e200), "sensors.torque_nm_per_unit[0]", "outside the accepted range"),
+    (_set(("sensors", "torque_nm_per_unit", 3), 1e-310), "sensors.torque_nm_per_unit[3]", "outside the accepted range"),
+    (_set(("sensors", "torque_offset_units", "left", 0), 1e308), "sensors.torque_offset_units.left[0]", "beyond the accepted"),
+    (_set(("sensors", "torque_offset_units", "right", 2), -2e6), "sensors.torque_offset_units.right[2]", "1.09e\\+03 N\\*m"),
+    # a TOML integer beyond the double range (Python reads it exactly; float() overflows)
+    (_set(("bodies", "pan", "mass"), 10**400), "bodies.pan.mass", "an integer of about 401 digits"),
+    (_set(("distances", "d2"), -10**309), "distances.d2", "beyond the range of a double"),
     # shapes and types
     (_set(("distances",), [1, 2]), "distances", "expected a table"),
     (_set(("bodies", "roll", "frame"), "5"), "bodies.roll.frame", "unknown frame"),
@@ -212,6 +220,32 @@ def test_file_level_errors(tmp_path):
         parse_blob(b"schema = \"\xff\"\n")
     with pytest.raises(OSError):
         derive.load_model("left", tmp_path / "missing.toml")
+    with pytest.raises(ValueError, match=r"^model data: \(file\): invalid TOML: Exceeds the limit"):
+        parse_blob(SHIPPED.replace("mass = 1.19220892", "mass = 1" + "0" * 5000, 1).encode())
+
+
+def test_a_byte_order_mark_is_accepted(tmp_path):
+    path = tmp_path / "bom.toml"
+    path.write_bytes(b"\xef\xbb\xbf" + SHIPPED.encode("utf-8"))
+    import dataclasses
+
+    same = lambda m: dataclasses.replace(m, data_hash="")  # noqa: E731  (the hash is of the file's bytes)
+    assert same(derive.load_model("right", path)) == same(derive.load_model("right"))
+
+
+def test_load_model_file_names_the_file(tmp_path):
+    from derive.symbolic.arms import load_model_file
+
+    for name, content, words in (("missing.toml", None, "no such model file"), ("dir.toml", "/", "not a file"),
+                                 ("empty.toml", "", "empty model file"),
+                                 ("bad.toml", SHIPPED.replace("d2 = 0.09471141", "d2 = inf"), "model data: distances.d2: non-finite")):
+        path = tmp_path / name
+        if content == "/":
+            path.mkdir()
+        elif content is not None:
+            path.write_text(content, encoding="utf-8")
+        with pytest.raises(ValueError, match=rf"^{re.escape(str(path))}: {words}"):
+            load_model_file("left", path)
 
 
 def test_data_layer_does_not_import_sympy_or_numpy():

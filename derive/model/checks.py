@@ -24,6 +24,12 @@ MAX_G = 100.0
 #: C IK picks a joint angle among atan2's result and its +-2 pi neighbours).
 MAX_ANGLE_RAD = 2.0 * math.pi
 MAX_RANGE_RAD = 2.0 * math.pi
+#: Range of a torque sensor's scale, N*m per sensor unit: from a nano-N*m unit to a unit of 1 N*m.
+MIN_TORQUE_NM_PER_UNIT = 1e-9
+MAX_TORQUE_NM_PER_UNIT = 1.0
+#: Largest torque (N*m) a sensor offset may stand for (offset units times the scale): 100 times the
+#: arm's largest holding torque is below 20 N*m; also the bound of a reading in `derive identify`.
+MAX_SENSOR_TORQUE_NM = 1000.0
 #: Tolerance of R R^T = I and det R = 1 for a fixed frame's rotation.
 ROTATION_TOL = 1e-9
 
@@ -60,10 +66,20 @@ def table(value: Any, field: str, required: Collection[str], optional: Collectio
 def real(value: Any, field: str) -> float:
     """A finite number (TOML int or float, not a bool)."""
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise fail(field, f"expected a number, got {value!r}")
-    if not math.isfinite(value):
+        raise fail(field, f"expected a number, got {_short(value)}")
+    try:
+        x = float(value)  # a TOML integer beyond the double range (1e309 written out) overflows here
+    except OverflowError:
+        raise fail(field, f"an integer of about {int(value.bit_length() * 0.30103) + 1} digits, beyond the range of a double") from None
+    if not math.isfinite(x):
         raise fail(field, f"non-finite value {value!r}")
-    return float(value)
+    return x
+
+
+def _short(value: Any, limit: int = 60) -> str:
+    """``repr(value)`` cut to ``limit`` characters for a message."""
+    text = repr(value)
+    return text if len(text) <= limit else text[:limit] + "..."
 
 
 def bounded(value: Any, field: str, lo: float, hi: float, unit: str, *, open_lo: bool = False) -> float:
@@ -98,7 +114,7 @@ def gravity_g(value: Any, field: str) -> float:
 def vector(value: Any, n: int, field: str, item: Callable[[Any, str], float] = real) -> tuple[float, ...]:
     """A list of ``n`` numbers, each checked by ``item(value, field)``."""
     if not isinstance(value, list) or len(value) != n:
-        raise fail(field, f"expected a list of {n} numbers, got {value!r}")
+        raise fail(field, f"expected a list of {n} numbers, got {_short(value)}")
     return tuple(item(v, f"{field}[{i}]") for i, v in enumerate(value))
 
 

@@ -241,11 +241,21 @@ def _sign(value: Any, field: str) -> float:
     return x
 
 
-def _positive(value: Any, field: str) -> float:
+def _torque_scale(value: Any, field: str) -> float:
     x = ck.real(value, field)
     if x <= 0:
-        raise ck.fail(field, f"must be positive (the sign is in position_sign), got {value!r}")
-    return x
+        raise ck.fail(field, f"must be positive (the sign is in torque_sign), got {value!r}")
+    return ck.bounded(x, field, ck.MIN_TORQUE_NM_PER_UNIT, ck.MAX_TORQUE_NM_PER_UNIT, "N*m/unit")
+
+
+def _torque_offsets(offsets: Mapping[str, tuple[float, ...]], scale: tuple[float, ...]) -> None:
+    """Each offset, as a torque (offset units times the scale), within +-MAX_SENSOR_TORQUE_NM."""
+    for arm, values in offsets.items():
+        for i, (u, k) in enumerate(zip(values, scale)):
+            if abs(u * k) > ck.MAX_SENSOR_TORQUE_NM:
+                raise ck.fail(f"sensors.torque_offset_units.{arm}[{i}]",
+                              f"{u!r} units are {u * k:.3g} N*m with the scale {k!r} N*m/unit, beyond the "
+                              f"accepted +-{ck.MAX_SENSOR_TORQUE_NM:g} N*m")
 
 
 def _per_arm(sensors: Mapping[str, Any], key: str, item: Any, default: float | None = None) -> dict[str, tuple[float, ...]]:
@@ -262,12 +272,15 @@ def _parse_sensors(raw: Mapping[str, Any]) -> dict[str, Any]:
     (N*m per unit, shared), torque signs (default +1) and offsets (sensor units, default 0) per arm."""
     sensors = ck.table(raw["sensors"], "sensors", ("position_sign", "torque_nm_per_unit"),
                        ("position_offset", "torque_sign", "torque_offset_units"))
+    scale = ck.vector(sensors["torque_nm_per_unit"], 4, "sensors.torque_nm_per_unit", _torque_scale)
+    offsets = _per_arm(sensors, "torque_offset_units", ck.real, 0.0)
+    _torque_offsets(offsets, scale)
     return {
         "position_sign": _per_arm(sensors, "position_sign", _sign),
         "position_offset": _per_arm(sensors, "position_offset", ck.angle, 0.0),
-        "torque_nm_per_unit": ck.vector(sensors["torque_nm_per_unit"], 4, "sensors.torque_nm_per_unit", _positive),
+        "torque_nm_per_unit": scale,
         "torque_sign": _per_arm(sensors, "torque_sign", _sign, 1.0),
-        "torque_offset_units": _per_arm(sensors, "torque_offset_units", ck.real, 0.0),
+        "torque_offset_units": offsets,
     }
 
 
@@ -350,11 +363,13 @@ def parse_model_data(raw: Mapping[str, Any], data_hash: str = "") -> dict[str, A
 def parse_blob(blob: bytes) -> dict[str, Any]:
     """The validated pieces of a model file's bytes (cached by content; callers must not mutate)."""
     try:
-        raw = tomllib.loads(blob.decode("utf-8"))
+        raw = tomllib.loads(blob.decode("utf-8-sig"))  # a UTF-8 byte-order mark is accepted
     except UnicodeDecodeError as exc:
         raise ck.fail("(file)", f"not UTF-8 text ({exc.reason} at byte {exc.start})") from None
     except tomllib.TOMLDecodeError as exc:
         raise ck.fail("(file)", f"invalid TOML: {exc}") from None
+    except ValueError as exc:  # e.g. an integer of more digits than Python converts (sys.get_int_max_str_digits)
+        raise ck.fail("(file)", f"invalid TOML: {str(exc).split(';')[0]}") from None
     return parse_model_data(raw, hashlib.sha256(blob).hexdigest())
 
 

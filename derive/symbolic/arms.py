@@ -48,6 +48,28 @@ def load_model(arm: str = "left", path: str | Path | None = None) -> ArmModel:
     return _from_blob(arm, Path(path).read_bytes())
 
 
+def load_model_file(arm: str, name: str | Path) -> ArmModel:
+    """:func:`load_model` of the model file ``name`` for a command line: every problem is one
+    ValueError that starts with the file's name ("calibrated.toml: model data: bodies.tilt.mass: ...",
+    "calibrated.toml: no such model file")."""
+    check_arm(arm)
+    path = Path(name)
+    if not path.exists():
+        raise ValueError(f"{name}: no such model file")
+    if not path.is_file():
+        raise ValueError(f"{name}: not a file (a directory?), expected a model file (TOML)")
+    try:
+        blob = path.read_bytes()
+    except OSError as exc:
+        raise ValueError(f"{name}: cannot read the model file ({exc.strerror or exc})") from None
+    if not blob.strip():
+        raise ValueError(f"{name}: empty model file (expected TOML, see docs/model-file.md)")
+    try:
+        return _from_blob(arm, blob)
+    except ValueError as exc:
+        raise ValueError(f"{name}: {exc}") from None
+
+
 def resolve(arm: str | ArmModel) -> ArmModel:
     """The model for ``arm``: an arm name of the shipped data (``"left"``/``"right"``) or a model object.
     Cheap: a type check and, for a name, a cached lookup."""

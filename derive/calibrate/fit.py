@@ -11,11 +11,16 @@ residual. The prior pulls toward the model (CAD) values: beta ~ N(beta_cad, s^2)
 s = hypot(PRIOR_REL * beta_cad, PRIOR_FLOOR), offsets ~ N(0, OFFSET_PRIOR_NM^2). The estimate is the
 posterior mean, its uncertainty the posterior standard deviation; where the data excite a direction
 well, both reduce to ordinary least squares.
+
+Numerically: the singular value decomposition of the scaled design (never its normal matrix). A
+direction whose squared singular value is below RANK_TOL of the largest is "not excited": the data
+are ignored along it, so the estimate keeps the model value there and its uncertainty is the prior's.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
@@ -93,13 +98,13 @@ class Fit:
 
 
 def design(model: ArmModel, q: np.ndarray, mask: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Rows [Y_B(q_i)_j, e_j] of every present cell (i, j), and the cell indices (i, j)."""
+    """Rows [Y_B(q_i)_j, e_j] of every present cell (i, j), and the cell indices (i, j), in row-major
+    order of the cells (the rows of one pose are consecutive)."""
     y = base_regressor(model, q)
     cells = np.argwhere(mask)
     a = np.zeros((len(cells), y.shape[2] + 4))
-    for k, (i, j) in enumerate(cells):
-        a[k, : y.shape[2]] = y[i, j]
-        a[k, y.shape[2] + j] = 1.0
+    a[:, : y.shape[2]] = y[cells[:, 0], cells[:, 1]]
+    a[np.arange(len(cells)), y.shape[2] + cells[:, 1]] = 1.0
     return a, cells
 
 
@@ -113,13 +118,14 @@ def normalized_condition(a: np.ndarray) -> float:
     norms = np.linalg.norm(a, axis=0)
     if a.shape[0] < a.shape[1] or np.any(norms == 0):
         return float("inf")
-    sv = np.linalg.svd(a / norms, compute_uv=False)
+    # the singular values of the small triangular factor R of a = QR are those of a
+    sv = np.linalg.svd(np.linalg.qr(a / norms, mode="r"), compute_uv=False)
     return float(sv[0] / sv[-1]) if sv[-1] > RANK_TOL * sv[0] else float("inf")
 
 
 def _direction_text(v: np.ndarray, names: tuple[str, ...], rel: float = 1e-3) -> str:
-    """A direction of x (in its own units: kg*m, N*m) as a signed combination, largest entry 1."""
-    v = v / np.max(np.abs(v))
+    """A direction of x (in its own units: kg*m, N*m) as a signed combination, largest entry +1."""
+    v = v / v[np.argmax(np.abs(v))]
     big = np.abs(v) >= rel
     terms = [f"{c:.3g} {n}" for c, n in zip(v[big], np.array(names)[big])]
     return " ".join(t if i == 0 else ("- " + t[1:] if t.startswith("-") else "+ " + t) for i, t in enumerate(terms))
@@ -134,55 +140,143 @@ def _per_axis_rms(res: np.ndarray, cells: np.ndarray) -> np.ndarray:
     return out
 
 
-def fit(model: ArmModel, q: np.ndarray, z_nm: np.ndarray) -> Fit:
-    """Identify beta and the offsets from readings z (N, 4) N*m (NaN = missing) at poses q (N, 4).
+@dataclass(frozen=True)
+class Problem:
+    """The scaled least-squares problem of a campaign: design a (rows: present cells, row-major),
+    cells (i, j), readings z (N*m), prior mean x0 and prior scale s of x = (beta, offsets), and the
+    residual r0 = z - a x0 of the prior mean. In the scaled unknown u = (x - x0) / s the prior is N(0, I)."""
 
-    z uses the model's torque sign (see :func:`measured_nm`). Raises ValueError without readings.
-    """
+    a: np.ndarray
+    cells: np.ndarray
+    z: np.ndarray
+    x0: np.ndarray
+    s: np.ndarray
+    names: tuple[str, ...]
+
+    @cached_property
+    def a_s(self) -> np.ndarray:
+        return self.a * self.s
+
+    @cached_property
+    def r0(self) -> np.ndarray:
+        return self.z - self.a @ self.x0
+
+    @cached_property
+    def decomposition(self) -> "Decomposition":
+        """:func:`decompose` of the scaled design (computed once)."""
+        return decompose(self.a_s)
+
+    @cached_property
+    def condition(self) -> float:
+        """:func:`normalized_condition` of the design (computed once)."""
+        return normalized_condition(self.a)
+
+
+def problem(model: ArmModel, q: np.ndarray, z_nm: np.ndarray) -> Problem:
+    """The :class:`Problem` of readings z (N, 4) N*m (NaN = missing) at poses q (N, 4) rad."""
     model = resolve(model)
+    z_nm = np.asarray(z_nm, float)
     mask = ~np.isnan(z_nm)
     if not mask.any():
-        raise ValueError("no torque readings to fit")
+        raise ValueError("no torque readings to fit (every cell is empty)")
+    if not np.all(np.isfinite(z_nm[mask])):
+        raise ValueError("a reading is not finite")
     a, cells = design(model, q, mask)
-    z = z_nm[mask]
-    bp = base_parameters(model)
-    names = bp.names + OFFSET_NAMES
     beta_cad = base_values(model)
     x0 = np.concatenate([beta_cad, model_offsets_nm(model)])
-    s = prior_scale(beta_cad)
-    a_s = a * s
-    r0 = z - a @ x0
-    lam, v = np.linalg.eigh(a_s.T @ a_s)
+    return Problem(a, cells, z_nm[mask], x0, prior_scale(beta_cad), base_parameters(model).names + OFFSET_NAMES)
+
+
+@dataclass(frozen=True)
+class Decomposition:
+    """The SVD of the scaled design a_s = U diag(sv) V^T, split into the excited directions (sv^2 >
+    RANK_TOL sv_max^2: columns ``u``, values ``sv``, directions ``v``) and the others (``v_null``)."""
+
+    u: np.ndarray
+    sv: np.ndarray
+    v: np.ndarray
+    v_null: np.ndarray
+    lam_all: np.ndarray  # squared singular values of every direction (0 beyond the number of rows)
+    v_all: np.ndarray
+
+    @property
+    def rank(self) -> int:
+        return len(self.sv)
+
+
+def decompose(a_s: np.ndarray) -> Decomposition:
+    """:class:`Decomposition` of the scaled design ``a_s`` (n, p)."""
+    n, p = a_s.shape
+    u, sv, vt = np.linalg.svd(a_s, full_matrices=n < p)
+    v_all = vt.T
+    lam = np.zeros(p)
+    lam[: len(sv)] = sv**2
     excited = lam > RANK_TOL * max(lam.max(), 1e-300)
-    rank = int(excited.sum())
+    k = int(excited.sum())  # the singular values are sorted: the excited directions come first
+    return Decomposition(u=u[:, :k], sv=sv[:k], v=v_all[:, :k], v_null=v_all[:, k:], lam_all=lam, v_all=v_all)
+
+
+def estimate_sigma(d: Decomposition, r0: np.ndarray) -> tuple[float, int]:
+    """(sigma, dof) from the residual of unregularised least squares on the excited directions;
+    sigma is NaN when dof < 1 (no residual freedom)."""
+    dof = len(r0) - d.rank
+    if dof < 1:
+        return float("nan"), dof
+    res = r0 - d.u @ (d.u.T @ r0)
+    return float(np.sqrt(np.sum(res**2) / dof)), dof
+
+
+def posterior(d: Decomposition, r0: np.ndarray, sigma: float) -> tuple[np.ndarray, np.ndarray]:
+    """(u, cov_u): posterior mean and covariance of the scaled unknown u (prior N(0, I), noise sigma),
+    the data ignored along the directions that are not excited (there u = 0 and the variance is 1)."""
+    w = d.sv / (d.sv**2 + sigma**2) * (d.u.T @ r0)
+    u = d.v @ w
+    cov = (d.v * (sigma**2 / (d.sv**2 + sigma**2))) @ d.v.T + d.v_null @ d.v_null.T
+    return u, cov
+
+
+def fit(model: ArmModel, q: np.ndarray, z_nm: np.ndarray, sigma_nm: float | None = None) -> Fit:
+    """Identify beta and the offsets from readings z (N, 4) N*m (NaN = missing) at poses q (N, 4).
+
+    z uses the model's torque sign (see :func:`measured_nm`). ``sigma_nm`` fixes the noise level
+    instead of estimating it from the residual. Raises ValueError without readings.
+    """
+    return fit_problem(problem(model, q, z_nm), sigma_nm)
+
+
+def fit_problem(pb: Problem, sigma_nm: float | None = None, d: Decomposition | None = None,
+                condition: float | None = None) -> Fit:
+    """:func:`fit` of a :class:`Problem`; ``d`` and ``condition`` (its decomposition and
+    normalized_condition(pb.a)) when already computed for the same design."""
+    r0, s, names = pb.r0, pb.s, pb.names
+    d = pb.decomposition if d is None else d
     warnings = []
-    # sigma from the unregularised minimum-norm least squares on the excited subspace
-    u_ls = v[:, excited] @ ((v[:, excited].T @ (a_s.T @ r0)) / lam[excited])
-    dof = len(z) - rank
-    if dof >= 1:
-        sigma = float(np.sqrt(np.sum((r0 - a_s @ u_ls) ** 2) / dof))
-    else:
+    sigma, dof = estimate_sigma(d, r0)
+    if sigma_nm is not None:
+        sigma = float(sigma_nm)
+    elif dof < 1:
         sigma = DEFAULT_SIGMA_NM
-        warnings.append(f"no residual degrees of freedom ({len(z)} readings, rank {rank}): sigma assumed "
+        warnings.append(f"no residual degrees of freedom ({len(r0)} readings, rank {d.rank}): sigma assumed "
                         f"{DEFAULT_SIGMA_NM} N*m, uncertainties are not estimated from the data")
     sigma = max(sigma, 1e-12)
-    shrink = 1.0 / (lam + sigma**2)
-    u = v @ (shrink * (v.T @ (a_s.T @ r0)))
-    cov_u = v @ np.diag(sigma**2 * shrink) @ v.T
-    x = x0 + s * u
-    for k in np.argsort(lam):
-        if not excited[k]:
-            warnings.append(f"not excited: the data do not determine the direction {_direction_text(s * v[:, k], names)} "
+    u, cov_u = posterior(d, r0, sigma)
+    x = pb.x0 + s * u
+    lam = d.lam_all
+    for k in np.argsort(lam, kind="stable"):
+        if k >= d.rank:
+            warnings.append(f"not excited: the data do not determine the direction {_direction_text(s * d.v_all[:, k], names)} "
                             "(kept at the model value along it)")
         elif lam[k] < sigma**2:
             warnings.append(f"weakly excited: the prior toward the model dominates along "
-                            f"{_direction_text(s * v[:, k], names)}")
-    null = v[:, ~excited]
-    identifiable = np.sum(null**2, axis=1) < 1e-12  # x_i is orthogonal to every unexcited direction
-    res_after = z - a @ x
-    return Fit(names=names, x=x, x_cad=x0, covariance=cov_u * np.outer(s, s), sigma_nm=sigma, dof=dof,
-               rank=rank, condition=normalized_condition(a), rms_before=_per_axis_rms(r0, cells),
-               rms_after=_per_axis_rms(res_after, cells), residual_after=res_after, cells=len(z),
+                            f"{_direction_text(s * d.v_all[:, k], names)}")
+    identifiable = np.sum(d.v_null**2, axis=1) < 1e-12  # x_i is orthogonal to every unexcited direction
+    res_after = pb.z - pb.a @ x
+    covariance = cov_u * np.outer(s, s)
+    if not (np.all(np.isfinite(x)) and np.all(np.isfinite(covariance)) and np.isfinite(sigma)):
+        raise ValueError("the fit is not finite (readings or model numbers far outside any physical range)")
+    return Fit(names=names, x=x, x_cad=pb.x0, covariance=covariance, sigma_nm=sigma, dof=dof,
+               rank=d.rank, condition=pb.condition if condition is None else condition, rms_before=_per_axis_rms(r0, pb.cells),
+               rms_after=_per_axis_rms(res_after, pb.cells), residual_after=res_after, cells=len(r0),
                identifiable=identifiable, warnings=warnings)
 
 

@@ -70,7 +70,8 @@ def _document_data(doc: Doc) -> dict[str, Any]:
     q, raw, _ = _measured(doc)
     z = measured_nm(model, raw)
     f = fit(model, q, z)
-    loo = analysis.leave_one_pose_out(model, q, z)
+    lo = analysis.loo(model, q, z)
+    loo = lo.residual
     nb = f.n_base
     table = analysis.model_table_source(model)
     return {
@@ -78,7 +79,10 @@ def _document_data(doc: Doc) -> dict[str, Any]:
         "identified": [n for n, ok in zip(f.names, f.identifiable) if ok],
         "not_identified": [n for n, ok in zip(f.names, f.identifiable) if not ok],
         "rms_before_nm": f.rms_before.tolist(), "rms_after_nm": f.rms_after.tolist(),
-        "leave_one_pose_out_nm": loo.tolist(),
+        # null: a missing reading, or a pose without which the others do not determine it
+        "leave_one_pose_out_nm": [[None if np.isnan(v) else float(v) for v in row] for row in loo],
+        "leave_one_pose_out_determined": lo.determined.tolist(),
+        "rms_leave_one_pose_out_nm": [float(np.sqrt(np.nanmean(loo[:, j] ** 2))) for j in range(4)],
         "fitted": {n: [float(x), float(u)] for n, x, u in zip(f.names, f.x, f.uncertainty)},
         "offsets_nm": f.offsets_nm.tolist(), "sigma_nm": f.sigma_nm, "warnings": f.warnings,
         "model_table": table, "n_base": nb,
@@ -106,8 +110,11 @@ def check_base_parameters(doc: Doc, rng: np.random.Generator) -> dict:
         f"{', '.join(data['not_identified'])}. rms per joint before (model, no offsets) "
         + ", ".join(f"{v:.3f}" for v in data["rms_before_nm"]) + " N*m, after the fit "
         + ", ".join(f"{v:.3f}" for v in data["rms_after_nm"]) + " N*m, leave-one-pose-out "
-        + ", ".join(f"{np.sqrt(np.nanmean(np.array(data['leave_one_pose_out_nm'])[:, j] ** 2)):.3f}" for j in range(4))
-        + f" N*m. The document's model table: base parameters reproduce it to {t['max_residual_nm']:.1e} N*m "
+        + ", ".join(f"{v:.3f}" for v in data["rms_leave_one_pose_out_nm"])
+        + f" N*m (over the {sum(data['leave_one_pose_out_determined'])} poses that the other poses predict; "
+        f"{data['poses'] - sum(data['leave_one_pose_out_determined'])} undetermined: without it the others excite "
+        "fewer directions). "
+        f"The document's model table: base parameters reproduce it to {t['max_residual_nm']:.1e} N*m "
         f"(the printed parameters miss by {t['max_residual_before_nm']:.3f}); the least-change set keeps the "
         f"printed masses and moves the COMs by up to {t['largest_com_shift_mm']:.1f} mm, "
         + ("inside" if t["plausible"] else "NOT inside")

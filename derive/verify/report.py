@@ -25,8 +25,9 @@ TEMPLATES = templates_dir()
 
 
 def to_json(items: list[dict]) -> str:
-    """The items as indented JSON with sorted keys and a final newline."""
-    return json.dumps(clean(items), indent=2, sort_keys=True, ensure_ascii=False) + "\n"
+    """The items as indented JSON with sorted keys and a final newline (strict JSON: an item holding
+    NaN or an infinity raises; undetermined values are null)."""
+    return json.dumps(clean(items), indent=2, sort_keys=True, ensure_ascii=False, allow_nan=False) + "\n"
 
 
 def _md_cell(text: Any) -> str:

@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import re
 import sys
 import time
 from pathlib import Path
@@ -41,15 +42,13 @@ class InputError(ValueError):
 # ---- shared helpers: models, angles, files ---------------------------------------------------------
 
 def _model(args: argparse.Namespace):  # type: ignore[no-untyped-def]
-    """The arm for this command: ``--arm`` of the shipped model, or of ``--model FILE``."""
+    """The arm for this command: ``--arm`` of the shipped model, or of ``--model FILE`` (every problem
+    of the file is an input error naming it)."""
     if getattr(args, "model", None) is None:
         return args.arm
-    from derive.symbolic.arms import load_model
+    from derive.symbolic.arms import load_model_file
 
-    path = Path(args.model)
-    if not path.is_file():
-        raise InputError(f"{args.model}: no such model file" if not path.exists() else f"{args.model}: not a file")
-    return load_model(args.arm, path=path)
+    return load_model_file(args.arm, args.model)
 
 
 def _angles_in(values: Iterable[float] | None, args: argparse.Namespace):  # type: ignore[no-untyped-def]
@@ -85,8 +84,18 @@ def _fmt_angles(q: object, args: argparse.Namespace) -> str:
     return f"{_fmt(_angles_out(q, args), 4 if args.deg else 9)} {_unit(args)}"
 
 
+def dumps_json(obj: object, indent: int | None = 2) -> str:
+    """Strict JSON text (sorted keys): a NaN or an infinity is never written, since JSON has none and
+    readers refuse it. The commands write null where a value is undetermined; a non-finite float
+    reaching this point is a bug (exit status 3), never an input error."""
+    try:
+        return json.dumps(obj, indent=indent, sort_keys=True, allow_nan=False)
+    except ValueError as exc:
+        raise RuntimeError(f"a non-finite number reached the JSON output: {exc}") from None
+
+
 def _print_json(obj: object, indent: int | None = 2) -> None:
-    print(json.dumps(obj, indent=indent, sort_keys=True))
+    print(dumps_json(obj, indent=indent))
 
 
 def _with_angles(d: dict[str, Any], keys: tuple[str, ...], args: argparse.Namespace) -> dict[str, Any]:
@@ -98,33 +107,35 @@ def _with_angles(d: dict[str, Any], keys: tuple[str, ...], args: argparse.Namesp
 
 
 def _read_text(name: str) -> str:
-    """The text of the input file ``name``; a missing file or a directory is an input error."""
-    path = Path(name)
-    if path.is_dir():
-        raise InputError(f"{name}: is a directory, expected a text file")
-    try:
-        return path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise InputError(f"{name}: no such file") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputError(f"{name}: cannot read it ({getattr(exc, 'strerror', None) or exc})") from None
+    """The text of the input file ``name`` (UTF-8, a byte-order mark dropped); a missing, unreadable
+    or non-UTF-8 file or a directory is an input error naming it."""
+    from derive.numeric.inputs import read_text_file
+
+    return read_text_file(name)
 
 
 def parse_rows(text: str, name: str, width: int, delimiter: str | None = None) -> list[list[float]]:
     """Rows of ``width`` numbers, one per line of ``text`` (blank lines and '#' comments skipped).
     Errors name the file and the 1-based line: "targets.txt:3: expected 3 numbers, got 2"."""
-    rows = []
+    return parse_numbered_rows(text, name, width, delimiter)[0]
+
+
+def parse_numbered_rows(text: str, name: str, width: int,
+                        delimiter: str | None = None) -> tuple[list[list[float]], list[int]]:
+    """:func:`parse_rows` and the 1-based line of each row."""
+    rows, lines = [], []
     for lineno, line in enumerate(text.splitlines(), start=1):
-        line = line.split("#", 1)[0].strip()
+        line = line.split("#", 1)[0].strip(" \t")
         if not line:
             continue
-        fields = [f.strip() for f in line.split(delimiter)] if delimiter else line.split()
+        fields = [f.strip(" \t") for f in line.split(delimiter)] if delimiter else line.split()
         if len(fields) != width:
             raise InputError(f"{name}:{lineno}: expected {width} numbers, got {len(fields)}")
         rows.append([_number(f, name, lineno) for f in fields])
+        lines.append(lineno)
     if not rows:
         raise InputError(f"{name}: no data (the file is empty or only comments)")
-    return rows
+    return rows, lines
 
 
 def _number(field: str, name: str, lineno: int) -> float:
@@ -143,9 +154,13 @@ def read_pose_file(name: str) -> list[list[float]]:
             raise InputError(f"{name}: expected 4 rows of 4 numbers, got {len(rows)} rows")
         return rows
     try:
-        data = json.loads(text)
+        data = json.loads(text, parse_constant=lambda word: _json_constant(word, name))
     except json.JSONDecodeError as exc:
         raise InputError(f"{name}: invalid JSON at line {exc.lineno} column {exc.colno}: {exc.msg}") from None
+    except RecursionError:
+        raise InputError(f"{name}: invalid JSON: nested too deeply (expected a 4x4 list)") from None
+    except ValueError as exc:  # e.g. an integer of more digits than Python converts
+        raise InputError(f"{name}: invalid JSON: {str(exc).split(';')[0]}") from None
     if isinstance(data, dict):
         if set(data) != {"T"}:
             raise InputError(f"{name}: expected a 4x4 list or {{\"T\": 4x4}}, got an object with keys {sorted(data)}")
@@ -153,17 +168,17 @@ def read_pose_file(name: str) -> list[list[float]]:
     return data
 
 
-def check_output_file(name: str) -> Path:
-    """An output file path whose folder exists and is writable (checked before any computing)."""
-    path = Path(name)
-    folder = path.parent if str(path.parent) else Path(".")
-    if path.is_dir():
-        raise InputError(f"{name}: is a directory, expected a file name")
-    if not folder.is_dir():
-        raise InputError(f"{name}: folder {folder} does not exist")
-    if not os.access(folder, os.W_OK):
-        raise InputError(f"{name}: folder {folder} is not writable")
-    return path
+def _json_constant(word: str, name: str) -> NoReturn:
+    """JSON has no NaN or Infinity (Python's reader accepts them): refused, naming the file."""
+    raise InputError(f"{name}: not a finite number: {word} (JSON numbers are finite)")
+
+
+def check_output_file(name: str, inputs: tuple[str | None, ...] = ()) -> Path:
+    """An output file path whose folder exists and is writable, and that is none of the ``inputs``
+    files (checked before any computing)."""
+    from derive.numeric.inputs import output_file
+
+    return output_file(name, inputs)
 
 
 def check_output_dir(name: str) -> Path:
@@ -202,9 +217,9 @@ def _cmd_all(args: argparse.Namespace) -> int:
     from derive.native.resources import default_out, repo_root
     from derive.verify import summary_line
 
-    out = check_output_dir(args.out if args.out else str(default_out()))
     if args.model is not None:
-        _model(args)  # the file exists and parses, before anything is written
+        _model(args)  # the file exists and parses, before anything is written (the output folder too)
+    out = check_output_dir(args.out if args.out else str(default_out()))
     start = time.perf_counter()
     written = generate_all(out, model_path=None if args.model is None else Path(args.model))
     for name, paths in written.items():
@@ -245,10 +260,17 @@ def _cmd_matrix(args: argparse.Namespace) -> int:
 
 
 def _ik_targets(args: argparse.Namespace) -> list[list[float]]:
+    from derive.numeric.inputs import MAX_TARGET_M
+
     if args.file and args.xyz:
         raise InputError("give the target as X Y Z or --file, not both")
     if args.file:
-        return parse_rows(_read_text(args.file), args.file, 3, args.delimiter)
+        rows, lines = parse_numbered_rows(_read_text(args.file), args.file, 3, args.delimiter)
+        for row, line in zip(rows, lines):
+            if max(abs(v) for v in row) > MAX_TARGET_M:
+                raise InputError(f"{args.file}:{line}: target {row} has a coordinate beyond {MAX_TARGET_M:g} m: "
+                                 "far outside any reach, refused before solving")
+        return rows
     if len(args.xyz) != 3:
         raise InputError(f"give the target as X Y Z (m) or --file with one X Y Z per line, got {len(args.xyz)} number(s)")
     return [args.xyz]
@@ -373,7 +395,7 @@ def _point_tool(args: argparse.Namespace, model: object) -> int:
 def _cmd_workspace(args: argparse.Namespace) -> int:
     from derive.ik.workspace import grid_bounds, grid_tolerance, invariance, optimize_bounds, save_plot
 
-    plot = check_output_file(args.plot) if args.plot else None  # before the computation
+    plot = check_output_file(args.plot, (args.model,)) if args.plot else None  # before the computation
     model = _model(args)
     bounds, grid = optimize_bounds(model), grid_bounds(model)
     lo, hi = bounds["min"], bounds["max"]
@@ -396,18 +418,54 @@ def _cmd_workspace(args: argparse.Namespace) -> int:
 # ---- parser -----------------------------------------------------------------------------------------
 
 class _Parser(argparse.ArgumentParser):
-    """argparse with the one-line error format of every other input error."""
+    """argparse with the one-line error format of every other input error, and negative numbers in
+    any notation read as values: argparse's own test takes "-0.3" for a number but "-2.17e-1" for an
+    unknown option. No option of derive starts with "-" and a digit, so every such word is a value
+    (and the number type then refuses what is not a plain finite number, "-9_0" or "-nan" included)."""
+
+    NEGATIVE_VALUE = re.compile(r"^-(?:\.?\d|(?i:inf|nan))")
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = self.NEGATIVE_VALUE
 
     def error(self, message: str) -> NoReturn:
         where = "" if self.prog == "derive" else f"{self.prog.removeprefix('derive ')}: "
         self.exit(EXIT_USAGE, f"derive: error: {where}{message} (see {self.prog} --help)\n")
 
 
-def _positive_int(text: str) -> int:
-    v = int(text)
+def number(text: str) -> float:
+    """argparse type of every numeric value: a finite number in plain decimal or scientific notation
+    (derive.numeric.inputs.parse_number)."""
+    from derive.numeric.inputs import parse_number
+
+    try:
+        return parse_number(text)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+
+
+def positive_int(text: str, hi: int | None = None) -> int:
+    """argparse type of a count: an integer 1 <= v (<= hi), written in plain digits."""
+    from derive.numeric.inputs import parse_integer
+
+    try:
+        v = parse_integer(text)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(f"must be a positive integer: {exc}") from None
     if v <= 0:
         raise argparse.ArgumentTypeError(f"must be a positive integer, got {v}")
+    if hi is not None and v > hi:
+        raise argparse.ArgumentTypeError(f"must be at most {hi}, got {v}")
     return v
+
+
+#: Most points of the workspace plot's cloud (a scatter of more shows nothing more and takes minutes).
+MAX_SAMPLES = 1_000_000
+
+
+def _samples(text: str) -> int:
+    return positive_int(text, MAX_SAMPLES)
 
 
 def _common(p: argparse.ArgumentParser, angles: bool = True) -> None:
@@ -422,7 +480,7 @@ def _common(p: argparse.ArgumentParser, angles: bool = True) -> None:
 def _positionals(p: argparse.ArgumentParser, names: tuple[str, ...], text: str) -> None:
     """One float positional per name (argparse cannot name the items of nargs=N positionals)."""
     for i, name in enumerate(names, start=1):
-        p.add_argument(name, type=float, metavar=name.upper(), help=text.format(i if name[0] == "q" else name))
+        p.add_argument(name, type=number, metavar=name.upper(), help=text.format(i if name[0] == "q" else name))
 
 
 def _add_eval_commands(sub: argparse._SubParsersAction) -> None:
@@ -435,7 +493,7 @@ def _add_eval_commands(sub: argparse._SubParsersAction) -> None:
         _positionals(p, ("q1", "q2", "q3", "q4"), "joint angle theta{} (rad, or deg with --deg)")
         _common(p)
         if name == "gravity":
-            p.add_argument("--payload", type=float, default=0.0, metavar="KG", help="point payload at the tool origin, kg (default 0)")
+            p.add_argument("--payload", type=number, default=0.0, metavar="KG", help="point payload at the tool origin, kg (default 0)")
         if name == "jacobian":
             p.add_argument("--frame", choices=("base", "tool"), default="base",
                            help="base: rows (v, w) in the base frame; tool: the document's rows (w, v) in the tool frame")
@@ -448,35 +506,35 @@ def _sub(sub: argparse._SubParsersAction, name: str, text: str) -> argparse.Argu
 
 def _add_tool_commands(sub: argparse._SubParsersAction) -> None:
     p = _sub(sub, "ik", "position IK of the tool origin: derive ik X Y Z, or --file with one X Y Z per line")
-    p.add_argument("xyz", nargs="*", type=float, metavar="X Y Z", help="target X Y Z, base frame, m (or --file)")
+    p.add_argument("xyz", nargs="*", type=number, metavar="X Y Z", help="target X Y Z, base frame, m (or --file)")
     _common(p)
-    p.add_argument("--q0", nargs=4, type=float, metavar=("Q1", "Q2", "Q3", "Q4"), help="preferred posture / warm start")
+    p.add_argument("--q0", nargs=4, type=number, metavar=("Q1", "Q2", "Q3", "Q4"), help="preferred posture / warm start")
     p.add_argument("--file", help="batch: text file of targets, one X Y Z (m) per line; one output line per target, as solved")
     p.add_argument("--delimiter", default=None, help="column delimiter of --file (default: whitespace)")
     p.add_argument("--polish", action="store_true", help="with --file: refine each closed-form solution by one "
                    "CasADi NLP solve (as for a single target) instead of the compiled search alone")
     p.set_defaults(func=_cmd_ik)
     p = _sub(sub, "solve", "Craig's SOLVE: joints best matching a 4x4 tool pose (16 numbers or --file)")
-    p.add_argument("pose", nargs="*", type=float, metavar="T", help="16 numbers: the 4x4 tool pose, row-major, base frame, m")
+    p.add_argument("pose", nargs="*", type=number, metavar="T", help="16 numbers: the 4x4 tool pose, row-major, base frame, m")
     p.add_argument("--file", help="JSON file holding a 4x4 list (or {\"T\": ...}), or a whitespace 4x4 text file")
     _common(p)
-    p.add_argument("--q0", nargs=4, type=float, metavar=("Q1", "Q2", "Q3", "Q4"), help="extra warm start")
-    p.add_argument("--w-position", type=float, default=1.0, help="w_p, 1/m^2 (default 1)")
-    p.add_argument("--w-orientation", type=float, default=0.01, help="w_R (default 0.01)")
+    p.add_argument("--q0", nargs=4, type=number, metavar=("Q1", "Q2", "Q3", "Q4"), help="extra warm start")
+    p.add_argument("--w-position", type=number, default=1.0, help="w_p, 1/m^2 (default 1)")
+    p.add_argument("--w-orientation", type=number, default=0.01, help="w_R (default 0.01)")
     p.set_defaults(func=_cmd_solve)
     p = _sub(sub, "point", "pan/tilt aiming at X Y Z: the document's y_2 pointing (corrected atan2 form), or --tool (x_T axis)")
     _positionals(p, ("x", "y", "z"), "target coordinate {}, base frame, m")
     _common(p)
     p.add_argument("--tool", action="store_true", help="point the tool's x_T axis on the full model (IPOPT)")
-    p.add_argument("--roll", type=float, help="theta3 held fixed with --tool (rad, or deg with --deg; default 0)")
-    p.add_argument("--elbow", type=float, help="theta4 held fixed with --tool (rad, or deg with --deg; default 0)")
-    p.add_argument("--roll-deg", type=float, default=0.0, help=argparse.SUPPRESS)  # kept for old scripts
-    p.add_argument("--elbow-deg", type=float, default=0.0, help=argparse.SUPPRESS)
+    p.add_argument("--roll", type=number, help="theta3 held fixed with --tool (rad, or deg with --deg; default 0)")
+    p.add_argument("--elbow", type=number, help="theta4 held fixed with --tool (rad, or deg with --deg; default 0)")
+    p.add_argument("--roll-deg", type=number, default=0.0, help=argparse.SUPPRESS)  # kept for old scripts
+    p.add_argument("--elbow-deg", type=number, default=0.0, help=argparse.SUPPRESS)
     p.set_defaults(func=_cmd_point)
     p = _sub(sub, "workspace", "exact min/max distance of the tool origin from the base origin (+ a plot)")
     _common(p)
     p.add_argument("--plot", default="workspace.png", help="PNG to write (default workspace.png; '' for none)")
-    p.add_argument("--samples", type=_positive_int, default=20000, help="points in the plotted cloud (> 0)")
+    p.add_argument("--samples", type=_samples, default=20000, help=f"points in the plotted cloud (1 to {MAX_SAMPLES})")
     p.set_defaults(func=_cmd_workspace)
 
 
@@ -496,7 +554,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_tool_commands(sub)
     from derive.calibrate.parser import add_parser as add_identify  # derive identify
 
-    add_identify(sub)
+    add_identify(sub, epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
     return parser
 
 

@@ -36,6 +36,8 @@ from derive.ik.position import REST_POSTURE, analytic_starts, closed_form
 
 #: Default SOLVE weights (w_p in m^-2, w_R dimensionless) and attainability tolerances (m, rad).
 SOLVE_WEIGHTS = (1.0, 0.01)
+#: Largest weight accepted: beyond it the cost of a target far out of reach overflows the double range.
+MAX_WEIGHT = 1e6
 SOLVE_TOL = (1e-8, 1e-8)
 
 
@@ -113,12 +115,12 @@ def solve(
     (shipped model), q0 (if given), the rest posture, the simplified-IK branches for p*, six fixed
     spread seeds; the search stops at the first start that
     attains the pose, else the lowest cost wins. attainable: position residual <= tol[0] (m) and
-    orientation residual (angle of R*^T R) <= tol[1] (rad). weights = (w_p in m^-2, w_R), both > 0.
+    orientation residual (angle of R*^T R) <= tol[1] (rad). weights = (w_p in m^-2, w_R), both in (0, MAX_WEIGHT].
     Raises ValueError for a non-finite or non-rigid T_goal (also accepted: 16 numbers, row-major).
     """
     arm = resolve(arm)
     t = _check_pose(T_goal)  # every input is checked before the problem is built
-    w = _pair(weights, "weights", inputs.positive_scalar)
+    w = _pair(weights, "weights", lambda x, name: inputs.positive_scalar(x, name, MAX_WEIGHT))
     tol = _pair(tol, "tol", inputs.positive_scalar)
     q_init = check_q0(q0)
     _solve_problem(arm)  # built once per arm, outside the timing

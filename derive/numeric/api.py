@@ -136,10 +136,12 @@ def as_target_array(target: object, name: str = "target_xyz") -> tuple[np.ndarra
 
 def point(target_xyz: object, arm: str = "left", solution: int = 1) -> np.ndarray:
     """(pan, tilt) in rad that aim the frame-2 y axis at the target (base frame, m). Shape (2,) or (N, 2).
-    Raises ValueError for a target within |d2| of the pan axis (no pointing solution exists)."""
+    Raises ValueError for a target within |d2| of the pan axis (no pointing solution exists) or with a
+    coordinate beyond inputs.MAX_TARGET_M."""
     arm = resolve(arm)
     solution = inputs.choice(solution, "solution", (1, 2))
     a, single = as_target_array(target_xyz)
+    inputs.bounded_targets(a, "target_xyz")
     delta = abs(arm.distances["d2"])
     rho = np.hypot(a[:, 0], a[:, 1])
     if np.any(rho <= delta):

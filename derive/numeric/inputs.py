@@ -9,8 +9,8 @@ Units are those of the caller (rad, m, kg); the limits below are documented in d
 from __future__ import annotations
 
 import math
-
 import numbers
+import re
 from collections.abc import Mapping
 
 import numpy as np
@@ -130,13 +130,111 @@ def bounded_targets(a: np.ndarray, name: str) -> np.ndarray:
     return a
 
 
-def finite_number(text: str, where: str) -> float:
-    """A finite number written as ``text`` in a file; ValueError("<where>: not a (finite) number: ...")
-    where ``where`` names the place (file:line, column)."""
-    try:
-        v = float(text)
-    except ValueError:
-        raise ValueError(f"{where}: not a number: {text!r}") from None
+#: A number as written on the command line and in input files: plain ASCII decimal or scientific
+#: notation, optional sign (``-0.3``, ``+1``, ``.5``, ``1.``, ``-2.17e-1``, ``1E3``). Not accepted,
+#: although Python's float() reads them: digit separators (``1_000``), non-ASCII digits (full-width,
+#: Arabic-Indic), hexadecimal, and the words nan/inf/infinity (refused as non-finite).
+NUMBER = re.compile(r"[+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?")
+INTEGER = re.compile(r"[+-]?[0-9]+")
+_NONFINITE_WORD = re.compile(r"[+-]?(?:nan|inf|infinity)", re.IGNORECASE)
+#: Longest number text read (characters): far more digits than a double holds.
+MAX_NUMBER_CHARS = 400
+
+
+def parse_number(text: str) -> float:
+    """The finite float written as ``text`` (surrounding spaces and tabs ignored), in the syntax of
+    NUMBER. Raises ValueError "not a number: '...'" or "not a finite number: '...'" (NaN, inf, or a
+    value beyond the double range such as 1e999)."""
+    s = text.strip(" \t")
+    if _NONFINITE_WORD.fullmatch(s):
+        raise ValueError(f"not a finite number: {_quote(text)}")
+    if len(s) > MAX_NUMBER_CHARS or not NUMBER.fullmatch(s):
+        raise ValueError(f"not a number: {_quote(text)} (expected a decimal number such as -0.25 or 1.5e-3)")
+    v = float(s)
     if not math.isfinite(v):
-        raise ValueError(f"{where}: not a finite number: {text!r}")
+        raise ValueError(f"not a finite number: {_quote(text)} (beyond the range of a double)")
     return v
+
+
+def parse_integer(text: str) -> int:
+    """The integer written as ``text`` in plain ASCII digits with an optional sign (no 1e3, 1.0, 1_000)."""
+    s = text.strip(" \t")
+    if len(s) > 30 or not INTEGER.fullmatch(s):
+        raise ValueError(f"not an integer: {_quote(text)}")
+    return int(s)
+
+
+def _quote(text: str, limit: int = 40) -> str:
+    """``text`` quoted for a message, cut to ``limit`` characters."""
+    return repr(text) if len(text) <= limit else repr(text[:limit]) + f"... ({len(text)} characters)"
+
+
+def finite_number(text: str, where: str) -> float:
+    """A finite number written as ``text`` in a file (syntax of :func:`parse_number`);
+    ValueError("<where>: not a (finite) number: ...") where ``where`` names the place (file:line, column)."""
+    try:
+        return parse_number(text)
+    except ValueError as exc:
+        raise ValueError(f"{where}: {exc}") from None
+
+
+# ---- files named on the command line ----------------------------------------------------------------
+
+def read_text_file(name: str) -> str:
+    """The text of the input file ``name`` (UTF-8; a leading byte-order mark is dropped). Every
+    problem is a ValueError naming the file: missing, a folder, unreadable, not UTF-8."""
+    from pathlib import Path
+
+    path = Path(name)
+    try:
+        data = path.read_bytes()
+    except FileNotFoundError:
+        raise ValueError(f"{name}: no such file") from None
+    except IsADirectoryError:
+        raise ValueError(f"{name}: is a directory, expected a text file") from None
+    except NotADirectoryError:
+        raise ValueError(f"{name}: no such file (a part of the path is not a folder)") from None
+    except OSError as exc:
+        raise ValueError(f"{name}: cannot read it ({exc.strerror or exc})") from None
+    try:
+        text = data.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        line = data.count(b"\n", 0, exc.start) + 1
+        raise ValueError(f"{name}:{line}: not UTF-8 text (byte {data[exc.start]:#04x} at offset {exc.start}); "
+                         "save the file as UTF-8") from None
+    return text.replace("\r\n", "\n").replace("\r", "\n")
+
+
+def same_file(a: str, b: str) -> bool:
+    """Whether the paths ``a`` and ``b`` name one file (the same path, a link to it, or an existing
+    file reached two ways)."""
+    import os
+    from pathlib import Path
+
+    try:
+        if os.path.exists(a) and os.path.exists(b):
+            return os.path.samefile(a, b)
+    except OSError:
+        pass
+    return Path(os.path.abspath(a)) == Path(os.path.abspath(b))
+
+
+def output_file(name: str, inputs: tuple[str | None, ...] = (), option: str = "") -> "Path":
+    """An output file path whose folder exists and is writable, that is no folder and none of the
+    ``inputs`` files (checked before any computing). ``option`` names the option in messages."""
+    import os
+    from pathlib import Path
+
+    label = f"{option} {name}" if option else name
+    path = Path(name)
+    folder = path.parent if str(path.parent) else Path(".")
+    if name == "" or path.is_dir() or name.endswith(("/", os.sep)):
+        raise ValueError(f"{label}: is a directory, expected a file name")
+    if not folder.is_dir():
+        raise ValueError(f"{label}: folder {folder} does not exist")
+    if not os.access(folder, os.W_OK):
+        raise ValueError(f"{label}: folder {folder} is not writable")
+    for other in inputs:
+        if other is not None and same_file(name, other):
+            raise ValueError(f"{label}: is the input file {other}; writing it would destroy the input")
+    return path

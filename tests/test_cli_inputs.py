@@ -312,4 +312,102 @@ def test_ik_deg_q0_in_and_q_out(capsys):
 
 def test_non_finite_argument_is_an_input_error(capsys):
     code, _, err = run(["fk", "nan", "0", "0", "0"], capsys)
-    assert_one_line_error(code, err, "q contains non-finite")
+    assert_one_line_error(code, err, "argument Q1: not a finite number: 'nan'")
+
+
+# ---- numbers on the command line ----------------------------------------------------------------------
+
+@pytest.mark.parametrize("text, value", [("-2.17e-1", -0.217), ("-0.3", -0.3), ("-.5", -0.5), ("+1", 1.0),
+                                         ("1.", 1.0), ("1E-1", 0.1), ("-3", -3.0), (" 2 ", 2.0)])
+def test_numbers_in_plain_and_scientific_notation(text, value):
+    from derive.numeric.inputs import parse_number
+
+    assert parse_number(text) == value
+
+
+@pytest.mark.parametrize("text, words", [
+    ("-9_0", "not a number"), ("1_000", "not a number"), ("\uff19\uff10", "not a number"), ("\u0663", "not a number"),
+    ("0x10", "not a number"), ("1,5", "not a number"), ("", "not a number"), ("e3", "not a number"),
+    ("nan", "not a finite number"), ("-Infinity", "not a finite number"), ("1e999", "beyond the range of a double"),
+])
+def test_what_python_reads_but_a_number_here_is_not(text, words):
+    """float() accepts digit separators, Unicode digits, 'nan' and 'inf'; the command line does not."""
+    from derive.numeric.inputs import parse_number
+
+    with pytest.raises(ValueError, match=words):
+        parse_number(text)
+
+
+def test_a_negative_number_in_scientific_notation_is_a_value_not_an_option(capsys):
+    """argparse alone reads -2.17e-1 as an unknown option (and -0.3 as a number), here both are numbers,
+    for positionals and for option values alike."""
+    code, out, err = run(["fk", "-2.17e-1", "-1E-1", "-.5", "-0.3", "--json"], capsys)
+    assert code == 0, err
+    assert json.loads(out)["q"] == [-0.217, -0.1, -0.5, -0.3]
+    code, out, err = run(["gravity", *Q, "--payload", "2.5e-1", "--json"], capsys)
+    assert code == 0, err
+    code, _, err = run(["fk", "-9_0", "0", "0", "0"], capsys)
+    assert_one_line_error(code, err, "argument Q1: not a number: '-9_0'")
+    code, _, err = run(["fk", "0", "-nan", "0", "0"], capsys)
+    assert_one_line_error(code, err, "argument Q2: not a finite number: '-nan'")
+
+
+def test_numbers_in_files_follow_the_same_syntax(capsys, tmp_path, no_compute):
+    f = tmp_path / "t.txt"
+    f.write_text("0.2 0.3 -0.3\n0.2 \uff10.3 -0.3\n")
+    code, _, err = run(["ik", "--file", f], capsys)
+    assert_one_line_error(code, err, "t.txt:2: not a number: '\uff10.3'")
+
+
+def test_ik_file_target_beyond_1000_m_names_file_and_line(capsys, tmp_path, no_compute):
+    f = tmp_path / "t.txt"
+    f.write_text("0.2 0.3 -0.3\n\n# far\n1e308 0 0\n")
+    code, _, err = run(["ik", "--file", f], capsys)
+    assert_one_line_error(code, err, "t.txt:4: target [1e+308, 0.0, 0.0] has a coordinate beyond 1000 m")
+
+
+def test_text_files_with_a_byte_order_mark_are_read(capsys, tmp_path):
+    f = tmp_path / "pose.json"
+    f.write_text("\ufeff" + json.dumps(derive.where([0, 0, 0, 0]).tolist()), encoding="utf-8")
+    code, out, err = run(["solve", "--file", f, "--json"], capsys)
+    assert code == 0, err
+    assert json.loads(out)["attainable"]
+
+
+def test_non_utf8_file_names_the_file(capsys, tmp_path, no_compute):
+    f = tmp_path / "t.txt"
+    f.write_bytes("0.2 0.3 -0.3\n0.2 0.3 -0.3 # caf\xe9\n".encode("latin-1"))
+    code, _, err = run(["ik", "--file", f], capsys)
+    assert_one_line_error(code, err, "t.txt:2: not UTF-8 text (byte 0xe9")
+
+
+def test_output_file_that_is_an_input_is_refused_before_computing(capsys, tmp_path, no_compute):
+    from derive.model.parse import DATA_FILE
+
+    model = tmp_path / "m.toml"
+    shutil.copy(DATA_FILE, model)
+    before = model.read_bytes()
+    code, _, err = run(["workspace", "--model", model, "--plot", tmp_path / "." / "m.toml"], capsys)
+    assert_one_line_error(code, err, "is the input file")
+    assert model.read_bytes() == before
+
+
+def test_all_checks_the_model_before_creating_the_output_folder(capsys, tmp_path, no_compute):
+    code, _, err = run(["all", "--model", tmp_path / "nope.toml", "--out", tmp_path / "gen"], capsys)
+    assert_one_line_error(code, err, "nope.toml: no such model file")
+    assert not (tmp_path / "gen").exists()
+
+
+@pytest.mark.parametrize("edit, words", [
+    (("mass = 1.19220892", "mass = 1" + "0" * 400), "bodies.shoulder_fixed.mass: an integer of about 401 digits"),
+    (("mass = 1.19220892", "mass = 1" + "0" * 5000), "(file): invalid TOML"),
+    (("d2 = 0.09471141", "d2 = nan"), "distances.d2: non-finite value nan"),
+])
+def test_model_file_errors_name_the_file(capsys, tmp_path, edit, words):
+    from derive.model.parse import DATA_FILE
+
+    model = tmp_path / "bad.toml"
+    model.write_text(DATA_FILE.read_text(encoding="utf-8").replace(*edit, 1), encoding="utf-8")
+    for argv in (["fk", *Q], ["ik", "0.2", "0.3", "-0.3"], ["identify", "--plan", "8"]):
+        code, _, err = run([*argv, "--model", model], capsys)
+        assert_one_line_error(code, err, f"{model}: model data: {words}")

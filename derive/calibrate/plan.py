@@ -17,6 +17,9 @@ from derive.calibrate.fit import design, normalized_condition, prior_scale
 
 LIMIT_MARGIN_DEG = 10.0
 GRID_STEP_DEG = 10.0
+#: Most poses one plan proposes: far more than a static campaign needs (the conditioning stops
+#: improving after a few dozen), and the greedy search stays under about a minute.
+MAX_PLAN_POSES = 1000
 
 
 def candidate_poses(model: ArmModel, margin_deg: float = LIMIT_MARGIN_DEG, step_deg: float = GRID_STEP_DEG) -> np.ndarray:
@@ -37,6 +40,9 @@ def plan_poses(arm: str | ArmModel, n: int) -> np.ndarray:
     s = prior_scale(base_values(model))
     if n * 4 < len(s):
         raise ValueError(f"--plan {n}: at least {int(np.ceil(len(s) / 4))} poses are needed for {len(s)} unknowns")
+    if n > min(MAX_PLAN_POSES, len(cand)):
+        raise ValueError(f"--plan {n}: at most {min(MAX_PLAN_POSES, len(cand))} poses per plan "
+                         f"({len(cand)} distinct candidate poses on the {GRID_STEP_DEG:g} deg grid)")
     a, cells = design(model, cand, np.ones((len(cand), 4), bool))
     blocks = (a * s).reshape(len(cand), 4, -1)
     info = 1e-9 * np.eye(len(s))

@@ -39,14 +39,26 @@ def _models(path: str | None) -> dict[str, ArmModel]:
 
 def _num(v: float | None) -> float | None:
     """A finite float, or None (JSON null) for a value that is undetermined (NaN) or missing."""
-    return float(v) if v is not None and math.isfinite(v) else None
+    return float(v) + 0.0 if v is not None and math.isfinite(v) else None  # + 0.0: no negative zero
+
+
+#: Top-level keys of the report whose list holds one entry per pose: written one entry per line.
+_PER_POSE = ("leave_one_pose_out_nm",)
 
 
 def dumps_json(obj: object) -> str:
     """Strict JSON (NaN or an infinity is never written: the report has null where a value is
-    undetermined, so a non-finite float here is a bug, not an input error)."""
+    undetermined, so a non-finite float here is a bug, not an input error), indented, with the
+    per-pose lists one pose per line (10^5 poses stay 10^5 lines, and quick to write)."""
     try:
-        return json.dumps(obj, indent=2, sort_keys=True, allow_nan=False)
+        if not isinstance(obj, dict) or not any(isinstance(obj.get(k), list) for k in _PER_POSE):
+            return json.dumps(obj, indent=2, sort_keys=True, allow_nan=False)
+        marks = {k: f"\x00{k}\x00" for k in _PER_POSE if isinstance(obj.get(k), list)}
+        text = json.dumps({**obj, **marks}, indent=2, sort_keys=True, allow_nan=False)
+        for k, mark in marks.items():
+            rows = [json.dumps(row, sort_keys=True, allow_nan=False) for row in obj[k]]
+            text = text.replace(json.dumps(mark), "[\n" + ",\n".join("    " + r for r in rows) + "\n  ]" if rows else "[]")
+        return text
     except ValueError as exc:
         raise RuntimeError(f"a non-finite number reached the JSON output: {exc}") from None
 

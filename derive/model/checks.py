@@ -27,8 +27,8 @@ MAX_RANGE_RAD = 2.0 * math.pi
 #: Range of a torque sensor's scale, N*m per sensor unit: from a nano-N*m unit to a unit of 1 N*m.
 MIN_TORQUE_NM_PER_UNIT = 1e-9
 MAX_TORQUE_NM_PER_UNIT = 1.0
-#: Largest torque (N*m) a sensor offset may stand for (offset units times the scale): 100 times the
-#: arm's largest holding torque is below 20 N*m; also the bound of a reading in `derive identify`.
+#: Largest torque (N*m) a sensor offset may stand for (offset units times the scale): some 60 times
+#: the arm's largest holding torque (15.7 N*m, tilt); also the bound of a reading in `derive identify`.
 MAX_SENSOR_TORQUE_NM = 1000.0
 #: Tolerance of R R^T = I and det R = 1 for a fixed frame's rotation.
 ROTATION_TOL = 1e-9

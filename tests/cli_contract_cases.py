@@ -295,6 +295,8 @@ def cases() -> list[Case]:
     add(Case("identify: --out is the --model", (idc, "r.csv", "--model", "m.toml", "--out", "m.toml"), {**csv, "m.toml": MODEL_TEXT}))
     add(Case("identify: --out in a missing folder", (idc, "r.csv", "--out", "no/o.toml"), csv))
     add(Case("identify: --out a folder", (idc, "r.csv", "--out", "o/"), {**csv, "o/": ""}))
+    add(Case("identify: --out /dev/stdout", (idc, "r.csv", "--out", "/dev/stdout"), csv, expect=0))
+    add(Case("identify: CSV separated by semicolons", (idc, "r.csv"), {"r.csv": GOOD_CSV.replace(",", ";")}))
     c += [Case(x.name, (idc, "r.csv", *x.argv[1:], "--out", "o.toml"), {**csv, **x.files}, not_written=("o.toml",))
           for x in _model_cases((idc,), "identify")]
     for label, bad in {"0": "0", "-1": "-1", "text": "abc", "1.5": "1.5", "1e9": "1e9", "10^9": "1000000000",

@@ -270,3 +270,28 @@ def test_plan_bounds(capsys):
     assert code == 2 and "--plan 1000000000: at most 1000 poses per plan" in err
     code, _, err = _identify(["--plan", "1_0"], capsys)
     assert code == 2 and "not an integer: '1_0'" in err
+
+
+def test_out_through_a_link_or_to_a_stream(tmp_path, capfd):
+    """--out as a symbolic link writes its target and keeps the link; --out /dev/stdout writes the
+    model to standard output (it is not replaced by a file)."""
+    from derive.cli import main
+
+    csv = _campaign_csv(tmp_path)
+    target = tmp_path / "real.toml"
+    target.write_text("old\n")
+    link = tmp_path / "link.toml"
+    link.symlink_to(target)
+    assert main(["identify", str(csv), "--out", str(link)]) == 0
+    assert link.is_symlink() and target.read_text().startswith("#")
+    capfd.readouterr()
+    assert main(["identify", str(csv), "--out", "/dev/stdout"]) == 0
+    out = capfd.readouterr().out
+    assert 'schema = "ade-arm-model/1"' in out and "calibrated model: /dev/stdout" in out
+
+
+def test_semicolon_csv_gets_a_hint(tmp_path, capsys):
+    csv = tmp_path / "r.csv"
+    csv.write_text(";".join(HEADER) + "\nleft;0;0;0;0;1;2;3;4\n")
+    code, _, err = _identify([csv], capsys)
+    assert code == 2 and "r.csv:1: bad header" in err and "separated by commas" in err

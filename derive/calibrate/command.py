@@ -8,9 +8,11 @@ from __future__ import annotations
 
 import argparse
 import hashlib
+import io
 import json
 import math
 import os
+import sys
 import tempfile
 from pathlib import Path
 from typing import Any
@@ -206,7 +208,20 @@ def run(args: argparse.Namespace) -> int:
 
 def _write_atomically(path: Path, text: str) -> None:
     """Write ``text`` to ``path`` through a temporary file in the same folder, renamed over it: a
-    failure never leaves a partial file, and a reader never sees one."""
+    failure never leaves a partial file, and a reader never sees one. A symbolic link is written
+    through (its target is replaced, the link kept). A stream (/dev/stdout, a path under /dev or
+    /proc, a named pipe, anything that exists and is no regular file) is appended to directly: a
+    shell's redirection of standard output must not be replaced by a new file."""
+    if _is_stdout(path):  # through sys.stdout, in order with the report printed after it
+        sys.stdout.write(text)
+        sys.stdout.flush()
+        return
+    stream = str(path.absolute()).startswith(("/dev/", "/proc/")) or str(path.resolve()).startswith("/proc/")
+    if path.exists() and (stream or not path.is_file()):
+        with open(path, "a", encoding="utf-8", newline="\n") as fh:
+            fh.write(text)
+        return
+    path = path.resolve() if path.is_symlink() else path
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent if str(path.parent) else ".")
     try:
         with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as fh:
@@ -218,6 +233,14 @@ def _write_atomically(path: Path, text: str) -> None:
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
+
+
+def _is_stdout(path: Path) -> bool:
+    """Whether ``path`` is this process's standard output (/dev/stdout, or the file it is redirected to)."""
+    try:
+        return path.exists() and os.path.samefile(path, f"/proc/self/fd/{sys.stdout.fileno()}")
+    except (OSError, ValueError, AttributeError, io.UnsupportedOperation):
+        return str(path) in ("/dev/stdout", "/dev/fd/1", "/proc/self/fd/1")
 
 
 def _default_source() -> Path:

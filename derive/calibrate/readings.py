@@ -132,6 +132,8 @@ def parse_readings(text: str, source: str, models: dict[str, ArmModel], arm: str
     if header != HEADER:
         missing = [h for h in HEADER if h not in header]
         detail = f"missing column(s) {', '.join(missing)}" if missing else f"columns {list(header)}"
+        if len(header) == 1 and any(sep in header[0] for sep in ";\t"):
+            detail += " (the cells must be separated by commas)"
         raise ValueError(f"{source}:{header_line}: bad header: {detail}; expected exactly {','.join(HEADER)}")
     q_deg, raw, lines, arms = [], [], [], set()
     nan = math.nan

@@ -304,7 +304,7 @@ def _cmd_ik(args: argparse.Namespace) -> int:
         if args.json:
             d = _with_angles(r.to_dict(), ("q", "q_ref"), args)
             # a batch is one JSON list written one target per line: "[{...}", ",{...}", ..., "]"
-            print(("," if i else "[") + json.dumps(d, sort_keys=True) if batch else json.dumps(d, indent=2, sort_keys=True))
+            print(("," if i else "[") + dumps_json(d, indent=None) if batch else dumps_json(d))
         else:
             print(_ik_line(r, args))
         sys.stdout.flush()  # each line as soon as its target is solved

@@ -411,3 +411,17 @@ def test_model_file_errors_name_the_file(capsys, tmp_path, edit, words):
     for argv in (["fk", *Q], ["ik", "0.2", "0.3", "-0.3"], ["identify", "--plan", "8"]):
         code, _, err = run([*argv, "--model", model], capsys)
         assert_one_line_error(code, err, f"{model}: model data: {words}")
+
+
+def test_json_output_never_holds_nan_or_infinity(monkeypatch, capsys):
+    """A non-finite value reaching the JSON output is a bug (status 3, the traceback kept), never
+    'Infinity' on stdout, which JSON readers refuse."""
+    from dataclasses import replace
+
+    from derive.ik import position
+
+    monkeypatch.setattr(position, "iter_solve_ik",
+                        lambda targets, arm, q0=None: (replace(_result(t, True), objective=float("inf")) for t in targets))
+    code, out, err = run(["ik", 0.3, 0.2, -0.2, "--json"], capsys)
+    assert code == cli.EXIT_INTERNAL and "Infinity" not in out
+    assert "a non-finite number reached the JSON output" in err

@@ -17,9 +17,7 @@ def test_workspace_json_and_plot(tmp_path, capsys):
 
 
 def test_bad_arm_is_a_usage_error(capsys):
-    try:
-        main(["workspace", "--arm", "middle"])
-    except SystemExit as exc:
-        assert exc.code == 2
-    else:
-        raise AssertionError("argparse accepted an unknown arm")
+    """main returns the status of a usage error too (argparse's SystemExit does not escape it)."""
+    assert main(["workspace", "--arm", "middle"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("derive: error: workspace: argument --arm: invalid choice: 'middle'") and err.count("\n") == 1

@@ -116,7 +116,7 @@ def test_cli_ik(capsys):
     rc, out = run_cli(["ik", "1", "1", "1"], capsys)
     assert rc == 1 and "UNREACHABLE" in out.out
     rc, out = run_cli(["ik", "0.1", "nan", "0"], capsys)
-    assert rc == 2 and "non-finite" in out.err
+    assert rc == 2 and "not a finite number: 'nan'" in out.err
     rc, out = run_cli(["ik", *map(str, target), "--arm", "right", "--q0", *map(str, q)], capsys)
     assert rc == 0 and "start closed-form" in out.out
 

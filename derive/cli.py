@@ -241,9 +241,9 @@ def _cmd_all(args: argparse.Namespace) -> int:
 def _cmd_export(args: argparse.Namespace) -> int:
     from derive.emit.export import export
 
-    out = check_output_dir(args.dir)
     if args.model is not None:
         _model(args)  # the file exists and parses, before anything is written
+    out = check_output_dir(args.dir)
     for name, paths in export(out, model_path=args.model).items():
         print(f"{name:>10}: {len(paths)} file(s)")
     print(f"derive export: {out}")

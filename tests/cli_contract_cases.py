@@ -248,6 +248,13 @@ def cases() -> list[Case]:
     add(Case("all: --out under a file", ("all", "--out", "f.txt/gen"), {"f.txt": "x"}))
     c += [Case(x.name, x.argv + ("--out", "gen"), x.files, not_written=("gen",))
           for x in _model_cases(("all",), "all", ["missing", "400-digit mass", "torque offset 1e308", "invalid TOML"])]
+    # ---- export
+    add(Case("export: no DIR", ("export",)))
+    add(Case("export: DIR is a file", ("export", "f.txt"), {"f.txt": "x"}))
+    add(Case("export: DIR under a file", ("export", "f.txt/ade"), {"f.txt": "x"}))
+    add(Case("export: two DIRs", ("export", "a", "b"), not_written=("a", "b")))
+    c += _model_cases(("export", "ade"), "export", ["missing", "folder", "400-digit mass", "not UTF-8", "invalid TOML"],
+                      not_written=("ade",))
     # ---- identify
     idc = "identify"
     csv = {"r.csv": GOOD_CSV}

@@ -86,7 +86,7 @@ def test_the_runner_checks_what_it_claims(tmp_path: Path) -> None:
     env = dx.environment(BIN)
     bad_output = dx.Example("x.md", 1, "sh", "default", "$ echo 1\n2\n")
     bad_status = dx.Example("x.md", 1, "sh", "default", "false\n")
-    expected_status = dx.Example("x.md", 1, "sh", "default", "false  # exit 1\n$ echo a b c\na ... c\n")
+    expected_status = dx.Example("x.md", 1, "sh", "default", "$ false  # exit 1\n$ echo a b c\na ... c\n")
     with pytest.raises(AssertionError, match="printed"):
         dx.run_shell(bad_output, tmp_path, env)
     with pytest.raises(AssertionError, match="exited 1"):
@@ -97,3 +97,4 @@ def test_the_runner_checks_what_it_claims(tmp_path: Path) -> None:
     with pytest.raises(AssertionError):
         dx.run_python([dx.Example("x.md", 1, "python", "default", "undefined_name\n")], tmp_path, env, sys.executable)
     assert dx.commands(expected_status.code)[0].status == 1
+    dx.run_shell(expected_status, tmp_path, env)  # a command expected to fail, then an output with "..."

@@ -25,10 +25,14 @@ from derive.calibrate.fit import Fit, Problem, fit_problem, measured_nm, prior_s
 from derive.calibrate.plan import conditioning, plan_poses
 from derive.calibrate.readings import Readings, read_readings
 from derive.model.parse import ARMS, DATA_FILE, ArmModel
+from derive.native.resources import examples_dir
 from derive.numeric.inputs import output_file
 from derive.symbolic.arms import load_model, load_model_file
 from derive.symbolic.regressor import base_parameters
 
+#: The document's torque readings (examples/document_readings.csv, shipped with the package; `derive export`
+#: writes a copy).
+EXAMPLE = examples_dir() / "document_readings.csv"
 #: The document's five poses (p. 21), deg: the reference of the plan's conditioning.
 DOCUMENT_POSES_DEG = ((0, 0, 0, 0), (0, -90, 0, 0), (0, -90, -90, -80), (0, -90, -90, 0), (0, -90, 0, -80))
 

@@ -3,7 +3,7 @@
  *
  * GENERATED FILE -- do not edit. Regenerate with `derive all` (templates/c/ade_arm.c.j2).
  * Generator: derive 0.1.0 / codegen c-4
- * Model data (derive/model/data/model.toml) sha256: c3988c34094467a24d8bdbca9296e3cb77f679cffbbabd4194c16bda0d0beb41
+ * Model data (derive/model/data/model.toml) sha256: 61b2821a3999e6abcb9506d4d99c3c561fe2b8553d27afa49975aa5cd472b551
  *
  * Expression bodies: the SymPy expressions of derive.symbolic.kinematics, derive.symbolic.gravity and derive.symbolic.pointing
  * after common-subexpression elimination (sympy.cse); t<n> are the shared subexpressions, s<i> / c<i>

@@ -3,7 +3,7 @@
  *
  * GENERATED FILE -- do not edit. Regenerate with `derive all` (templates/c/ade_arm.h.j2).
  * Generator: derive 0.1.0 / codegen c-4
- * Model data (derive/model/data/model.toml) sha256: c3988c34094467a24d8bdbca9296e3cb77f679cffbbabd4194c16bda0d0beb41
+ * Model data (derive/model/data/model.toml) sha256: 61b2821a3999e6abcb9506d4d99c3c561fe2b8553d27afa49975aa5cd472b551
  *
  * C99; needs only <math.h> (libm). No heap, no I/O, no global mutable state, re-entrant,
  * bounded loops, no recursion.
@@ -47,7 +47,7 @@ typedef enum { ADE_LEFT = 0, ADE_RIGHT = 1 } ade_arm;
 
 /* sha256 of the model file this library was generated from, so a firmware can report which model it
  * carries (the same digest as the header comment above and `derive.load_model(...).data_hash`). */
-#define ADE_MODEL_SHA256 "c3988c34094467a24d8bdbca9296e3cb77f679cffbbabd4194c16bda0d0beb41"
+#define ADE_MODEL_SHA256 "61b2821a3999e6abcb9506d4d99c3c561fe2b8553d27afa49975aa5cd472b551"
 
 /* 1: the actuator limits below are the model file's PLACEHOLDERS (the document gives no motor data:
  * they are not motor ratings); 0: the model file gives the motors' values. */

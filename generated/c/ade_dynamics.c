@@ -3,7 +3,7 @@
  *
  * GENERATED FILE -- do not edit. Regenerate with `derive all` (templates/c/ade_dynamics.c.j2).
  * Generator: derive 0.1.0 / codegen c-4
- * Model data (derive/data/model.toml) sha256: c3988c34094467a24d8bdbca9296e3cb77f679cffbbabd4194c16bda0d0beb41
+ * Model data (derive/data/model.toml) sha256: 61b2821a3999e6abcb9506d4d99c3c561fe2b8553d27afa49975aa5cd472b551
  *
  * Bodies: the left arm's recursive Newton-Euler (derive/symbolic/dynamics.py) after common-subexpression
  * elimination. Inverse dynamics follows the recursion (the bias is it at qdd = 0): w<i>, wd<i>, a<i>

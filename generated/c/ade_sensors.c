@@ -3,7 +3,7 @@
  *
  * GENERATED FILE -- do not edit. Regenerate with `derive all` (templates/c/ade_sensors.c.j2).
  * Generator: derive 0.1.0 / codegen c-4
- * Model data sha256: c3988c34094467a24d8bdbca9296e3cb77f679cffbbabd4194c16bda0d0beb41
+ * Model data sha256: 61b2821a3999e6abcb9506d4d99c3c561fe2b8553d27afa49975aa5cd472b551
  *
  * The formulas and signs are stated in ade_arm.h ("Sensor conventions"); the numbers are the
  * [sensors] table of the model data. No state: constant tables only.

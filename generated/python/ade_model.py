@@ -2,7 +2,7 @@
 dynamics).
 
 GENERATED FILE -- do not edit. Regenerate with `derive all` (derive/emit/numpy_code.py).
-Model data (derive/model/data/model.toml) sha256: c3988c34094467a24d8bdbca9296e3cb77f679cffbbabd4194c16bda0d0beb41
+Model data (derive/model/data/model.toml) sha256: 61b2821a3999e6abcb9506d4d99c3c561fe2b8553d27afa49975aa5cd472b551
 
 Every function takes its inputs and a math namespace m (NumPy-like: sin, cos, atan2, acos, sqrt, pi;
 or casadi) and returns the entries of its matrix row-major (SHAPES). q = (theta1..theta4) in rad,
@@ -10,7 +10,7 @@ lengths in m, torques in N*m (holding torque tau = dV/dq), payload in kg, target
 dynamics: qd rad/s, qdd rad/s^2, tau = M(q) qdd + C(q, qd) qd + g(q) N*m, M kg*m^2.
 """
 
-MODEL_SHA256 = 'c3988c34094467a24d8bdbca9296e3cb77f679cffbbabd4194c16bda0d0beb41'
+MODEL_SHA256 = '61b2821a3999e6abcb9506d4d99c3c561fe2b8553d27afa49975aa5cd472b551'
 GENERATOR_VERSION = 'python-2'
 SHAPES = {'fk': (4, 4), 'where': (4, 4), 'jacobian_base': (6, 4), 'jacobian_tool': (6, 4), 'gravity': (4, 1), 'point1': (2, 1), 'point2': (2, 1), 'simplified_ik': (4, 4), 'inverse_dynamics': (4, 1), 'mass_matrix': (4, 4), 'bias': (4, 1)}
 

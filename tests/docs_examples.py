@@ -135,7 +135,8 @@ def output_matches(expected: tuple[str, ...], actual: str) -> bool:
             pattern.append(r"(?:.*\n)*?")
         else:
             pattern.append(".*?".join(re.escape(part) for part in line.rstrip().split("...")) + r"[ \t]*\n")
-    return re.fullmatch("".join(pattern), actual.rstrip() + "\n") is not None
+    text = actual.rstrip()
+    return re.fullmatch("".join(pattern), text + "\n" if text else "") is not None
 
 
 def environment(bin_dir: Path) -> dict[str, str]:

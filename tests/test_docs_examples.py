@@ -72,6 +72,7 @@ def test_checkout_examples_run_in_a_fresh_copy(example: dx.Example, tmp_path: Pa
         dx.run_c(example, root / "generated" / "c", tmp_path)
 
 
+@pytest.mark.skipif(INSTALLED, reason="checked against the checkout's .ci/run (make test runs it)")
 @pytest.mark.parametrize("example", [e for e in EXAMPLES if e.mode == "ci"], ids=lambda e: e.name)
 def test_ci_examples_are_the_ci_job(example: dx.Example) -> None:
     """The quick start's commands are CI's own: .ci/run runs each of them verbatim."""

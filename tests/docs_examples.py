@@ -148,9 +148,10 @@ def environment(bin_dir: Path) -> dict[str, str]:
     return env
 
 
-def missing(example: Example) -> list[str]:
-    """The programs of the example's ``needs=`` that are not on PATH."""
-    return [p for p in example.needs if shutil.which(p) is None]
+def missing(example: Example, bin_dir: Path = Path(sys.executable).parent) -> list[str]:
+    """The programs of the example's ``needs=`` that are not on the PATH the example runs with."""
+    path = environment(bin_dir)["PATH"]
+    return [p for p in example.needs if shutil.which(p, path=path) is None]
 
 
 def run_shell(example: Example, cwd: Path, env: dict[str, str]) -> None:

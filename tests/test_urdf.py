@@ -213,3 +213,13 @@ def test_actuator_limits_come_from_the_model_file(tmp_path):
         assert "placeholder" not in urdf.lower()
         assert_limits_are_the_models(ET.fromstring(urdf), name, path)
     assert derive.load_model("right", path).effort_max == (11.0, 22.0, 8.5, 6.25)
+
+
+def test_the_ros_package_urdfs_carry_the_models_limits():
+    """The URDFs inside the ROS package (derive.emit.ros) carry the model's limits too, as written."""
+    from derive.emit import ros
+
+    urdfs = {Path(name).name: text for name, text in ros.package_files().items() if name.endswith(".urdf")}
+    assert set(urdfs) == set(URDF_FILES)
+    for name, text in urdfs.items():
+        assert_limits_are_the_models(ET.fromstring(text), name)

@@ -1,7 +1,9 @@
 """NumPy evaluation of the rigid-body dynamics (derive.symbolic.dynamics), batched like derive.numeric.api.
 
 q, qd, qdd, tau: shape (4,) or (N, 4) (rad, rad/s, rad/s^2, N*m); payload_kg >= 0, a point mass at the
-tool origin. Bad shapes, non-finite values or a negative payload: ValueError. As in derive.numeric.api,
+tool origin. Bad shapes, non-finite values, a negative payload, or a qd, qdd or tau beyond
+derive.numeric.inputs.MAX_JOINT_SPEED_RAD_S (1e3 rad/s), MAX_JOINT_ACCELERATION_RAD_S2 (1e6 rad/s^2),
+MAX_JOINT_TORQUE_NM (1e4 N*m) in magnitude (where the terms would overflow): ValueError. As in derive.numeric.api,
 the shipped model evaluates the committed generated code (no SymPy at call time); another model
 compiles its SymPy expressions once.
 """
@@ -13,6 +15,7 @@ import numpy as np
 from derive.model.parse import ArmModel
 from derive.numeric import generated
 from derive.numeric.api import ArrayFn, as_joint_array, compile_with_values
+from derive.numeric import inputs
 from derive.numeric.inputs import payload as _payload
 from derive.symbolic.arms import per_model, resolve
 
@@ -42,8 +45,16 @@ def _compiled(arm: ArmModel, name: str) -> ArrayFn:
     return compile_with_values(build(arm), tuple(args) + (PAYLOAD,), dyn.dynamics_values(arm))
 
 
+#: The bound (magnitude, unit) of each input other than q.
+_BOUNDS = {"qd": (inputs.MAX_JOINT_SPEED_RAD_S, "rad/s"), "qdd": (inputs.MAX_JOINT_ACCELERATION_RAD_S2, "rad/s^2"),
+           "tau": (inputs.MAX_JOINT_TORQUE_NM, "N*m")}
+
+
 def _batch(*named: tuple[object, str]) -> tuple[list[np.ndarray], bool]:
     arrays, singles = zip(*(as_joint_array(v, n) for v, n in named))
+    for a, (_, n) in zip(arrays, named):
+        if n in _BOUNDS:
+            inputs.bounded_rows(a, n, *_BOUNDS[n])
     sizes = {a.shape[0] for a in arrays}
     if len(sizes) != 1:
         raise ValueError(f"{', '.join(n for _, n in named)} must have the same number of rows, got {sorted(sizes)}")

@@ -21,6 +21,13 @@ MAX_PAYLOAD_KG = 1000.0
 #: Largest coordinate magnitude (m) of an IK/pointing target: 1000x the arm's reach (< 1 m). Beyond
 #: it the squared-distance objectives lose all precision (and overflow to inf near 1e154 m).
 MAX_TARGET_M = 1e3
+#: Largest joint velocity (rad/s), acceleration (rad/s^2) and torque (N*m) magnitudes the dynamics
+#: accept: orders of magnitude beyond any actuator of the arm (2 rad/s, 10 rad/s^2, 30 N*m are the
+#: model's placeholder limits), small enough that every term of the dynamics stays finite (a qd of
+#: 1e154 rad/s overflows its square).
+MAX_JOINT_SPEED_RAD_S = 1e3
+MAX_JOINT_ACCELERATION_RAD_S2 = 1e6
+MAX_JOINT_TORQUE_NM = 1e4
 
 
 def real_array(x: object, name: str) -> np.ndarray:
@@ -117,6 +124,16 @@ def rigid_transform(t: object, name: str) -> np.ndarray:
         raise ValueError(f"{name} rotation part is not a rotation matrix (R^T R != I or det(R) < 0)")
     if not np.allclose(a[3], [0, 0, 0, 1]):
         raise ValueError(f"{name} last row must be (0, 0, 0, 1)")
+    return a
+
+
+def bounded_rows(a: np.ndarray, name: str, limit: float, unit: str) -> np.ndarray:
+    """Refuse rows of ``a`` (N, k) with an entry beyond ``limit`` in magnitude (``unit`` for the
+    message); "row 3 of qd has a value beyond 1000 rad/s" names the 0-based row of a batch."""
+    far = np.flatnonzero(np.max(np.abs(a), axis=1) > limit)
+    if far.size:
+        where = name if len(a) == 1 else f"row {far[0]} of {name}"
+        raise ValueError(f"{where} has a value beyond {limit:g} {unit} ({a[far[0]].tolist()})")
     return a
 
 

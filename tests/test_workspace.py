@@ -95,3 +95,18 @@ def test_grid_axes_include_the_limits():
 def test_bad_arm_raises():
     with pytest.raises(ValueError, match="arm"):
         ws.optimize_bounds("middle")
+
+
+@pytest.mark.parametrize("arm", ["left", "right"])
+def test_committed_reach_shell_is_the_computed_one(arm):
+    """derive.ik.reach commits the shipped model's bounds (an unreachable IK answer states them at no
+    cost): they are optimize_bounds of the current shipped model file."""
+    from derive.ik import reach
+
+    assert reach.SHIPPED_SHA256 == derive.load_model(arm).data_hash, \
+        "the shipped model changed: update SHIPPED_SHA256/MIN_M/MAX_M in derive/ik/reach.py from optimize_bounds"
+    b = ws.optimize_bounds(arm)
+    assert reach.SHIPPED_MIN_M == pytest.approx(b["min"].distance, abs=1e-12)
+    assert reach.SHIPPED_MAX_M == pytest.approx(b["max"].distance, abs=1e-12)
+    shell = reach.reach_shell(arm)
+    assert (shell.min_m, shell.max_m) == (reach.SHIPPED_MIN_M, reach.SHIPPED_MAX_M)

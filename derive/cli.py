@@ -61,12 +61,24 @@ def _angles_in(values: Iterable[float] | None, args: argparse.Namespace):  # typ
     return np.radians(a) if args.deg else a
 
 
+#: Decimals of an angle printed in degrees (1e-10 deg = 1.7e-12 rad): the degrees of a round input
+#: come back round (``-60`` is echoed as -60.0, not -59.99999999999999, the rad -> deg round-off).
+DEG_DECIMALS = 10
+
+
 def _angles_out(q: object, args: argparse.Namespace) -> list[float]:
-    """Angles (rad) in the output unit: deg with --deg, else rad."""
+    """Angles (rad) in the output unit: deg with --deg (to DEG_DECIMALS), else rad; never -0.0."""
     import numpy as np
 
     a = np.ravel(np.asarray(q, dtype=float))
-    return (np.degrees(a) if args.deg else a).tolist()
+    return ((np.round(np.degrees(a), DEG_DECIMALS) if args.deg else a) + 0.0).tolist()
+
+
+def _values(v: object) -> list:  # type: ignore[type-arg]
+    """An array as nested lists for JSON, a negative zero written as 0.0."""
+    import numpy as np
+
+    return (np.asarray(v, dtype=float) + 0.0).tolist()  # type: ignore[no-any-return]
 
 
 def _unit(args: argparse.Namespace) -> str:
@@ -74,9 +86,10 @@ def _unit(args: argparse.Namespace) -> str:
 
 
 def _fmt(v: object, digits: int = 9) -> str:
+    """Numbers with ``digits`` decimals, one sign column; what rounds to zero prints as 0, never -0."""
     import numpy as np
 
-    return "[" + ", ".join(f"{x: .{digits}f}" for x in np.ravel(np.asarray(v, dtype=float))) + "]"
+    return "[" + ", ".join(f"{round(float(x), digits) + 0.0: .{digits}f}" for x in np.ravel(np.asarray(v, dtype=float))) + "]"
 
 
 def _fmt_angles(q: object, args: argparse.Namespace) -> str:
@@ -197,6 +210,39 @@ def _warn(message: str) -> None:
     print(f"derive: warning: {message}", file=sys.stderr)
 
 
+#: Warnings held until the command ends (:func:`main`): printed after its answer, or, when an input
+#: error ends it, joined to that one error line (the contract: an error is exactly one line).
+_HINTS: list[str] = []
+#: Slack (rad) of the limit test of :func:`_degrees_hint` (a limit typed in full digits is inside).
+_LIMIT_SLACK_RAD = 1e-9
+
+
+def _degrees_hint(values: object, model: object, args: argparse.Namespace, label: str,
+                  joints: tuple[int, ...] = (0, 1, 2, 3)) -> None:
+    """Warn (stderr, when the command ends) when joint angles given without --deg are outside the
+    joint limits of ``joints`` (0-based) read as rad, but all inside them read as degrees: a
+    forgotten --deg."""
+    import numpy as np
+
+    from derive.symbolic.arms import resolve
+
+    if values is None or getattr(args, "deg", True):
+        return
+    v = np.ravel(np.asarray(values, dtype=float))
+    m = resolve(model)
+    lo, hi = np.array(m.q_min)[list(joints)] - _LIMIT_SLACK_RAD, np.array(m.q_max)[list(joints)] + _LIMIT_SLACK_RAD
+    outside = (v < lo) | (v > hi)
+    as_deg = np.radians(v)
+    if not outside.any() or ((as_deg < lo) | (as_deg > hi)).any():
+        return
+    k = int(np.argmax(outside))
+    given = f"{v[0]:g}" if v.size == 1 else "[" + ", ".join(f"{x:g}" for x in v) + "]"
+    j = joints[k]
+    _HINTS.append(f"{label} = {given} read in rad: q{j + 1} = {v[k]:g} rad is outside its joint limits "
+          f"[{m.q_min[j]:.4g}, {m.q_max[j]:.4g}] rad; read in degrees, every angle is within the limits: "
+          "add --deg if these are degrees")
+
+
 def _limit_warnings(pan_tilt: object, model: object, label: str) -> None:
     """Warn (stderr) for a pan or tilt (rad) beyond its joint limit."""
     import numpy as np
@@ -255,6 +301,7 @@ def _cmd_matrix(args: argparse.Namespace) -> int:
     from derive.numeric import api
 
     model, q = _model(args), _angles_in((args.q1, args.q2, args.q3, args.q4), args)
+    _degrees_hint(q, model, args, "Q1..Q4")
     if args.command == "gravity":
         value, label = api.gravity_torque(q, model, payload_kg=args.payload), "holding torque tau = dV/dq, N*m"
     elif args.command == "jacobian":
@@ -263,11 +310,66 @@ def _cmd_matrix(args: argparse.Namespace) -> int:
         value, label = getattr(api, args.command)(q, model), f"{args.command}: 4x4 transform, base frame, m"
     if args.json:
         _print_json({"command": args.command, "arm": args.arm, "q": _angles_out(q, args),
-                     "angle_unit": _unit(args), "value": value.tolist()})
+                     "angle_unit": _unit(args), "value": _values(value)})
         return EXIT_OK
     print(f"{label} at q = {_fmt_angles(q, args)} ({args.arm} arm)")
     for row in (value[None, :] if value.ndim == 1 else value):
         print("  " + _fmt(row))
+    return EXIT_OK
+
+
+#: The dynamics commands: name -> (the API function's name, its inputs besides q, what it prints).
+DYNAMICS = {
+    "inverse-dynamics": ("inverse_dynamics", ("qd", "qdd"),
+                         "joint torques tau = M(q) qdd + C(q, qd) qd + g(q), N*m (motor torque: at rest, "
+                         "the holding torque of derive gravity)"),
+    "mass-matrix": ("mass_matrix", (), "joint-space mass matrix M(q), 4x4, kg*m^2 (N*m per rad/s^2)"),
+    "bias": ("bias", ("qd",), "bias torques h = C(q, qd) qd + g(q), N*m (Coriolis, centrifugal and gravity)"),
+    "forward-dynamics": ("forward_dynamics", ("qd", "tau"),
+                         "joint accelerations qdd = M(q)^-1 (tau - h(q, qd)), rad/s^2 (deg/s^2 with --deg)"),
+}
+#: Each dynamics input: (help text, its unit in rad and with --deg, its angle power: 1 for a rate of
+#: an angle, which --deg converts, 0 for a torque).
+_DYNAMICS_INPUTS = {
+    "qd": ("joint velocities dtheta1..dtheta4/dt", ("rad/s", "deg/s"), 1),
+    "qdd": ("joint accelerations d2theta1..d2theta4/dt2", ("rad/s^2", "deg/s^2"), 1),
+    "tau": ("joint torques the motors apply (the sign of derive gravity's holding torque)", ("N*m", "N*m"), 0),
+}
+
+
+def _cmd_dynamics(args: argparse.Namespace) -> int:
+    """inverse-dynamics / mass-matrix / bias / forward-dynamics at one state."""
+    import numpy as np
+
+    from derive.numeric import dynamics
+
+    fn_name, needs, label = DYNAMICS[args.command]
+    model, q = _model(args), _angles_in((args.q1, args.q2, args.q3, args.q4), args)
+    _degrees_hint(q, model, args, "Q1..Q4")
+    given = {n: np.asarray(getattr(args, n), dtype=float) for n in needs}
+    rad = {n: (np.radians(v) if args.deg and _DYNAMICS_INPUTS[n][2] else v) for n, v in given.items()}
+    value = getattr(dynamics, fn_name)(q, *rad.values(), arm=model, payload_kg=args.payload)
+    if args.command == "forward-dynamics":
+        value = np.asarray(_angles_out(value, args))  # rad/s^2, or deg/s^2 with --deg
+    deg = int(bool(args.deg))
+    units = {"q": _unit(args), **{n: _DYNAMICS_INPUTS[n][1][deg] for n in needs},
+             "value": {"inverse-dynamics": "N*m", "mass-matrix": "kg*m^2", "bias": "N*m",
+                       "forward-dynamics": ("rad/s^2", "deg/s^2")[deg]}[args.command]}
+    if args.json:
+        _print_json({"command": args.command, "arm": args.arm, "payload_kg": args.payload, "angle_unit": _unit(args),
+                     "units": units, "q": _angles_out(q, args),
+                     **{n: _values(given[n]) for n in needs}, "value": _values(value)})
+        return EXIT_OK
+    print(f"{args.command} ({args.arm} arm, payload {args.payload:g} kg): {label}")
+    print(f"  q = {_fmt_angles(q, args)}")
+    for n in needs:
+        print(f"  {n} = {_fmt(given[n], 4 if args.deg else 9)} {units[n]}")
+    if value.ndim == 2:
+        for row in value:
+            print("  " + _fmt(row))
+    else:
+        name = {"inverse-dynamics": "tau", "bias": "h", "forward-dynamics": "qdd"}[args.command]
+        print(f"  {name} = {_fmt(value)} {units['value']}")
     return EXIT_OK
 
 
@@ -288,11 +390,29 @@ def _ik_targets(args: argparse.Namespace) -> list[list[float]]:
     return [args.xyz]
 
 
-def _ik_line(r, args: argparse.Namespace) -> str:  # type: ignore[no-untyped-def]
-    """One line per result: target, state, q, error."""
+def _ik_line(r, args: argparse.Namespace, model: object) -> str:  # type: ignore[no-untyped-def]
+    """One line per result: target, state, q, error; for an unreachable target, where it lies
+    against the reach shell of the model."""
     state = "reached" if r.success else "UNREACHABLE (closest configuration)"
-    return (f"target {_fmt(r.target, 6)} m: {state}: q = {_fmt_angles(r.q, args)}, position error "
+    line = (f"target {_fmt(r.target, 6)} m: {state}: q = {_fmt_angles(r.q, args)}, position error "
             f"{r.position_error_m:.3e} m, start {r.start}, {r.iterations} iterations, {r.solve_time_s * 1e3:.1f} ms")
+    if not r.success:
+        from derive.ik.reach import distance_m, reach_shell
+
+        line += f"; {reach_shell(model).where(distance_m(r.target))}"
+    return line
+
+
+def _ik_dict(r, args: argparse.Namespace, model: object) -> dict[str, Any]:  # type: ignore[no-untyped-def]
+    """The JSON record of one result; an unreachable one also has the target's distance from the base
+    origin and the reach shell of the model (m)."""
+    d = _with_angles(r.to_dict(), ("q", "q_ref"), args)
+    if not r.success:
+        from derive.ik.reach import distance_m, reach_shell
+
+        shell = reach_shell(model)
+        d.update(target_distance_m=distance_m(r.target), reach_shell_m={"min": shell.min_m, "max": shell.max_m})
+    return d
 
 
 def _ik_results(targets: list[list[float]], model: object, args: argparse.Namespace) -> Iterable:  # type: ignore[type-arg]
@@ -301,6 +421,7 @@ def _ik_results(targets: list[list[float]], model: object, args: argparse.Namesp
     from derive.ik.position import closed_form_ik, iter_solve_ik
 
     q0 = _angles_in(args.q0, args)
+    _degrees_hint(q0, model, args, "--q0")
     if args.file is not None and not args.polish:
         fast = closed_form_ik(targets, model, q0=q0)
         if fast is not None:
@@ -314,11 +435,11 @@ def _cmd_ik(args: argparse.Namespace) -> int:
     for i, r in enumerate(_ik_results(targets, model, args)):
         ok &= r.success
         if args.json:
-            d = _with_angles(r.to_dict(), ("q", "q_ref"), args)
+            d = _ik_dict(r, args, model)
             # a batch is one JSON list written one target per line: "[{...}", ",{...}", ..., "]"
             print(("," if i else "[") + dumps_json(d, indent=None) if batch else dumps_json(d))
         else:
-            print(_ik_line(r, args))
+            print(_ik_line(r, args, model))
         sys.stdout.flush()  # each line as soon as its target is solved
     if args.json and batch:
         print("]")
@@ -339,8 +460,10 @@ def _read_pose(args: argparse.Namespace) -> object:
 def _cmd_solve(args: argparse.Namespace) -> int:
     from derive.ik.solve_pose import solve
 
-    pose = _read_pose(args)
-    r = solve(pose, _model(args), weights=(args.w_position, args.w_orientation), q0=_angles_in(args.q0, args))
+    pose, model = _read_pose(args), _model(args)
+    q0 = _angles_in(args.q0, args)
+    _degrees_hint(q0, model, args, "--q0")
+    r = solve(pose, model, weights=(args.w_position, args.w_orientation), q0=q0)
     if args.json:
         _print_json(_with_angles(r.to_dict(), ("q",), args))
     else:
@@ -393,6 +516,9 @@ def _point_tool(args: argparse.Namespace, model: object) -> int:
 
     roll = np.radians(args.roll_deg) if args.roll is None else _angles_in([args.roll], args)[0]
     elbow = np.radians(args.elbow_deg) if args.elbow is None else _angles_in([args.elbow], args)[0]
+    for name, value, joint in (("--roll", args.roll, 2), ("--elbow", args.elbow, 3)):
+        if value is not None:
+            _degrees_hint([value], model, args, name, joints=(joint,))
     r = point_tool(args.xyz, model, roll=roll, elbow=elbow)
     if args.json:
         _print_json(_with_angles(r.to_dict(), ("q",), args))
@@ -443,7 +569,94 @@ class _Parser(argparse.ArgumentParser):
 
     def error(self, message: str) -> NoReturn:
         where = "" if self.prog == "derive" else f"{self.prog.removeprefix('derive ')}: "
+        unknown = self._unknown_options(getattr(self, "_argv", []))
+        if unknown and not message.startswith("unrecognized argument"):
+            # an error that follows from a mistyped option (`ik --fiel t.txt`: t.txt then reads as a
+            # coordinate): the typo is the error to report
+            message = _unrecognized(unknown, self)
         self.exit(EXIT_USAGE, f"derive: error: {where}{message} (see {self.prog} --help)\n")
+
+    def parse_known_args(self, args: Any = None, namespace: Any = None) -> tuple[argparse.Namespace, list[str]]:  # type: ignore[override]
+        self._argv = list(sys.argv[1:] if args is None else args)
+        return super().parse_known_args(self._argv, namespace)
+
+    def _unknown_options(self, argv: list[str]) -> list[str]:
+        """The words of ``argv`` (up to a subcommand) that look like options of this parser but are none
+        (nor an abbreviation of one)."""
+        known = list(self._option_string_actions)
+        commands = next((a.choices for a in self._actions if isinstance(a, argparse._SubParsersAction)), {})
+        out = []
+        for word in argv:
+            if word in commands or word == "--":
+                break
+            name = word.split("=", 1)[0]
+            if word.startswith("-") and not self.NEGATIVE_VALUE.match(word) and name not in known \
+                    and not (name.startswith("--") and any(k.startswith(name) for k in known)):
+                out.append(word)
+        return out
+
+    # ---- typos: the nearest command, choice or option is suggested (difflib), still on one line
+
+    def parse_args(self, args: Any = None, namespace: Any = None) -> argparse.Namespace:  # type: ignore[override]
+        argv = list(sys.argv[1:] if args is None else args)
+        self._check_leading_options(argv)
+        ns, extras = self.parse_known_args(argv, namespace)
+        if extras:
+            sub = self._subparser(ns)
+            (sub or self).error(_unrecognized(extras, sub or self))
+        return ns
+
+    def _check_leading_options(self, argv: list[str]) -> None:
+        """An unknown option before the command (``derive --verison``): argparse would only say that
+        the command is missing."""
+        for word in argv:
+            if not word.startswith("-") or word == "--":
+                return
+            if word.split("=", 1)[0] not in self._option_string_actions and not self.NEGATIVE_VALUE.match(word):
+                self.error(_unrecognized([word], self))
+
+    def _subparser(self, ns: argparse.Namespace) -> argparse.ArgumentParser | None:
+        for action in self._actions:
+            if isinstance(action, argparse._SubParsersAction):
+                return action.choices.get(getattr(ns, action.dest, None) or "")  # type: ignore[no-any-return]
+        return None
+
+    def _check_value(self, action: argparse.Action, value: Any) -> None:
+        if action.choices is not None and value not in action.choices and isinstance(value, str):
+            names = [str(c) for c in action.choices]
+            hint = _hint(value, names)
+            if isinstance(action, argparse._SubParsersAction):
+                raise argparse.ArgumentError(None, f"unknown command {value!r}{hint} (commands: {', '.join(names)})")
+            raise argparse.ArgumentError(action, f"invalid choice: {value!r}{hint} (choose from {', '.join(names)})")
+        super()._check_value(action, value)
+
+
+def _nearest(word: str, candidates: Iterable[str]) -> str | None:
+    """The nearest of ``candidates`` to ``word`` (difflib), or None."""
+    import difflib
+
+    close = difflib.get_close_matches(word, list(candidates), n=1, cutoff=0.6)
+    return close[0] if close else None
+
+
+def _hint(word: str, candidates: Iterable[str]) -> str:
+    near = _nearest(word, candidates)
+    return f", did you mean {near!r}?" if near else ""
+
+
+def _unrecognized(extras: list[str], parser: argparse.ArgumentParser) -> str:
+    """The message for arguments ``parser`` does not know, with the nearest of its options for each
+    unknown option that has one: "unrecognized argument: --jsn; did you mean --json?"."""
+    options = [s for a in parser._actions if a.help != argparse.SUPPRESS for s in a.option_strings if s.startswith("--")]
+    unknown = [w for w in extras if w.startswith("-") and not _Parser.NEGATIVE_VALUE.match(w)]
+    near = {w: _nearest(w.split("=", 1)[0], options) for w in unknown}
+    near = {w: n for w, n in near.items() if n}
+    text = f"unrecognized argument{'s' if len(extras) > 1 else ''}: {' '.join(extras)}"
+    if len(near) == 1 and len(unknown) == 1:
+        return f"{text}; did you mean {next(iter(near.values()))}?"
+    if near:
+        return f"{text}; did you mean " + ", ".join(f"{n} (for {w})" for w, n in near.items()) + "?"
+    return text
 
 
 def number(text: str) -> float:
@@ -486,7 +699,8 @@ def _common(p: argparse.ArgumentParser, angles: bool = True) -> None:
     p.add_argument("--model", metavar="FILE", help="model file (TOML, like derive/model/data/model.toml) instead of the shipped one")
     p.add_argument("--json", action="store_true", help="JSON output")
     if angles:
-        p.add_argument("--deg", action="store_true", help="angles in degrees, in and out (default: radians)")
+        p.add_argument("--deg", action="store_true", help="angles in degrees, in and out, and their rates in deg/s, "
+                       "deg/s^2 (default: radians)")
 
 
 def _positionals(p: argparse.ArgumentParser, names: tuple[str, ...], text: str) -> None:
@@ -510,6 +724,21 @@ def _add_eval_commands(sub: argparse._SubParsersAction) -> None:
             p.add_argument("--frame", choices=("base", "tool"), default="base",
                            help="base: rows (v, w) in the base frame; tool: the document's rows (w, v) in the tool frame")
         p.set_defaults(func=_cmd_matrix)
+
+
+def _add_dynamics_commands(sub: argparse._SubParsersAction) -> None:
+    for name, (_, needs, text) in DYNAMICS.items():
+        p = sub.add_parser(name, help=text, description=f"{text}, at joint angles Q1..Q4", epilog=EPILOG,
+                           formatter_class=argparse.RawDescriptionHelpFormatter)
+        _positionals(p, ("q1", "q2", "q3", "q4"), "joint angle theta{} (rad, or deg with --deg)")
+        for n in needs:
+            what, (unit, unit_deg), angle = _DYNAMICS_INPUTS[n]
+            units = f"{unit}, or {unit_deg} with --deg" if angle else unit
+            p.add_argument(f"--{n}", nargs=4, type=number, required=True, metavar=tuple(f"{n.upper()}{i}" for i in range(1, 5)),
+                           help=f"{what} ({units}); required")
+        _common(p)
+        p.add_argument("--payload", type=number, default=0.0, metavar="KG", help="point payload at the tool origin, kg (default 0)")
+        p.set_defaults(func=_cmd_dynamics)
 
 
 def _sub(sub: argparse._SubParsersAction, name: str, text: str) -> argparse.ArgumentParser:
@@ -567,6 +796,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--model", metavar="FILE", help="model file instead of the shipped one")
     p.set_defaults(func=_cmd_export, arm="left")
     _add_eval_commands(sub)
+    _add_dynamics_commands(sub)
     _add_tool_commands(sub)
     from derive.calibrate.parser import add_parser as add_identify  # derive identify
 
@@ -585,16 +815,19 @@ def main(argv: list[str] | None = None) -> int:
         args = build_parser().parse_args(argv)
     except SystemExit as exc:  # argparse has printed the help, the version or the one-line error
         return exc.code if isinstance(exc.code, int) else (EXIT_OK if exc.code is None else EXIT_USAGE)
+    _HINTS.clear()
     try:
         status = int(args.func(args))
         sys.stdout.flush()  # a closed pipe shows here, inside the handler, not at interpreter exit
+        for hint in _HINTS:
+            _warn(hint)
         return status
     except BrokenPipeError:
         # Python's recommended SIGPIPE handling: point stdout at devnull so the flush at exit is quiet.
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return EXIT_PIPE
     except ValueError as exc:  # InputError and every validation of the library
-        return _fail(str(exc))
+        return _fail(str(exc) + "".join(f" (note: {h})" for h in _HINTS))
     except NotImplementedError as exc:  # an option this build does not support yet
         return _fail(f"not supported: {exc}")
     except OSError as exc:  # an unreadable or unwritable path met while working

@@ -41,6 +41,8 @@ CAMPAIGN_ROWS = [
 ]
 GOOD_CSV = "\n".join([HEADER, *CAMPAIGN_ROWS]) + "\n"
 Q = ["0.1", "-0.2", "0.3", "0.4"]
+#: The dynamics commands and the state inputs (besides the joint angles) each requires.
+DYNAMICS = {"inverse-dynamics": ("qd", "qdd"), "mass-matrix": (), "bias": ("qd",), "forward-dynamics": ("qd", "tau")}
 REACHABLE = ["0.2", "0.3", "-0.3"]
 IDENTITY = ["1", "0", "0", "0", "0", "1", "0", "0", "0", "0", "1", "0", "0", "0", "0", "1"]
 #: A pose of the tool that the arm reaches (WHERE at q = 0).
@@ -154,6 +156,39 @@ def cases() -> list[Case]:
         add(Case(f"gravity: --payload {label}", ("gravity", *Q, "--payload", bad)))
     add(Case("gravity: --payload -1e-3", ("gravity", *Q, "--payload", "-1e-3")))
     add(Case("jacobian: --frame bogus", ("jacobian", *Q, "--frame", "bogus")))
+    # ---- inverse-dynamics / mass-matrix / bias / forward-dynamics
+    for cmd, needs in DYNAMICS.items():
+        state = [w for n in needs for w in (f"--{n}", *Q)]
+        add(Case(f"{cmd}: 3 angles", (cmd, *Q[:3], *state)))
+        add(Case(f"{cmd}: unknown arm", (cmd, *Q, *state, "--arm", "middle")))
+        for label in ("text", "NaN", "-inf", "underscore -9_0", "full-width digits", "overflow 1e999"):
+            add(Case(f"{cmd}: angle {label}", (cmd, BAD_NUMBERS[label], *Q[1:], *state)))
+        for label, good in {"scientific -2.17e-1": "-2.17e-1", "leading dot -.5": "-.5"}.items():
+            add(Case(f"{cmd}: angle {label}", (cmd, good, *Q[1:], *state), expect=0))
+        add(Case(f"{cmd}: --deg, payload 0.2", (cmd, "10", "-60", "20", "45", "--deg", *state, "--payload", "0.2"), expect=0))
+        for label, bad in {"negative": "-1", "1e308": "1e308", "NaN": "nan"}.items():
+            add(Case(f"{cmd}: --payload {label}", (cmd, *Q, *state, "--payload", bad)))
+        for n in needs:
+            others = [w for m in needs if m != n for w in (f"--{m}", *Q)]
+            add(Case(f"{cmd}: no --{n}", (cmd, *Q, *others)))
+            add(Case(f"{cmd}: --{n} of 3 numbers", (cmd, *Q, *others, f"--{n}", *Q[:3])))
+            for label in ("text", "NaN", "inf", "underscore -9_0", "overflow 1e999"):
+                add(Case(f"{cmd}: --{n} {label}", (cmd, *Q, *others, f"--{n}", BAD_NUMBERS[label], *Q[1:])))
+            add(Case(f"{cmd}: --{n} 1e308 (beyond the bound)", (cmd, *Q, *others, f"--{n}", "1e308", *Q[1:])))
+            add(Case(f"{cmd}: --{n} -1e-1 (scientific)", (cmd, *Q, *others, f"--{n}", "-1e-1", *Q[1:]), expect=0))
+        c += _model_cases((cmd, *Q, *state), cmd, ["400-digit mass", "NaN mass", "missing"])
+    # ---- typos: the nearest command, option or choice is suggested, on the one error line
+    add(Case("typo: command 'wher'", ("wher", *Q)))
+    add(Case("typo: option --jsn", ("fk", *Q, "--jsn")))
+    add(Case("typo: option --payloda with a value", ("gravity", *Q, "--payloda", "0.2")))
+    add(Case("typo: two options", ("fk", *Q, "--jsn", "--dge")))
+    add(Case("typo: option before the command", ("--verison",)))
+    add(Case("typo: choice --arm lef", ("fk", *Q, "--arm", "lef")))
+    add(Case("typo: identify --allow-outside-limts", ("identify", "r.csv", "--allow-outside-limts"), {"r.csv": GOOD_CSV}))
+    # ---- degrees without --deg: a warning, not an error
+    add(Case("fk: degrees without --deg (warning)", ("fk", "10", "-60", "20", "45"), expect=0))
+    add(Case("point --tool: --elbow 30 without --deg, beyond the limit", ("point", "0.3", "0.2", "-0.1", "--tool", "--elbow", "30")))
+    add(Case("gravity: degrees without --deg and a bad --payload", ("gravity", "10", "-60", "20", "45", "--payload", "-1")))
     # ---- ik
     add(Case("ik: no target", ("ik",)))
     add(Case("ik: 2 numbers", ("ik", "0.2", "0.3")))

@@ -1,0 +1,224 @@
+"""The command line's help with common slips and its dynamics commands (docs/cli.md): the dynamics
+from the command line equal the Python API's, typos get the nearest command or option, angles typed
+in degrees without --deg get a warning, an unreachable target states the reach shell, and the
+output prints no negative zero and no rad -> deg round-off."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+import derive
+from derive.cli import main
+
+Q = [0.1, -0.2, 0.3, 0.4]
+QD = [0.3, -0.2, 0.1, 0.4]
+QDD = [1.0, -2.0, 0.5, 0.3]
+TAU = [0.2, 3.0, -0.1, 1.0]
+
+
+def run(argv, capsys):
+    try:
+        code = main([str(a) for a in argv])
+    except SystemExit as exc:
+        code = exc.code
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def one_error_line(code, err):
+    assert code == 2, err
+    assert err.startswith("derive: error: ") and err.count("\n") == 1 and "Traceback" not in err, err
+    return err
+
+
+# ---- dynamics -----------------------------------------------------------------------------------------
+
+DYNAMICS = [
+    ("inverse-dynamics", {"qd": QD, "qdd": QDD}, lambda q, s, arm, p: derive.inverse_dynamics(q, s["qd"], s["qdd"], arm, p)),
+    ("mass-matrix", {}, lambda q, s, arm, p: derive.mass_matrix(q, arm, p)),
+    ("bias", {"qd": QD}, lambda q, s, arm, p: derive.bias(q, s["qd"], arm, p)),
+    ("forward-dynamics", {"qd": QD, "tau": TAU}, lambda q, s, arm, p: derive.forward_dynamics(q, s["qd"], s["tau"], arm, p)),
+]
+
+
+@pytest.mark.parametrize("command, state, api", DYNAMICS, ids=[d[0] for d in DYNAMICS])
+def test_dynamics_commands_equal_the_api(command, state, api, capsys):
+    flags = [w for n, v in state.items() for w in (f"--{n}", *v)]
+    code, out, err = run([command, *Q, *flags, "--arm", "right", "--payload", "0.25", "--json"], capsys)
+    assert code == 0, err
+    d = json.loads(out)
+    np.testing.assert_allclose(d["value"], api(Q, state, "right", 0.25), rtol=1e-12, atol=1e-12)
+    assert d["payload_kg"] == 0.25 and d["q"] == Q and all(d[n] == v for n, v in state.items())
+    assert d["units"]["q"] == "rad" and d["units"]["value"] == {"inverse-dynamics": "N*m", "mass-matrix": "kg*m^2",
+                                                                "bias": "N*m", "forward-dynamics": "rad/s^2"}[command]
+
+
+@pytest.mark.parametrize("command, state, api", DYNAMICS, ids=[d[0] for d in DYNAMICS])
+def test_dynamics_deg_reads_angles_and_their_rates_in_degrees(command, state, api, capsys):
+    """With --deg: q in deg, qd in deg/s, qdd in deg/s^2 (tau stays N*m); forward dynamics answers in deg/s^2."""
+    deg_state = {n: (v if n == "tau" else list(np.degrees(v))) for n, v in state.items()}
+    flags = [w for n, v in deg_state.items() for w in (f"--{n}", *v)]
+    code, out, err = run([command, *np.degrees(Q), *flags, "--deg", "--json"], capsys)
+    assert code == 0, err
+    d = json.loads(out)
+    want = api(Q, state, "left", 0.0)
+    if command == "forward-dynamics":
+        want = np.degrees(want)
+        assert d["units"]["value"] == "deg/s^2"
+    np.testing.assert_allclose(d["value"], want, rtol=1e-9, atol=1e-9)
+    assert d["angle_unit"] == "deg" and d["units"].get("qd", "deg/s") == "deg/s"
+
+
+def test_dynamics_text_output_names_inputs_and_units(capsys):
+    code, out, _ = run(["inverse-dynamics", *Q, "--qd", *QD, "--qdd", *QDD], capsys)
+    assert code == 0
+    lines = out.splitlines()
+    assert "M(q) qdd + C(q, qd) qd + g(q), N*m" in lines[0]
+    assert lines[2].startswith("  qd = [") and lines[2].endswith("rad/s")
+    assert lines[3].startswith("  qdd = [") and lines[3].endswith("rad/s^2")
+    tau = derive.inverse_dynamics(Q, QD, QDD)
+    assert lines[4] == "  tau = [" + ", ".join(f"{v: .9f}" for v in tau) + "] N*m"
+
+
+def test_forward_dynamics_inverts_inverse_dynamics_from_the_command_line(capsys):
+    _, out, _ = run(["inverse-dynamics", *Q, "--qd", *QD, "--qdd", *QDD, "--json"], capsys)
+    tau = json.loads(out)["value"]
+    _, out, _ = run(["forward-dynamics", *Q, "--qd", *QD, "--tau", *tau, "--json"], capsys)
+    np.testing.assert_allclose(json.loads(out)["value"], QDD, atol=1e-9)
+
+
+def test_dynamics_inputs_are_required_and_bounded(capsys):
+    code, _, err = run(["forward-dynamics", *Q, "--tau", *TAU], capsys)
+    assert "the following arguments are required: --qd" in one_error_line(code, err)
+    code, _, err = run(["bias", *Q, "--qd", "1e308", 0, 0, 0], capsys)
+    assert "qd has a value beyond 1000 rad/s" in one_error_line(code, err)
+    with pytest.raises(ValueError, match="row 1 of tau has a value beyond 10000 N\\*m"):
+        derive.forward_dynamics([Q, Q], [QD, QD], [TAU, [1e5, 0, 0, 0]])
+
+
+# ---- typos ----------------------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("argv, words", [
+    (["wher", *Q], "unknown command 'wher', did you mean 'where'?"),
+    (["mass-matirx", *Q], "did you mean 'mass-matrix'?"),
+    (["fk", *Q, "--jsn"], "fk: unrecognized argument: --jsn; did you mean --json?"),
+    (["gravity", *Q, "--payloda", "0.2"], "unrecognized arguments: --payloda 0.2; did you mean --payload?"),
+    (["fk", *Q, "--jsn", "--dge"], "did you mean --json (for --jsn), --deg (for --dge)?"),
+    (["--verison"], "unrecognized argument: --verison; did you mean --version?"),
+    (["fk", *Q, "--arm", "lef"], "argument --arm: invalid choice: 'lef', did you mean 'left'?"),
+    (["ik", "--fiel", "t.txt"], "did you mean --file?"),
+])
+def test_typos_suggest_the_nearest_name_on_one_line(argv, words, capsys):
+    code, _, err = run(argv, capsys)
+    assert words in one_error_line(code, err)
+
+
+def test_no_suggestion_when_nothing_is_near(capsys):
+    code, _, err = run(["nosuch"], capsys)
+    err = one_error_line(code, err)
+    assert "did you mean" not in err and "unknown command 'nosuch' (commands: all, export, fk," in err
+    code, _, err = run(["fk", *Q, "--zzzzzz"], capsys)
+    assert "did you mean" not in one_error_line(code, err)
+
+
+# ---- degrees without --deg --------------------------------------------------------------------------------
+
+def test_degrees_without_deg_warn_and_suggest_deg(capsys):
+    code, out, err = run(["where", 10, -60, 20, 45], capsys)
+    assert code == 0 and out.startswith("where: 4x4 transform")
+    assert err == ("derive: warning: Q1..Q4 = [10, -60, 20, 45] read in rad: q1 = 10 rad is outside its joint limits "
+                   "[-1.571, 1.571] rad; read in degrees, every angle is within the limits: add --deg if these are degrees\n")
+
+
+@pytest.mark.parametrize("argv", [
+    ["fk", 0.1, -0.2, 0.3, 0.4],                     # in the limits as rad
+    ["fk", 10, -60, 20, 45, "--deg"],                # degrees, said so
+    ["fk", 10, -600, 20, 45],                        # outside the limits either way: no --deg would help
+    ["gravity", 0.1, -0.2, 0.3, 0.4, "--payload", "0.2"],
+])
+def test_no_degrees_warning_otherwise(argv, capsys):
+    code, _, err = run(argv, capsys)
+    assert code == 0 and "--deg" not in err
+
+
+@pytest.mark.parametrize("argv, label", [
+    (["ik", 0.3, 0.3, -0.3, "--q0", 10, -60, 20, 45], "--q0 = [10, -60, 20, 45]"),
+    (["inverse-dynamics", 10, -60, 20, 45, "--qd", *QD, "--qdd", *QDD], "Q1..Q4 = [10, -60, 20, 45]"),
+    (["mass-matrix", 10, -60, 20, 45], "Q1..Q4 = [10, -60, 20, 45]"),
+    (["jacobian", 10, -60, 20, 45], "Q1..Q4 = [10, -60, 20, 45]"),
+])
+def test_every_command_taking_joint_angles_warns(argv, label, capsys):
+    code, _, err = run(argv, capsys)
+    assert code in (0, 1) and f"derive: warning: {label} read in rad" in err and "add --deg" in err
+
+
+def test_degrees_warning_joins_a_following_error_line(capsys):
+    """An input error after the warning's cause: still one line, the hint kept in it."""
+    code, _, err = run(["point", 0.3, 0.2, -0.1, "--tool", "--elbow", 30], capsys)
+    err = one_error_line(code, err)
+    assert "elbow must be within" in err and "(note: --elbow = 30 read in rad: q4 = 30 rad is outside" in err
+
+
+# ---- unreachable targets: the reach shell -------------------------------------------------------------------
+
+def test_unreachable_beyond_the_shell_states_it(capsys):
+    code, out, _ = run(["ik", 2, 0, 0], capsys)
+    assert code == 1
+    assert out.rstrip().endswith("; the target is 2.0000 m from the base origin, beyond the reach shell (0.407 to 0.603 m)")
+
+
+def test_unreachable_in_the_hole_and_within_the_shell(capsys):
+    code, out, _ = run(["ik", 0.1, 0.1, -0.1], capsys)
+    assert code == 1 and "the target is 0.1732 m from the base origin, inside the reach shell's hole (0.407 to 0.603 m)" in out
+    code, out, _ = run(["ik", 0.3, -0.25, 0.35], capsys)  # 0.524 m: a distance reached, not that direction
+    assert code == 1 and "0.5244 m from the base origin, within the reach shell (0.407 to 0.603 m): out of reach for the joint limits" in out
+
+
+def test_unreachable_json_has_the_shell_and_the_distance(capsys, tmp_path):
+    f = tmp_path / "t.txt"
+    f.write_text("0.3 0.3 -0.3\n0 0 2\n")
+    code, out, _ = run(["ik", "--file", f, "--json"], capsys)
+    assert code == 1
+    reached, far = json.loads(out)
+    assert "reach_shell_m" not in reached and "target_distance_m" not in reached
+    assert far["target_distance_m"] == 2.0
+    assert far["reach_shell_m"] == pytest.approx({"min": 0.406651408, "max": 0.603074415}, abs=1e-9)
+
+
+def test_reach_shell_of_another_model_is_computed(tmp_path, capsys):
+    from derive.model.parse import DATA_FILE
+
+    path = tmp_path / "longer.toml"
+    path.write_text(DATA_FILE.read_text(encoding="utf-8").replace("d3 = 0.31623 ", "d3 = 0.33623 ", 1), encoding="utf-8")
+    from derive.ik.reach import reach_shell
+
+    shell = reach_shell(derive.load_model("left", path))
+    assert shell.max_m == pytest.approx(reach_shell("left").max_m + 0.02, abs=2e-3)
+    assert shell.max_m > reach_shell("left").max_m + 0.015
+
+
+# ---- cosmetic -------------------------------------------------------------------------------------------------
+
+def test_degrees_echo_as_given(capsys):
+    """np.degrees(np.radians(-60)) is -59.99999999999999: the echo rounds the round-off away."""
+    code, out, _ = run(["fk", -60, 0, 0, 0, "--deg", "--json"], capsys)
+    assert json.loads(out)["q"] == [-60.0, 0.0, 0.0, 0.0]
+    code, out, _ = run(["ik", 0.3, 0.3, -0.3, "--deg", "--q0", -60, 10, 0, 20, "--json"], capsys)
+    assert json.loads(out)["q_ref"] == [-60.0, 10.0, 0.0, 20.0]
+
+
+def test_no_negative_zero_in_the_output(capsys):
+    code, out, _ = run(["fk", -60, 0, 0, 0, "--deg"], capsys)
+    assert code == 0 and "-0.000000000" not in out and " 0.000000000" in out
+    code, out, _ = run(["fk", -60, 0, 0, 0, "--deg", "--json"], capsys)
+    assert "-0.0," not in out and "-0.0\n" not in out
+    code, out, _ = run(["where", 0, 0, 0, 0], capsys)
+    assert "-0.000000000" not in out
+
+
+def test_identify_plan_prints_the_condition_number_at_3_digits(capsys):
+    code, out, _ = run(["identify", "--plan", "8", "--arm", "left"], capsys)
+    assert code == 0 and "rank 10/10, condition 2.41\n" in out

@@ -115,7 +115,7 @@ def header(model: ArmModel, f: Fit, readings_source: str, readings_sha: str, n_p
         "Base parameters (fitted +- standard uncertainty, model value before):",
     ]
     for n, x, u, x0 in zip(f.names, f.x, f.uncertainty, f.x_cad):
-        lines.append(f"  {n} = {x:.6g} +- {u:.2g} (was {x0:.6g})")
+        lines.append(f"  {n} = {x + 0.0:.6g} +- {u:.2g} (was {x0 + 0.0:.6g})")  # + 0.0: never "-0"
     lines += [f"Warning: {w}" for w in f.warnings]
     return "\n".join(lines)
 

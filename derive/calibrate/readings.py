@@ -65,7 +65,11 @@ def _check_limits(q_deg: list[float], model: ArmModel, where: str, check_limits:
     for i, v in enumerate(q_deg):
         lo, hi = math.degrees(model.q_min[i]), math.degrees(model.q_max[i])
         if check_limits and not lo - LIMIT_SLACK_DEG <= v <= hi + LIMIT_SLACK_DEG:
-            raise ValueError(f"{where}: q{i + 1}_deg = {v} is outside the joint limits [{lo:.6g}, {hi:.6g}] deg")
+            hint = ("; if the arm was really measured there (the document's own readings put the elbow at -80 deg), "
+                    f"add --allow-outside-limits, which accepts angles within one turn (+-{MAX_ANGLE_DEG:g} deg)"
+                    if abs(v) <= MAX_ANGLE_DEG else f"; it is beyond one turn (+-{MAX_ANGLE_DEG:g} deg) too: "
+                    "--allow-outside-limits would not accept it either")
+            raise ValueError(f"{where}: q{i + 1}_deg = {v:g} is outside the joint limits [{lo:.6g}, {hi:.6g}] deg{hint}")
         if abs(v) > MAX_ANGLE_DEG:
             raise ValueError(f"{where}: q{i + 1}_deg = {v:g} is beyond one turn (+-{MAX_ANGLE_DEG:g} deg), "
                              "even with --allow-outside-limits")

@@ -120,11 +120,24 @@ def _with_angles(d: dict[str, Any], keys: tuple[str, ...], args: argparse.Namesp
 
 
 def _read_text(name: str) -> str:
-    """The text of the input file ``name`` (UTF-8, a byte-order mark dropped); a missing, unreadable
-    or non-UTF-8 file or a directory is an input error naming it."""
+    """The text of the input file ``name`` (UTF-8, a byte-order mark dropped), "-" for standard input;
+    a missing, unreadable or non-UTF-8 file or a directory is an input error naming it."""
     from derive.numeric.inputs import read_text_file
 
+    if name == "-":
+        from derive.numeric.inputs import decode_text
+
+        try:
+            data = sys.stdin.buffer.read()
+        except (AttributeError, OSError, ValueError) as exc:  # no standard input, or a closed one
+            raise InputError(f"{_label(name)}: cannot read standard input ({exc})") from None
+        return decode_text(data, _label(name))
     return read_text_file(name)
+
+
+def _label(name: str) -> str:
+    """An input file's name in messages ("<stdin>" for "-")."""
+    return "<stdin>" if name == "-" else name
 
 
 def parse_rows(text: str, name: str, width: int, delimiter: str | None = None) -> list[list[float]]:
@@ -158,9 +171,11 @@ def _number(field: str, name: str, lineno: int) -> float:
     return finite_number(field, f"{name}:{lineno}")
 
 
-def read_pose_file(name: str) -> list[list[float]]:
-    """A 4x4 pose from a JSON file (a 4x4 list, or {"T": 4x4}) or a whitespace text file of 4 rows."""
-    text = _read_text(name)
+def read_pose_file(name: str, arm: str | None = None) -> list[list[float]]:
+    """A 4x4 pose from a JSON file (a 4x4 list, {"T": 4x4}, or what `derive where --json` writes) or a
+    whitespace text file of 4 rows. ``arm``: the arm of the solve; a `derive where --json` output of
+    the other arm is refused."""
+    text, name = _read_text(name), _label(name)
     if text.lstrip()[:1] not in ("{", "["):
         rows = parse_rows(text, name, 4)
         if len(rows) != 4:
@@ -175,10 +190,25 @@ def read_pose_file(name: str) -> list[list[float]]:
     except ValueError as exc:  # e.g. an integer of more digits than Python converts
         raise InputError(f"{name}: invalid JSON: {str(exc).split(';')[0]}") from None
     if isinstance(data, dict):
+        if data.get("command") in ("where", "fk") and "value" in data:
+            return _where_output(data, name, arm)
         if set(data) != {"T"}:
-            raise InputError(f"{name}: expected a 4x4 list or {{\"T\": 4x4}}, got an object with keys {sorted(data)}")
+            raise InputError(f"{name}: expected a 4x4 list, {{\"T\": 4x4}} or the output of derive where --json, "
+                             f"got an object with keys {sorted(data)}")
         data = data["T"]
     return data
+
+
+def _where_output(data: dict[str, Any], name: str, arm: str | None) -> list[list[float]]:
+    """The tool pose of a `derive where --json` output (its "value"); `derive fk --json` (frame 4, not
+    the tool frame) and a pose of the other arm are refused."""
+    if data["command"] == "fk":
+        raise InputError(f"{name}: this is the output of derive fk (frame 4); SOLVE needs the tool frame: "
+                         "derive where --json writes it")
+    if arm is not None and data.get("arm") not in (None, arm):
+        raise InputError(f"{name}: the pose is of the {data.get('arm')} arm (derive where --arm {data.get('arm')}); "
+                         f"this solve is for the {arm} arm: add --arm {data.get('arm')}")
+    return data["value"]  # type: ignore[no-any-return]
 
 
 def _json_constant(word: str, name: str) -> NoReturn:
@@ -379,10 +409,10 @@ def _ik_targets(args: argparse.Namespace) -> list[list[float]]:
     if args.file and args.xyz:
         raise InputError("give the target as X Y Z or --file, not both")
     if args.file:
-        rows, lines = parse_numbered_rows(_read_text(args.file), args.file, 3, args.delimiter)
+        rows, lines = parse_numbered_rows(_read_text(args.file), _label(args.file), 3, args.delimiter)
         for row, line in zip(rows, lines):
             if max(abs(v) for v in row) > MAX_TARGET_M:
-                raise InputError(f"{args.file}:{line}: target {row} has a coordinate beyond {MAX_TARGET_M:g} m: "
+                raise InputError(f"{_label(args.file)}:{line}: target {row} has a coordinate beyond {MAX_TARGET_M:g} m: "
                                  "far outside any reach, refused before solving")
         return rows
     if len(args.xyz) != 3:
@@ -450,7 +480,7 @@ def _read_pose(args: argparse.Namespace) -> object:
     if args.file and args.pose:
         raise InputError("give the pose as 16 numbers or --file, not both")
     if args.file:
-        return read_pose_file(args.file)
+        return read_pose_file(args.file, args.arm)
     if len(args.pose) != 16:
         raise InputError(f"give the pose as 16 numbers (row-major 4x4) or --file (JSON 4x4, or {{\"T\": 4x4}}), "
                          f"got {len(args.pose)} number(s)")
@@ -503,10 +533,22 @@ def _point_document(args: argparse.Namespace, model: object) -> int:
                      "angle_unit": _unit(args), "solutions": {str(s): _angles_out(v, args) for s, v in pt.items()}})
         return EXIT_OK
     print("document's pointing of the y_2 axis, in its corrected atan2 form (the printed atan form "
-          "misses in two quadrants: erratum pointing.solution1/2, generated/verification.md):")
+          f"misses in two quadrants: erratum pointing.solution1/2 of {_shipped_report()}):")
     for s, v in pt.items():
         print(f"  solution {s}: pan, tilt = {_fmt_angles(v, args)}")
     return EXIT_OK
+
+
+def _shipped_report() -> str:
+    """The verification report of the shipped model as this installation has it (the checkout's
+    generated/, or the installed package's copy), relative to the working directory when under it."""
+    from derive.native.resources import generated_dir
+
+    path = generated_dir() / "verification.md"
+    try:
+        return str(path.resolve().relative_to(Path.cwd().resolve()))
+    except ValueError:
+        return str(path)
 
 
 def _point_tool(args: argparse.Namespace, model: object) -> int:
@@ -750,14 +792,16 @@ def _add_tool_commands(sub: argparse._SubParsersAction) -> None:
     p.add_argument("xyz", nargs="*", type=number, metavar="X Y Z", help="target X Y Z, base frame, m (or --file)")
     _common(p)
     p.add_argument("--q0", nargs=4, type=number, metavar=("Q1", "Q2", "Q3", "Q4"), help="preferred posture / warm start")
-    p.add_argument("--file", help="batch: text file of targets, one X Y Z (m) per line; one output line per target, as solved")
+    p.add_argument("--file", help="batch: text file of targets, one X Y Z (m) per line ('-': standard input); "
+                   "one output line per target, as solved")
     p.add_argument("--delimiter", default=None, help="column delimiter of --file (default: whitespace)")
     p.add_argument("--polish", action="store_true", help="with --file: refine each closed-form solution by one "
                    "CasADi NLP solve (as for a single target) instead of the compiled search alone")
     p.set_defaults(func=_cmd_ik)
     p = _sub(sub, "solve", "Craig's SOLVE: joints best matching a 4x4 tool pose (16 numbers or --file)")
     p.add_argument("pose", nargs="*", type=number, metavar="T", help="16 numbers: the 4x4 tool pose, row-major, base frame, m")
-    p.add_argument("--file", help="JSON file holding a 4x4 list (or {\"T\": ...}), or a whitespace 4x4 text file")
+    p.add_argument("--file", help="JSON file holding a 4x4 list, {\"T\": ...} or the output of derive where --json, "
+                   "or a whitespace 4x4 text file; '-' reads standard input")
     _common(p)
     p.add_argument("--q0", nargs=4, type=number, metavar=("Q1", "Q2", "Q3", "Q4"), help="extra warm start")
     p.add_argument("--w-position", type=number, default=1.0, help="w_p, 1/m^2 (default 1)")

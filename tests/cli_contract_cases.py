@@ -47,6 +47,9 @@ REACHABLE = ["0.2", "0.3", "-0.3"]
 IDENTITY = ["1", "0", "0", "0", "0", "1", "0", "0", "0", "0", "1", "0", "0", "0", "0", "1"]
 #: A pose of the tool that the arm reaches (WHERE at q = 0).
 POSE_Q0 = "[[0.0, 0.0, 1.0, -0.0127], [0.0, 1.0, 0.0, 0.07157341], [-1.0, 0.0, 0.0, -0.5848864], [0, 0, 0, 1]]"
+#: What `derive where 0 0 0 0 --json` writes (the pose POSE_Q0).
+WHERE_JSON = ('{"angle_unit": "rad", "arm": "left", "command": "where", "q": [0.0, 0.0, 0.0, 0.0], "value": '
+              + POSE_Q0 + "}")
 #: Seconds one bad input may take in its own process (start-up included) before it counts as a timeout.
 TIMEOUT_S = 60.0
 
@@ -254,6 +257,17 @@ def cases() -> list[Case]:
         add(Case(f"solve: --w-orientation {label}", ("solve", "--file", "p.json", "--w-orientation", bad), {"p.json": POSE_Q0}))
     add(Case("solve: --q0 NaN", ("solve", "--file", "p.json", "--q0", "nan", "0", "0", "0"), {"p.json": POSE_Q0}))
     add(Case("solve: unattainable pose (negative answer)", ("solve", *IDENTITY), expect=1))
+    add(Case("solve: --file derive where --json output", ("solve", "--file", "w.json"), {"w.json": WHERE_JSON}, expect=0))
+    add(Case("solve: --file derive where --json of the other arm", ("solve", "--file", "w.json"),
+             {"w.json": WHERE_JSON.replace('"arm": "left"', '"arm": "right"')}))
+    add(Case("solve: --file derive fk --json output", ("solve", "--file", "w.json"),
+             {"w.json": WHERE_JSON.replace('"command": "where"', '"command": "fk"')}))
+    add(Case("solve: --file derive where --json, value 3x4", ("solve", "--file", "w.json"),
+             {"w.json": WHERE_JSON.replace(", [0, 0, 0, 1]]", "]")}))
+    add(Case("solve: --file derive where --json, value text", ("solve", "--file", "w.json"),
+             {"w.json": WHERE_JSON.replace("-0.0127", '"x"')}))
+    add(Case("solve: --file - without standard input", ("solve", "--file", "-")))
+    add(Case("ik: --file - without standard input", ("ik", "--file", "-")))
     c += _model_cases(("solve", "--file", "p.json"), "solve", ["400-digit mass", "invalid TOML"])
     for x in c[-2:]:
         x.files["p.json"] = POSE_Q0

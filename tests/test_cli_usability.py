@@ -222,3 +222,75 @@ def test_no_negative_zero_in_the_output(capsys):
 def test_identify_plan_prints_the_condition_number_at_3_digits(capsys):
     code, out, _ = run(["identify", "--plan", "8", "--arm", "left"], capsys)
     assert code == 0 and "rank 10/10, condition 2.41\n" in out
+
+
+def test_calibrated_file_never_says_was_minus_zero(tmp_path, capsys):
+    from derive.native.resources import examples_dir
+
+    out = tmp_path / "c.toml"
+    code, _, err = run(["identify", examples_dir() / "document_readings.csv", "--allow-outside-limits", "--out", out], capsys)
+    assert code == 0, err
+    text = out.read_text(encoding="utf-8")
+    assert "(was 0)" in text and "(was -0)" not in text and "= -0 " not in text
+
+
+# ---- the pip user's path ------------------------------------------------------------------------------------
+
+def test_point_names_a_report_that_exists(capsys, tmp_path, monkeypatch):
+    """The erratum's report is named where this installation has it (not a checkout's path)."""
+    import re
+    from pathlib import Path
+
+    monkeypatch.chdir(tmp_path)
+    code, out, _ = run(["point", 0.3, 0.2, -0.2], capsys)
+    assert code == 0
+    path = re.search(r"erratum pointing\.solution1/2 of (\S+verification\.md)\)", out).group(1)
+    assert Path(path).is_file()
+
+
+def test_identify_outside_the_limits_says_when_allow_outside_limits_applies(capsys, tmp_path):
+    from derive.native.resources import examples_dir
+
+    code, _, err = run(["identify", examples_dir() / "document_readings.csv", "--out", tmp_path / "c.toml"], capsys)
+    err = one_error_line(code, err)
+    assert "document_readings.csv:4: q4_deg = -80 is outside the joint limits [-43, 80] deg; if the arm was really " \
+           "measured there" in err and "add --allow-outside-limits, which accepts angles within one turn" in err
+    assert not (tmp_path / "c.toml").exists()
+    csv = tmp_path / "r.csv"
+    csv.write_text("arm,q1_deg,q2_deg,q3_deg,q4_deg,m1_raw,m2_raw,m3_raw,m4_raw\nleft,0,400,0,0,1,2,3,4\n")
+    code, _, err = run(["identify", csv], capsys)
+    assert "--allow-outside-limits would not accept it either" in one_error_line(code, err)
+
+
+# ---- derive where --json | derive solve --file - --------------------------------------------------------------
+
+def test_solve_reads_what_where_json_writes(capsys, tmp_path):
+    q = [0.3, -0.2, 0.5, 0.7]
+    _, out, _ = run(["where", *q, "--json", "--arm", "right"], capsys)
+    f = tmp_path / "pose.json"
+    f.write_text(out)
+    code, out, err = run(["solve", "--file", f, "--arm", "right", "--json"], capsys)
+    assert code == 0, err
+    d = json.loads(out)
+    assert d["attainable"] and np.allclose(derive.where(d["q"], "right"), derive.where(q, "right"), atol=1e-9)
+    code, _, err = run(["solve", "--file", f], capsys)  # the default arm is the left one
+    assert "the pose is of the right arm (derive where --arm right); this solve is for the left arm: add --arm right" \
+        in one_error_line(code, err)
+    _, out, _ = run(["fk", *q, "--json"], capsys)
+    f.write_text(out)
+    code, _, err = run(["solve", "--file", f], capsys)
+    assert "this is the output of derive fk (frame 4)" in one_error_line(code, err)
+
+
+def test_where_json_piped_into_solve_and_targets_from_stdin():
+    import subprocess
+    import sys
+
+    cli = [sys.executable, "-m", "derive.cli"]
+    where = subprocess.run([*cli, "where", "0.3", "-0.2", "0.5", "0.7", "--json"], capture_output=True, text=True, timeout=120)
+    solve = subprocess.run([*cli, "solve", "--file", "-"], input=where.stdout, capture_output=True, text=True, timeout=120)
+    assert solve.returncode == 0 and solve.stdout.startswith("SOLVE (left arm): attainable"), solve.stderr
+    ik = subprocess.run([*cli, "ik", "--file", "-"], input="0.3 0.3 -0.3\n2 0 0\n", capture_output=True, text=True, timeout=120)
+    assert ik.returncode == 1 and ik.stdout.count("\n") == 2 and "beyond the reach shell" in ik.stdout
+    bad = subprocess.run([*cli, "ik", "--file", "-"], input="0.3 0.3\n", capture_output=True, text=True, timeout=120)
+    assert bad.returncode == 2 and bad.stderr == "derive: error: <stdin>:1: expected 3 numbers, got 2\n"

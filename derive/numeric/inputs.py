@@ -213,6 +213,12 @@ def read_text_file(name: str) -> str:
         raise ValueError(f"{name}: no such file (a part of the path is not a folder)") from None
     except OSError as exc:
         raise ValueError(f"{name}: cannot read it ({exc.strerror or exc})") from None
+    return decode_text(data, name)
+
+
+def decode_text(data: bytes, name: str) -> str:
+    """``data`` as UTF-8 text (a leading byte-order mark dropped, line ends made "\\n"); ValueError
+    "<name>:<line>: not UTF-8 text ..." otherwise."""
     try:
         text = data.decode("utf-8-sig")
     except UnicodeDecodeError as exc:

@@ -288,6 +288,21 @@ def _limit_warnings(pan_tilt: object, model: object, label: str) -> None:
 
 # ---- commands ---------------------------------------------------------------------------------------
 
+def _stage(name: str, run: Any) -> Any:
+    """Run one stage of `derive all`, shown as it goes: its name first, then what it wrote and its time."""
+    print(f"  {name:<13}", end="", flush=True)
+    start = time.perf_counter()
+    paths = run()
+    took = time.perf_counter() - start
+    print(f"{len(paths)} file(s) in {took:.1f} s" if name != "model" else f"both arms loaded and checked in {took:.1f} s",
+          flush=True)
+    return paths
+
+
+def _skipped(name: str, why: str) -> None:
+    print(f"  {name:<13}skipped: {why}", flush=True)
+
+
 def _cmd_all(args: argparse.Namespace) -> int:
     from derive.emit.generate import generate_all, sync_readme
     from derive.native.resources import default_out, repo_root
@@ -297,21 +312,67 @@ def _cmd_all(args: argparse.Namespace) -> int:
         _model(args)  # the file exists and parses, before anything is written (the output folder too)
     out = check_output_dir(args.out if args.out else str(default_out()))
     start = time.perf_counter()
-    written = generate_all(out, model_path=None if args.model is None else Path(args.model))
-    for name, paths in written.items():
-        print(f"{name:>14}: {len(paths)} file(s)")
-    print(summary_line(out))
+    print(f"derive all: {_model_label(args.model)} -> {out}", flush=True)
+    generate_all(out, model_path=None if args.model is None else Path(args.model), progress=_stage)
     root = repo_root()
     in_repo = root is not None and out.resolve() == (root / "generated").resolve()
-    if args.model is None and in_repo:
-        if sync_readme(root / "generated"):
-            print("        README/docs: generated blocks updated")
-        if not args.no_notebooks:
-            from derive.emit.generate import write_notebooks
-
-            print(f"{'notebooks':>14}: {len(write_notebooks())} executed")
+    if args.model is not None:
+        readme = notebooks = f"they are of the shipped model (this run: --model {args.model})"
+    elif root is None:
+        readme = notebooks = "not a source checkout (README, docs/ and notebooks/ are a checkout's)"
+    elif not in_repo:
+        readme = f"synced only with the checkout's own generated/ (this run: --out {args.out})"
+        notebooks = f"executed only for the checkout's own generated/ (this run: --out {args.out})"
+    else:
+        readme = notebooks = ""
+    if readme:
+        _skipped("README/docs", readme)
+    else:
+        changed = sync_readme(root / "generated")  # type: ignore[operator]
+        print(f"  {'README/docs':<13}generated blocks {'updated' if changed else 'unchanged'}", flush=True)
+    if args.no_notebooks:
+        _skipped("notebooks", "not executed (--no-notebooks)")
+    elif notebooks:
+        _skipped("notebooks", notebooks)
+    else:
+        _notebooks()
+    print(summary_line(out))
     print(f"derive all: done in {time.perf_counter() - start:.1f} s")
     return EXIT_OK
+
+
+def _model_label(model: str | None) -> str:
+    """"the shipped model (path, sha256 ...)" or "model file FILE (sha256 ...)"."""
+    import hashlib
+
+    from derive.model.parse import DATA_FILE
+
+    path = DATA_FILE if model is None else Path(model)
+    digest = hashlib.sha256(path.read_bytes()).hexdigest()[:12]
+    return (f"the shipped model ({DATA_FILE.name}, sha256 {digest}...)" if model is None
+            else f"model file {model} (sha256 {digest}...)")
+
+
+def _notebooks() -> None:
+    """Execute the notebooks whose inputs changed, one line each as it goes."""
+    try:
+        import jupytext  # noqa: F401
+        import nbclient  # noqa: F401
+    except ImportError:
+        _skipped("notebooks", "not executed: the notebooks extra is not installed (pip install -e '.[notebooks]')")
+        return
+    from derive.emit.generate import write_notebooks
+
+    print(f"  {'notebooks':<13}executing those whose inputs changed:", flush=True)
+    counts = [0, 0]
+
+    def shown(target: Path, executed: bool, seconds: float) -> None:
+        counts[executed] += 1
+        print(f"    {target.name:<24}{f'executed in {seconds:.1f} s' if executed else 'unchanged (inputs as when executed)'}",
+              flush=True)
+
+    write_notebooks(progress=shown)
+    print(f"  {'notebooks':<13}{counts[1]} executed, {counts[0]} unchanged", flush=True)
 
 
 def _cmd_export(args: argparse.Namespace) -> int:

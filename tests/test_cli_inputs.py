@@ -144,7 +144,7 @@ def test_all_model_goes_to_generate_all_and_leaves_the_readme(monkeypatch, capsy
     from derive.model.parse import DATA_FILE
 
     calls = []
-    monkeypatch.setattr(generate, "generate_all", lambda root, model_path=None: calls.append((root, model_path)) or {})
+    monkeypatch.setattr(generate, "generate_all", lambda root, model_path=None, **kw: calls.append((root, model_path)) or {})
     monkeypatch.setattr(generate, "sync_readme", lambda root: pytest.fail("README synced for another model"))
     import derive.verify
 

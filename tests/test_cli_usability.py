@@ -294,3 +294,82 @@ def test_where_json_piped_into_solve_and_targets_from_stdin():
     assert ik.returncode == 1 and ik.stdout.count("\n") == 2 and "beyond the reach shell" in ik.stdout
     bad = subprocess.run([*cli, "ik", "--file", "-"], input="0.3 0.3\n", capture_output=True, text=True, timeout=120)
     assert bad.returncode == 2 and bad.stderr == "derive: error: <stdin>:1: expected 3 numbers, got 2\n"
+
+
+# ---- derive all: its stages as it goes ------------------------------------------------------------------------
+
+@pytest.fixture
+def quick_generators(monkeypatch, capsys):
+    """derive all with stand-in generators (one file each) that record what was printed before they ran."""
+    from derive.emit import generate
+    import derive.verify
+
+    seen = {}
+
+    def fake(name):
+        def gen(root, path):
+            seen[name] = capsys.readouterr().out
+            f = root / f"{name}.txt"
+            f.write_text(name)
+            return [f]
+        return gen
+
+    monkeypatch.setattr(generate, "generators", lambda: [(n, fake(n)) for n in ("verification", "c", "python", "urdf", "ros")])
+    monkeypatch.setattr(generate, "sync_readme", lambda root: pytest.fail("README synced for an --out DIR"))
+    monkeypatch.setattr(generate, "write_notebooks", lambda **k: pytest.fail("notebooks executed for an --out DIR"))
+    monkeypatch.setattr(derive.verify, "summary_line", lambda root: "verification: (summary)")
+    return seen
+
+
+def test_all_shows_each_stage_as_it_goes_and_what_it_skipped(quick_generators, capsys, tmp_path):
+    import re
+
+    code, out, err = run(["all", "--out", tmp_path / "gen"], capsys)
+    assert code == 0, err
+    out = "".join(quick_generators.values()) + out
+    lines = out.splitlines()
+    assert re.fullmatch(r"derive all: the shipped model \(model\.toml, sha256 [0-9a-f]{12}\.\.\.\) -> .*gen", lines[0])
+    assert re.fullmatch(r"  model        both arms loaded and checked in \d+\.\d s", lines[1])
+    for line, name in zip(lines[2:7], ("verification", "c", "python", "urdf", "ros")):
+        assert re.fullmatch(rf"  {name:<13}1 file\(s\) in \d+\.\d s", line), line
+    assert quick_generators["c"].endswith(" s\n  c            ")  # the stage's name is shown before it runs
+    assert lines[7].startswith("  README/docs  skipped: synced only with the checkout's own generated/ (this run: --out ")
+    assert lines[8].startswith("  notebooks    skipped: executed only for the checkout's own generated/ (this run: --out ")
+    assert lines[9] == "verification: (summary)" and re.fullmatch(r"derive all: done in \d+\.\d s", lines[10])
+
+
+def test_all_says_why_it_skips_for_a_model_file_and_no_notebooks(quick_generators, capsys, tmp_path):
+    from derive.model.parse import DATA_FILE
+
+    model = tmp_path / "mine.toml"
+    model.write_bytes(DATA_FILE.read_bytes())
+    code, out, _ = run(["all", "--model", model, "--out", tmp_path / "gen"], capsys)
+    assert code == 0 and f"derive all: model file {model} (sha256 " in "".join(quick_generators.values()) + out
+    assert f"  notebooks    skipped: they are of the shipped model (this run: --model {model})" in out
+    code, out, _ = run(["all", "--out", tmp_path / "gen", "--no-notebooks"], capsys)
+    assert code == 0 and "  notebooks    skipped: not executed (--no-notebooks)" in out
+
+
+def test_all_into_the_checkouts_generated_syncs_and_shows_each_notebook(quick_generators, monkeypatch, capsys, tmp_path):
+    from pathlib import Path
+
+    from derive.emit import generate
+    from derive.native import resources
+
+    (tmp_path / "generated").mkdir()
+    monkeypatch.setattr(resources, "repo_root", lambda: tmp_path)
+    monkeypatch.setattr(resources, "default_out", lambda: tmp_path / "generated")
+    monkeypatch.setattr(generate, "sync_readme", lambda root: True)
+
+    def notebooks(progress):
+        progress(Path("gravity.ipynb"), True, 12.34)
+        progress(Path("ik.ipynb"), False, 0.01)
+        return [Path("gravity.ipynb"), Path("ik.ipynb")]
+
+    monkeypatch.setattr(generate, "write_notebooks", notebooks)
+    code, out, err = run(["all"], capsys)
+    assert code == 0, err
+    assert "  README/docs  generated blocks updated\n" in out
+    assert ("  notebooks    executing those whose inputs changed:\n    gravity.ipynb           executed in 12.3 s\n"
+            "    ik.ipynb                unchanged (inputs as when executed)\n"
+            "  notebooks    1 executed, 1 unchanged\n") in out

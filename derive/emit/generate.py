@@ -11,6 +11,9 @@ from typing import Callable, Optional
 
 #: gen(out_root, model_path) -> paths written.
 Generator = Callable[[Path, Optional[Path]], list[Path]]
+#: progress(stage name, run) -> what run() returns: runs one stage, free to show it (derive all
+#: prints each stage as it starts, then its files and time).
+Progress = Callable[[str, Callable[[], list[Path]]], list[Path]]
 
 
 def generators() -> list[tuple[str, Generator]]:
@@ -23,7 +26,22 @@ def generators() -> list[tuple[str, Generator]]:
             ("urdf", urdf.write_urdf), ("ros", ros.write_ros)]
 
 
-def generate_all(root: Path, model_path: str | Path | None = None) -> dict[str, list[Path]]:
+def _run(name: str, run: Callable[[], list[Path]]) -> list[Path]:
+    return run()
+
+
+def check_model(model_path: str | Path | None) -> list[Path]:
+    """Load both arms of the model file (None: the shipped data), validated and mirrored, with the C
+    mirror relations checked: every problem of the file shows here, before any output exists. Returns
+    no path (nothing is written)."""
+    from derive.emit.codegen import mirror_spec, models_at
+
+    mirror_spec(models_at(None if model_path is None else Path(model_path)))
+    return []
+
+
+def generate_all(root: Path, model_path: str | Path | None = None,
+                 progress: Progress | None = None) -> dict[str, list[Path]]:
     """Derive, verify and emit everything for one model file into ``root``.
 
     ``root``: output folder (created if needed); normally the repository's generated/, any other
@@ -33,20 +51,17 @@ def generate_all(root: Path, model_path: str | Path | None = None) -> dict[str, 
     constants, its sha256 in the headers) and ``root``/urdf/ade_{left,right}.urdf. Returns
     {generator name: paths written}.
 
-    The model file is validated before anything is written: bad data raise
-    ``ValueError("model data: <field>: ...")``, an unreadable file OSError. This never touches the
-    README; :func:`sync_readme` is for the shipped model into the repository's generated/ only.
+    The model file is validated before anything is written (the stage "model", :func:`check_model`):
+    bad data raise ``ValueError("model data: <field>: ...")``, an unreadable file OSError. This never
+    touches the README; :func:`sync_readme` is for the shipped model into the repository's generated/
+    only. ``progress``: runs each stage (see Progress); the stages are "model", then the generators.
     """
     path = None if model_path is None else Path(model_path)
-    if path is not None:
-        from derive.emit.codegen import mirror_spec, models_at
-
-        # Validate, mirror and check the C mirror relations first (all cached for the generators
-        # below): a bad file fails before any output exists.
-        mirror_spec(models_at(path))
+    step = progress or _run
+    step("model", lambda: check_model(path))  # all cached for the generators below
     root = Path(root)
     root.mkdir(parents=True, exist_ok=True)
-    return {name: gen(root, path) for name, gen in generators()}
+    return {name: step(name, lambda gen=gen: gen(root, path)) for name, gen in generators()}  # type: ignore[misc]
 
 
 def sync_readme(root: Path) -> bool:
@@ -61,9 +76,11 @@ def sync_readme(root: Path) -> bool:
     return any(changed)
 
 
-def write_notebooks() -> list[Path]:
+def write_notebooks(progress: Callable[[Path, bool, float], None] | None = None) -> list[Path]:
     """Execute notebooks/*.py (Jupytext sources) and write notebooks/*.ipynb with outputs; needs the
-    `notebooks` extra and a current generated/verification.json (the notebooks read it)."""
+    `notebooks` extra and a current generated/verification.json (the notebooks read it).
+    ``progress(notebook, executed, seconds)`` is called after each one (executed False: its inputs
+    had not changed)."""
     from derive.emit.notebooks import write_notebooks as write
 
-    return write()
+    return write(progress=progress)

@@ -21,7 +21,7 @@ import os
 import re
 import tempfile
 from pathlib import Path
-from typing import Any, Iterator
+from typing import Any, Callable, Iterator
 
 REPO = Path(__file__).resolve().parents[2]
 NOTEBOOK_DIR = REPO / "notebooks"
@@ -130,15 +130,22 @@ def _committed_digest(target: Path) -> str | None:
     return json.loads(target.read_text(encoding="utf-8")).get("metadata", {}).get("ade", {}).get("inputs_sha256")
 
 
-def write_notebooks(directory: Path = NOTEBOOK_DIR) -> list[Path]:
-    """Execute every source whose inputs changed and write ``<name>.ipynb`` beside it; the paths of all."""
+def write_notebooks(directory: Path = NOTEBOOK_DIR, progress: Callable[[Path, bool, float], None] | None = None) -> list[Path]:
+    """Execute every source whose inputs changed and write ``<name>.ipynb`` beside it; the paths of all.
+    ``progress(target, executed, seconds)``, when given, is called after each notebook."""
+    import time
+
     out = []
     for src in sources(directory):
+        start = time.perf_counter()
         target = src.with_suffix(".ipynb")
         digest = inputs_digest(src)
-        if _committed_digest(target) != digest:
+        executed = _committed_digest(target) != digest
+        if executed:
             nb = execute(to_notebook(src))
             nb.metadata["ade"] = {"inputs_sha256": digest}
             target.write_text(render(nb), encoding="utf-8")
         out.append(target)
+        if progress is not None:
+            progress(target, executed, time.perf_counter() - start)
     return out

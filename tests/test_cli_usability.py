@@ -232,6 +232,12 @@ def test_calibrated_file_never_says_was_minus_zero(tmp_path, capsys):
     assert code == 0, err
     text = out.read_text(encoding="utf-8")
     assert "(was 0)" in text and "(was -0)" not in text and "= -0 " not in text
+    from derive.model.parse import DATA_FILE
+    from derive.model.write import read_raw
+
+    new, old = read_raw(out)["bodies"], read_raw(DATA_FILE)["bodies"]
+    unmoved = [n for n in old if new[n]["com"] == old[n]["com"]]
+    assert "pan" in unmoved and all(new[n]["inertia"] == old[n]["inertia"] for n in unmoved)  # no round-off added
 
 
 # ---- the pip user's path ------------------------------------------------------------------------------------

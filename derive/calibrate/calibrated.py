@@ -75,6 +75,8 @@ def _keep_com_inertia(raw: dict[str, Any], body_name: str, com: np.ndarray) -> N
     if reading.get("reference", "com") != "frame_origin":
         return
     body = raw["bodies"][body_name]
+    if np.array_equal(np.asarray(body["com"], float), np.asarray(com, float)):
+        return  # an unmoved COM keeps the printed numbers (the round trip would add round-off to them)
     i = body["inertia"]
     printed = np.array([[i["ixx"], i["ixy"], i["ixz"]], [i["ixy"], i["iyy"], i["iyz"]], [i["ixz"], i["iyz"], i["izz"]]], float)
     flip = reading.get("products", "tensor") == "integral"  # printed products are +integral(xy dm)

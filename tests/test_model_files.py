@@ -403,6 +403,62 @@ def test_generate_all_for_another_model_leaves_the_repository_alone(other_model)
     assert {"verification.json", "verification.md", "c/ade_arm.c", "c/ade_arm.h", "urdf/ade_left.urdf", "urdf/ade_right.urdf"} <= names
 
 
+def test_the_report_of_another_model_names_it_and_does_not_call_its_mismatches_errata(other_model):
+    """The report names the model file; its mismatches are this model's against the document, each with
+    its status in the shipped model's report; the README's errata wording is the shipped model's only."""
+    import hashlib
+    import json
+
+    from derive.native.resources import generated_dir
+    from derive.verify import summary_line
+
+    out, digest = other_model["out"], hashlib.sha256(other_model["path"].read_bytes()).hexdigest()
+    items = json.loads((out / "verification.json").read_text(encoding="utf-8"))
+    shipped = {it["id"]: it["status"] for it in json.loads((generated_dir() / "verification.json").read_text(encoding="utf-8"))}
+    assert all(it["model"] == {"file": "other.toml", "sha256": digest} for it in items)
+    assert {it["id"]: it["shipped_status"] for it in items} == shipped
+    md = (out / "verification.md").read_text(encoding="utf-8")
+    assert f"Model: the model file `other.toml` (sha256 `{digest}`), **not the shipped model data**" in md
+    assert "It differs from the shipped model file in: `distances.d3`." in md
+    assert "## Errata" not in md and "## Mismatches of this model with the document's printed values" in md
+    assert "| id | status with the shipped model | cause |" in md
+    differing = [it["id"] for it in items if it["status"] != it["shipped_status"]]
+    for i in differing:
+        assert f"- `{i}`: {shipped[i]} with the shipped model, " in md
+    line = summary_line(out)
+    assert line.endswith(f"(model other.toml, not the shipped model: {len(differing)} status(es) differ from the "
+                         "shipped model's report" + (": " + ", ".join(differing) if differing else "") + ")")
+
+
+def test_the_shipped_report_names_the_shipped_model_and_keeps_its_errata():
+    import hashlib
+
+    from derive.native.resources import generated_dir
+
+    md = (generated_dir() / "verification.md").read_text(encoding="utf-8")
+    digest = hashlib.sha256(DATA_FILE.read_bytes()).hexdigest()
+    assert f"Model: the shipped model data, `derive/model/data/model.toml` (sha256 `{digest}`)." in md
+    assert "## Errata (mismatches)" in md and "shipped_status" not in (generated_dir() / "verification.json").read_text()
+
+
+def test_a_calibration_moves_forearm_with_gripper_and_the_block_item_says_so(tmp_path):
+    """After identify, mass.gripper_block compares the calibrated forearm_with_gripper COM (moved by the fit)
+    with the printed forearm + block: a mismatch of that model, which the item names, not of the document."""
+    from derive.cli import main
+    from derive.native.resources import examples_dir
+    from derive.verify import check, using_model
+
+    out = tmp_path / "calibrated.toml"
+    assert main(["identify", str(examples_dir() / "document_readings.csv"), "--allow-outside-limits", "--out", str(out)]) == 0
+    shipped = check("mass.gripper_block")
+    assert shipped["status"] == "approximate" and "uses printed data only" in shipped["detail"]
+    with using_model(derive.load_model("left", out)):
+        item = check("mass.gripper_block")
+    assert item["status"] == "mismatch"
+    assert "this model's forearm_with_gripper, whose mass or COM differs from the printed value: the distance measures " \
+           "this model against the printed block and forearm, not the document against itself" in item["detail"]
+
+
 def test_generated_c_and_urdf_carry_the_new_value(other_model):
     import hashlib
     import re

@@ -90,9 +90,35 @@ def _gripper_detail(mass: float, f: dict[str, Any], model_copy: bool) -> str:
             f"(tool frame, via 4_T of the model) -> COM {d:.3f} mm from the forearm-with-gripper COM (match within "
             f"{COM_EXACT_M * 1e3:g} mm, approximate within {COM_TOLERANCE_M * 1e3:g} mm), i.e. the printed block COM is "
             f"{np.linalg.norm(f['printed_minus_implied_frame4_mm']):.3f} mm from the COM implied by forearm_with_gripper"
-            f" - forearm (frame 4 difference {_mm3(f['printed_minus_implied_frame4_mm'])} mm); uses printed data only (no "
-            f"finger frame orientation); model.toml's gripper_block {'equals' if model_copy else 'DIFFERS FROM'} this "
+            f" - forearm (frame 4 difference {_mm3(f['printed_minus_implied_frame4_mm'])} mm); {_data_used()}; "
+            f"{_model_name()}'s gripper_block {'equals' if model_copy else 'DIFFERS FROM'} this "
             "transcription; whether the fingers' own COMs recombine to the block's is mass.finger_frames")
+
+
+#: The bodies mass.gripper_block reads from the model (the block itself comes from the transcription).
+_BODIES_USED = ("forearm", "forearm_with_gripper", "finger_upper", "finger_lower")
+
+
+def _model_name() -> str:
+    """"model.toml" for the shipped model data, else "the model"."""
+    from derive.numeric.generated import is_shipped
+
+    return "model.toml" if is_shipped(left_model()) else "the model"
+
+
+def _data_used() -> str:
+    """Which data the item compares: the printed ones (the shipped model's bodies are the document's
+    printed values), or, for another model, which of its bodies differ from them."""
+    from derive.symbolic.arms import load_model
+
+    shipped, model = load_model("left").bodies, left_model().bodies
+    changed = [n for n in _BODIES_USED if (model[n].mass, tuple(model[n].com)) != (shipped[n].mass, tuple(shipped[n].com))]
+    if not changed:
+        return "uses printed data only (no finger frame orientation)"
+    one = len(changed) == 1
+    return (f"uses no finger frame orientation, and this model's {', '.join(changed)}, whose mass or COM "
+            f"differ{'s' if one else ''} from the printed value{'' if one else 's'}: the distance measures this model "
+            "against the printed block and forearm, not the document against itself")
 
 
 def check_gripper_block(doc: Doc) -> dict:

@@ -83,8 +83,18 @@ def with_causes(items: list[dict]) -> list[tuple[dict, dict]]:
     return out
 
 
-def render_markdown(described: list[tuple[dict, dict]]) -> str:
-    """verification.md from templates/verification.md.j2, for the output of with_causes()."""
+def mismatches_markdown(items: list[dict]) -> str:
+    """For another model than the shipped one: the mismatches with each item's status in the shipped
+    model's report ("shipped_status"), since a mismatch there is of that model, not an erratum."""
+    lines = ["| id | status with the shipped model | cause |", "| --- | --- | --- |"]
+    lines += [f"| `{it['id']}` | {it.get('shipped_status') or 'unknown'} | {_md_cell(it['cause'])} |"
+              for it in items if it["status"] == "mismatch"]
+    return "\n".join(lines) + "\n"
+
+
+def render_markdown(described: list[tuple[dict, dict]], model: Mapping[str, Any] | None = None) -> str:
+    """verification.md from templates/verification.md.j2, for the output of with_causes(); ``model``:
+    the model file checked (:func:`model_record`), None for the shipped model data."""
     import jinja2
 
     env = jinja2.Environment(loader=jinja2.FileSystemLoader(str(TEMPLATES)), keep_trailing_newline=True,
@@ -93,14 +103,62 @@ def render_markdown(described: list[tuple[dict, dict]]) -> str:
     items = [it for it, _ in described]
     counts = {s: sum(1 for i in items if i["status"] == s) for s in STATUSES}
     tables = _torque_tables({i["id"]: i for i in items})
+    model = model_record(None) if model is None else model
     return env.get_template("verification.md.j2").render(
         described=described, items=items, counts=counts, errata=errata_markdown(items),
-        approximations=approximations_markdown(items), tables=tables)
+        mismatches=mismatches_markdown(items), approximations=approximations_markdown(items), tables=tables,
+        model=model, differing=[it for it in items if it.get("shipped_status") not in (None, it["status"])])
+
+
+def model_record(model_path: str | Path | None) -> dict[str, Any]:
+    """What the report says of the model it checks: {"file" (name), "sha256" (of the file),
+    "shipped" (its data are the shipped model's), "default" (no model file given: the shipped one),
+    "changed" (the model-data keys whose values differ from the shipped model file's, dotted, sorted)}."""
+    import hashlib
+
+    from derive.model.parse import DATA_FILE
+    from derive.numeric.generated import is_shipped
+
+    path = DATA_FILE if model_path is None else Path(model_path)
+    shipped = model_path is None or is_shipped(load_model("left", path))
+    return {"file": path.name, "sha256": hashlib.sha256(path.read_bytes()).hexdigest(), "shipped": shipped,
+            "default": model_path is None, "changed": [] if model_path is None else _changed_keys(path, DATA_FILE)}
+
+
+def _changed_keys(path: Path, reference: Path) -> list[str]:
+    """Dotted keys of the TOML file ``path`` whose values differ from (or are absent in) ``reference``."""
+    from derive.model.write import read_raw
+
+    def flat(d: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
+        out: dict[str, Any] = {}
+        for k, v in d.items():
+            out.update(flat(v, f"{prefix}{k}.") if isinstance(v, Mapping) else {f"{prefix}{k}": v})
+        return out
+
+    a, b = flat(read_raw(path)), flat(read_raw(reference))
+    # at most three levels: bodies.tilt.inertia stands for its six entries
+    return sorted({".".join(k.split(".")[:3]) for k in a.keys() | b.keys() if a.get(k) != b.get(k)})
+
+
+def _shipped_statuses() -> dict[str, str]:
+    """id -> status in the shipped model's committed report (empty when this installation has none)."""
+    from derive.native.resources import generated_dir
+
+    try:
+        items = json.loads((generated_dir() / "verification.json").read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return {}
+    return {it["id"]: it["status"] for it in items}
 
 
 def write_reports(out_root: Path, model_path: str | Path | None = None) -> list[Path]:
     """Write verification.json and verification.md into ``out_root`` (deterministic) for the model file
-    ``model_path`` (default: the shipped model data); return the paths."""
+    ``model_path`` (default: the shipped model data); return the paths.
+
+    For a model file, every JSON item also names it ("model": file name and sha256); when its data
+    are not the shipped model's, each item also has "shipped_status", its status in the shipped
+    model's report, and the Markdown calls the mismatches mismatches of that model with the
+    document's printed values, not errata of the document."""
     out_root = Path(out_root)
     model = load_model("left", model_path) if model_path is not None else None
     out_root.mkdir(parents=True, exist_ok=True)
@@ -110,17 +168,31 @@ def write_reports(out_root: Path, model_path: str | Path | None = None) -> list[
     else:
         with using_model(model):
             described = with_causes(items)
+    record = model_record(model_path)
+    if model_path is not None:
+        shipped = {} if record["shipped"] else _shipped_statuses()
+        for it, _ in described:
+            it["model"] = {"file": record["file"], "sha256": record["sha256"]}
+            if not record["shipped"]:
+                it["shipped_status"] = shipped.get(it["id"])
     j, m = out_root / "verification.json", out_root / "verification.md"
     j.write_text(to_json([it for it, _ in described]), encoding="utf-8")
-    m.write_text(render_markdown(described), encoding="utf-8")
+    m.write_text(render_markdown(described, record), encoding="utf-8")
     return [j, m]
 
 
 def summary_line(out_root: Path) -> str:
-    """One line from ``out_root``/verification.json, e.g. 'verification: 24 items — 12 match, ...'."""
+    """One line from ``out_root``/verification.json, e.g. 'verification: 24 items — 12 match, ...'; for
+    another model than the shipped one, the model file and how many statuses differ from the shipped
+    model's report."""
     path = Path(out_root) / "verification.json"
     if not path.exists():
         raise ValueError(f"{path} does not exist: run write_reports first")
     items = json.loads(path.read_text(encoding="utf-8"))
     c = {s: sum(1 for i in items if i["status"] == s) for s in STATUSES}
-    return f"verification: {len(items)} items — {c['match']} match, {c['mismatch']} mismatch, {c['approximate']} approximate"
+    line = f"verification: {len(items)} items — {c['match']} match, {c['mismatch']} mismatch, {c['approximate']} approximate"
+    if items and "shipped_status" in items[0]:
+        differ = [i["id"] for i in items if i["shipped_status"] not in (None, i["status"])]
+        line += (f" (model {items[0]['model']['file']}, not the shipped model: {len(differ)} status(es) differ from the "
+                 f"shipped model's report{': ' + ', '.join(differ) if differ else ''})")
+    return line

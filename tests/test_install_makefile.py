@@ -72,7 +72,7 @@ def _in_git_checkout() -> bool:
 def test_build_outputs_ignored() -> None:
     """What `make -C generated/c` and an editable install leave in the tree is ignored; sources are not."""
     outputs = ["generated/c/libade_arm.a", "generated/c/ade_arm.o", "generated/c/.ade_build_flags",
-               "derive/native/_ade_double.abi3.so"]
+               "derive/native/_ade_double.abi3.so", "notebooks/gravity.html"]  # the last: the README's nbconvert line
     ignored = _git("check-ignore", "--no-index", *outputs).stdout.split()
     assert sorted(ignored) == sorted(outputs)
     sources = ["generated/c/ade_arm.c", "generated/c/Makefile", "derive/native/batch.c"]

@@ -269,8 +269,8 @@ def _degrees_hint(values: object, model: object, args: argparse.Namespace, label
     given = f"{v[0]:g}" if v.size == 1 else "[" + ", ".join(f"{x:g}" for x in v) + "]"
     j = joints[k]
     _HINTS.append(f"{label} = {given} read in rad: q{j + 1} = {v[k]:g} rad is outside its joint limits "
-          f"[{m.q_min[j]:.4g}, {m.q_max[j]:.4g}] rad; read in degrees, every angle is within the limits: "
-          "add --deg if these are degrees")
+                  f"[{m.q_min[j]:.4g}, {m.q_max[j]:.4g}] rad; read in degrees, every angle is within the limits: "
+                  "add --deg if these are degrees")
 
 
 def _limit_warnings(pan_tilt: object, model: object, label: str) -> None:
@@ -684,13 +684,13 @@ class _Parser(argparse.ArgumentParser):
         return super().parse_known_args(self._argv, namespace)
 
     def _unknown_options(self, argv: list[str]) -> list[str]:
-        """The words of ``argv`` (up to a subcommand) that look like options of this parser but are none
-        (nor an abbreviation of one)."""
+        """The words of ``argv`` that look like options of this parser but are none (nor an abbreviation
+        of one); for the top-level parser, only those before the command."""
         known = list(self._option_string_actions)
-        commands = next((a.choices for a in self._actions if isinstance(a, argparse._SubParsersAction)), {})
+        has_commands = any(isinstance(a, argparse._SubParsersAction) for a in self._actions)
         out = []
         for word in argv:
-            if word in commands or word == "--":
+            if word == "--" or (has_commands and not word.startswith("-")):
                 break
             name = word.split("=", 1)[0]
             if word.startswith("-") and not self.NEGATIVE_VALUE.match(word) and name not in known \
@@ -712,11 +712,9 @@ class _Parser(argparse.ArgumentParser):
     def _check_leading_options(self, argv: list[str]) -> None:
         """An unknown option before the command (``derive --verison``): argparse would only say that
         the command is missing."""
-        for word in argv:
-            if not word.startswith("-") or word == "--":
-                return
-            if word.split("=", 1)[0] not in self._option_string_actions and not self.NEGATIVE_VALUE.match(word):
-                self.error(_unrecognized([word], self))
+        unknown = self._unknown_options(argv)
+        if unknown:
+            self.error(_unrecognized(unknown[:1], self))
 
     def _subparser(self, ns: argparse.Namespace) -> argparse.ArgumentParser | None:
         for action in self._actions:

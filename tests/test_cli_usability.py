@@ -110,10 +110,18 @@ def test_dynamics_inputs_are_required_and_bounded(capsys):
     (["--verison"], "unrecognized argument: --verison; did you mean --version?"),
     (["fk", *Q, "--arm", "lef"], "argument --arm: invalid choice: 'lef', did you mean 'left'?"),
     (["ik", "--fiel", "t.txt"], "did you mean --file?"),
+    (["wher", "--jsn"], "unknown command 'wher', did you mean 'where'?"),
 ])
 def test_typos_suggest_the_nearest_name_on_one_line(argv, words, capsys):
     code, _, err = run(argv, capsys)
     assert words in one_error_line(code, err)
+
+
+def test_abbreviations_argparse_accepts_are_still_accepted(capsys):
+    code, out, _ = run(["--ver"], capsys)
+    assert code == 0 and out.startswith("derive ")
+    code, out, _ = run(["fk", *Q, "--js"], capsys)
+    assert code == 0 and json.loads(out)["command"] == "fk"
 
 
 def test_no_suggestion_when_nothing_is_near(capsys):

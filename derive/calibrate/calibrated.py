@@ -75,6 +75,8 @@ def _keep_com_inertia(raw: dict[str, Any], body_name: str, com: np.ndarray) -> N
     if reading.get("reference", "com") != "frame_origin":
         return
     body = raw["bodies"][body_name]
+    if np.array_equal(np.asarray(body["com"], float), np.asarray(com, float)):
+        return  # an unmoved COM keeps the printed numbers (the round trip would add round-off to them)
     i = body["inertia"]
     printed = np.array([[i["ixx"], i["ixy"], i["ixz"]], [i["ixy"], i["iyy"], i["iyz"]], [i["ixz"], i["iyz"], i["izz"]]], float)
     flip = reading.get("products", "tensor") == "integral"  # printed products are +integral(xy dm)
@@ -115,7 +117,7 @@ def header(model: ArmModel, f: Fit, readings_source: str, readings_sha: str, n_p
         "Base parameters (fitted +- standard uncertainty, model value before):",
     ]
     for n, x, u, x0 in zip(f.names, f.x, f.uncertainty, f.x_cad):
-        lines.append(f"  {n} = {x:.6g} +- {u:.2g} (was {x0:.6g})")
+        lines.append(f"  {n} = {x + 0.0:.6g} +- {u:.2g} (was {x0 + 0.0:.6g})")  # + 0.0: never "-0"
     lines += [f"Warning: {w}" for w in f.warnings]
     return "\n".join(lines)
 

@@ -13,8 +13,11 @@ about the shoulder-tool line). The redundancy is resolved by a secondary objecti
 
     minimise 1/2 ||q - q_ref||^2   subject to   p_T(q) = p*,   q_min <= q <= q_max,
 
-with q_ref = q0 when given, else the rest posture ``REST_POSTURE`` = (0, 0, 0, 0): the document's
-zero position (arm hanging straight down along -z0), inside every joint limit. The position is an
+with q_ref = q0 clamped to the joint limits when given, else the rest posture ``REST_POSTURE`` =
+(0, 0, 0, 0): the document's zero position (arm hanging straight down along -z0), inside every joint
+limit. The clamp is the seed semantics of the C library's ade_ik (a joint cannot be beyond its stops:
+a q0 angle beyond a limit means the joint at that limit; no reduction modulo 2 pi), so both routes
+answer the same question and the objective stays finite for any finite q0. The position is an
 equality constraint, which IPOPT meets to ~1e-15 m, and the solution is the member of the family
 closest to q_ref (Euclidean norm of the joint angles in rad, unweighted).
 
@@ -78,7 +81,8 @@ class IKResult:
     the closest reachable configuration found and position_error_m its distance to the target.
     start: which warm start produced q ("closed-form" for the seeded route's one solve, else the
     multistart's "q0", "rest", "closed-form", "analytic1".."analytic4", "seed<k>", or "closest:<start>"
-    when the result came from the closest-point problem; "closed-form-only" when no NLP ran). objective: 1/2 ||q - q_ref||^2 (rad^2).
+    when the result came from the closest-point problem; "closed-form-only" when no NLP ran). objective: 1/2 ||q - q_ref||^2 (rad^2),
+    q_ref: q0 clamped to the joint limits (rad), or the rest posture.
     iterations: IPOPT iterations of the winning start; total_iterations: over every start tried.
     status: IPOPT's return status for the winning start; reached: p_T(q) (m).
     """
@@ -299,7 +303,7 @@ def closed_form_ik(targets: object, arm: str | ArmModel = "left", q0: object = N
     from derive.native.clib import STATUS
 
     model = resolve(arm)
-    pts, refs, tol = _batch_inputs(targets, q0, tol)
+    pts, refs, tol = _batch_inputs(targets, q0, tol, model)
     t0 = time.perf_counter()
     found = closed_form(pts, model, refs)
     if found is None:
@@ -330,8 +334,8 @@ def solve_ik(
     """Joint angles (rad) placing the tool origin at ``target_xyz`` (base frame, m).
 
     target_xyz (3,) -> IKResult; (N, 3) -> list of IKResult (q0 then (4,) or (N, 4)).
-    q0: preferred posture (rad), used as warm start and as q_ref of the secondary objective
-    1/2 ||q - q_ref||^2; default q_ref = REST_POSTURE. tol: success threshold on the position
+    q0: preferred posture (rad, any finite values), clamped to the joint limits: q_ref of the secondary
+    objective 1/2 ||q - q_ref||^2 and warm start; default q_ref = REST_POSTURE. tol: success threshold on the position
     error (m), within [MIN_TOL, MAX_TOL]: the solver meets the equality to ~1e-15 m, so a target
     that is reached is never reported as failed. solver: the NLP solver of the one seeded solve,
     "sqpmethod" (default: same results as IPOPT from the closed-form seed, several times faster;
@@ -347,7 +351,8 @@ def solve_ik(
     if not single:
         return solve_ik_batch(targets, arm, q0=q0, tol=tol, progress=progress, solver=solver)
     q_ref = check_q0(q0)
-    return next(_solve_all(targets, arm, None if q_ref is None else q_ref[None, :], q_ref is None, tol, solver))
+    refs = None if q_ref is None else clamped_q0(q_ref[None, :], arm)
+    return next(_solve_all(targets, arm, refs, q_ref is None, tol, solver))
 
 
 def solve_ik_batch(
@@ -364,8 +369,16 @@ def solve_ik_batch(
     return list(results)
 
 
-def _batch_inputs(targets: object, q0: object, tol: object) -> tuple[np.ndarray, np.ndarray, float]:
-    """Validated (targets (N, 3) m, q_ref (N, 4) rad: q0 broadcast or the rest posture, tol m)."""
+def clamped_q0(q0: np.ndarray, arm: str | ArmModel) -> np.ndarray:
+    """Validated q0 (N, 4) rad clamped to the joint limits of ``arm``: the reference posture q_ref of
+    every IK route (the seed semantics of ade_ik; module docstring)."""
+    lb, ub = limits(arm)
+    return np.clip(q0, lb, ub)
+
+
+def _batch_inputs(targets: object, q0: object, tol: object, arm: str | ArmModel) -> tuple[np.ndarray, np.ndarray, float]:
+    """Validated (targets (N, 3) m, q_ref (N, 4) rad: q0 broadcast and clamped to the joint limits of
+    ``arm``, or the rest posture, tol m)."""
     pts, _ = as_target_array(targets, "targets")
     inputs.bounded_targets(pts, "targets")
     tol = check_tol(tol)
@@ -374,7 +387,7 @@ def _batch_inputs(targets: object, q0: object, tol: object) -> tuple[np.ndarray,
     a, one = as_joint_array(q0, "q0")
     if not one and len(a) != len(pts):
         raise ValueError(f"q0 must have shape (4,) or ({len(pts)}, 4), got {a.shape}")
-    return pts, (np.tile(a[0], (len(pts), 1)) if one else a), tol
+    return pts, clamped_q0(np.tile(a[0], (len(pts), 1)) if one else a, arm), tol
 
 
 def iter_solve_ik(targets: object, arm: str | ArmModel = "left", q0: object = None, tol: float = POSITION_TOL,
@@ -384,7 +397,7 @@ def iter_solve_ik(targets: object, arm: str | ArmModel = "left", q0: object = No
     seeds of all targets come from one batch call of the compiled search."""
     arm = resolve(arm)
     solver = check_solver(solver)
-    pts, refs, tol = _batch_inputs(targets, q0, tol)
+    pts, refs, tol = _batch_inputs(targets, q0, tol, arm)
     return _solve_all(pts, arm, refs, q0 is None, tol, solver)
 
 

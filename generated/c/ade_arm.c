@@ -867,7 +867,8 @@ ade_status ade_check_limits(ade_arm arm, const ade_real q[4])
  * For a pan angle t1 the target seen from O_2 in frame 1 is u = RotZ(-t1) target - (0, delta, 0).
  * theta4: k0 + k1 c4 + k2 s4 = |u|^2 (branch bit 0), theta3: P c3 + S s3 + R = u_y (branch bit 1),
  * theta2: (u_x, -u_z) = RotZ(theta2) (p_2x, p_2y). The in-limit solutions form four curves q_b(t1);
- * the one closest to the seed (sum of squared joint differences, the "cost") is searched:
+ * the one closest to the seed (sum of squared joint differences, the "cost"; the seed is first
+ * clamped into the joint limits) is searched:
  *   0. the tracking start: Newton (damped least squares) steps from the seed itself onto the curve,
  *      then steps along it (step 4) to a local minimum of the cost, c_local;
  *   1. the window: any q costs at least (t1 - seed_1)^2, so only pans with |t1 - seed_1| < sqrt(c0)
@@ -955,7 +956,6 @@ ade_status ade_check_limits(ade_arm arm, const ade_real q[4])
 #define ADE_IK_LM 40 /* projected Levenberg-Marquardt iterations (unreachable / fallback) */
 #endif
 #define ADE_IK_BIG ADE_R(1e20)      /* objective scale of infeasible points: BIG (1 + violation) */
-#define ADE_IK_COST_MAX ADE_R(1e19) /* rad^2: seed costs are capped here (below ADE_IK_BIG) */
 #define ADE_IK_R3_MIN ADE_R(1e-12)  /* m: below, the theta3 equation is degenerate */
 #define ADE_IK_LAMBDA0 ADE_R(1e-3)  /* m^2: initial LM damping of the fallback */
 #define ADE_IK_FAR ADE_R(100.0)     /* m: farther targets are solved for their direction (see ade_ik) */
@@ -1194,7 +1194,7 @@ static void ik_eval_pan(const ik_ctx *c, ade_real c1, ade_real s1, ik_pan *p)
 }
 
 /* squared joint distance to the seed of (t1, q3[0..2]) */
-static ade_real pan_cost(const ik_ctx *c, ade_real t1, const ade_real q3[3])
+static IK_SMALL ade_real pan_cost(const ik_ctx *c, ade_real t1, const ade_real q3[3])
 {
     ade_real s = (t1 - c->seed[0]) * (t1 - c->seed[0]);
     int i;
@@ -1202,7 +1202,7 @@ static ade_real pan_cost(const ik_ctx *c, ade_real t1, const ade_real q3[3])
         const ade_real d = q3[i] - c->seed[i + 1];
         s += d * d;
     }
-    return s < ADE_IK_COST_MAX ? s : ADE_IK_COST_MAX; /* absurd seeds: ties, still a solution */
+    return s; /* at most the squared diagonal of the joint box (about 47 rad^2): the seed is clamped */
 }
 
 static ADE_NOINLINE ade_real seed_cost(const ik_ctx *c, const ade_real q[4])
@@ -1388,10 +1388,12 @@ static ADE_NOINLINE ade_real ik_grid(const ik_ctx *c, ik_best *best, int samples
 {
     const ade_real hmax = (ik_hi[0] - ik_lo[0]) / (ade_real)(samples - 1);
     const ade_real width = c->hi - c->lo;
-    int n = (int)(width / hmax) + 2, k;
+    const ade_real cells = width / hmax; /* in [0, samples - 1]: the window lies within the pan limits */
+    int n, k;
     ade_real h, t = c->lo;
     unsigned prev;
-    n = n < 2 ? 2 : (n > samples ? samples : n);
+    /* (int)cells + 2 capped at samples, converted to int only within range (else undefined) */
+    n = (cells >= ADE_R(0.0) && cells < (ade_real)(samples - 2)) ? (int)cells + 2 : samples;
     h = width / (ade_real)(n - 1);
     (void)ik_visit(c, t, best, p, -1);
     prev = ik_feasible_mask(p);
@@ -1889,6 +1891,11 @@ ade_status ade_ik(ade_arm arm, const ade_real target[3], const ade_real q_seed[4
     copy_n(c.seed, q_seed, 4);
     if (arm == ADE_RIGHT) {
         mirror_q(c.seed);
+    }
+    /* the seed clamped into the joint limits (ade_arm.h): costs stay below the joint box's squared
+     * diagonal and the pan window around the seed's pan is never empty, for any finite seed */
+    for (i = 0; i < 4; ++i) {
+        c.seed[i] = clamp_joint(c.seed[i], i);
     }
     for (i = 0; i < 3; ++i) {
         const ade_real m = ADE_FABS(target[i]);

@@ -81,14 +81,17 @@ ade_status ade_gravity(ade_arm arm, const ade_real q[4], ade_real payload_kg, ad
 ade_status ade_point(ade_arm arm, const ade_real target[3], int solution, ade_real pan_tilt[2]);
 
 /* Position inverse kinematics of the tool origin. target: tool-origin position in the base frame (m);
- * q_seed: current joint angles (rad, finite; may be outside the limits). Among the solutions within
- * the joint limits (4 joints, 3 equations: a one-parameter family, parametrised by the pan angle,
- * with 4 closed-form branches per pan angle) returns the one closest to q_seed (sum of squared joint
- * differences): Newton steps from q_seed onto the solution curve and along it give a local answer;
- * its cost bounds the pan window that can hold a closer solution (|pan - seed pan| < sqrt(cost):
- * narrow when tracking), which is searched, including the pans where a joint sits exactly at a
- * limit; the best candidates are moved along the solution curve towards the seed (a local minimum
- * of that distance; docs/c-ik.md).
+ * q_seed: the current (or preferred) joint angles, rad, any finite values. Each seed angle is first
+ * clamped to its joint's limits [q_min, q_max] (no reduction modulo 2 pi: as for ade_check_limits, a
+ * joint coordinate is not an angle modulo 2 pi; a joint cannot pass its stops, so a reading beyond a
+ * limit is taken as the joint at that limit, on that side); a seed within the limits is used as given.
+ * Among the solutions within the joint limits (4 joints, 3 equations: a one-parameter family,
+ * parametrised by the pan angle, with 4 closed-form branches per pan angle) returns the one closest to
+ * the clamped seed (sum of squared joint differences): Newton steps from the seed onto the solution
+ * curve and along it give a local answer; its cost bounds the pan window that can hold a closer
+ * solution (|pan - seed pan| < sqrt(cost): narrow when tracking), which is searched, including the
+ * pans where a joint sits exactly at a limit; the best candidates are moved along the solution curve
+ * towards the seed (a local minimum of that distance; docs/c-ik.md).
  *   ADE_OK: q_out within the limits, *pos_err_m = |p_T(q_out) - target| <= ADE_IK_TOL_M less the
  *     rounding bound of that error (so in float, the error measured in double is within ADE_IK_TOL_M too).
  *   ADE_E_UNREACHABLE: no in-limit solution was found; q_out = the closest in-limit configuration

@@ -3,10 +3,14 @@ by the fuzzer (tests/fuzz, docs/testing.md), in both precisions and both arms:
 
 - ade_ik with a finite but huge seed: the seed is clamped into the joint limits (no undefined float ->
   int conversion in the pan grid; the answer is the one of the clamped seed, bit for bit);
+- the payload bound ADE_PAYLOAD_MAX_KG: every function taking payload_kg refuses a payload outside
+  [0, ADE_PAYLOAD_MAX_KG] with ADE_E_ARG, and within it the forward dynamics answers (it returned
+  ADE_E_NONFINITE for a finite answer once the Cholesky broke down at huge payloads);
 """
 
 from __future__ import annotations
 
+import ctypes
 import shutil
 import subprocess
 
@@ -20,6 +24,7 @@ from tests.ik_support import limits, position
 OK, E_ARG, E_NONFINITE, E_UNREACHABLE = 0, 1, 2, 4
 SENTINEL = 12345.0
 PRECISIONS = ("double", "float")
+PAYLOAD_MAX_KG = 1000.0  # ADE_PAYLOAD_MAX_KG of generated/c/ade_arm.h (checked below)
 #: the target of the fuzzer's report, left arm (base frame, m); the right arm's is its mirror (y -> -y)
 TARGET = {"left": (-0.0758, -0.5127, -0.0231), "right": (-0.0758, 0.5127, -0.0231)}
 
@@ -127,3 +132,90 @@ def test_ik_huge_seed_has_no_undefined_behaviour(tmp_path, precision: str) -> No
     assert build.returncode == 0, build.stderr
     run = subprocess.run([str(exe)], capture_output=True, text=True, timeout=120)
     assert run.returncode == 0 and "runtime error" not in run.stderr, run.stdout + run.stderr
+
+
+# ---- payload range ----
+
+class Dyn:
+    """ade_gravity and the three dynamics functions taking payload_kg, one call at a time, in one precision."""
+
+    def __init__(self, lib: cbridge.CLib) -> None:
+        self.so, self.dtype = lib._lib, lib.dtype
+        real = ctypes.c_float if lib.precision == "float" else ctypes.c_double
+        p = ctypes.c_void_p
+        self.so.ade_gravity.argtypes = [ctypes.c_int, p, real, p]
+        self.so.ade_inverse_dynamics.argtypes = [ctypes.c_int, p, p, p, real, p]
+        self.so.ade_bias.argtypes = [ctypes.c_int, p, p, real, p]
+        self.so.ade_forward_dynamics.argtypes = [ctypes.c_int, p, p, p, real, p]
+
+    def _v(self, x: object) -> np.ndarray:
+        return np.ascontiguousarray(x, dtype=self.dtype)
+
+    def call(self, name: str, arm: int, payload: float, q: object, *vecs: object) -> tuple[int, np.ndarray]:
+        """ade_<name>(arm, q, vecs..., payload, out): (status, out), out filled with SENTINEL before."""
+        args = [self._v(q), *map(self._v, vecs)]
+        out = np.full(4, SENTINEL, dtype=self.dtype)
+        st = getattr(self.so, f"ade_{name}")(arm, *(a.ctypes.data for a in args), self.dtype(payload), out.ctypes.data)
+        return st, out
+
+
+PAYLOAD_FUNCTIONS = {"gravity": 0, "bias": 1, "inverse_dynamics": 2, "forward_dynamics": 2}  # vectors after q
+
+
+def test_header_states_the_payload_bound() -> None:
+    text = (cbridge.GENERATED_C / "ade_arm.h").read_text()
+    assert "#define ADE_PAYLOAD_MAX_KG 1000.0f" in text and "#define ADE_PAYLOAD_MAX_KG 1000.0\n" in text
+    from derive.numeric.inputs import MAX_PAYLOAD_KG
+
+    assert MAX_PAYLOAD_KG == PAYLOAD_MAX_KG  # the C and the Python API accept the same payloads
+
+
+@pytest.mark.parametrize("name", PAYLOAD_FUNCTIONS)
+def test_payload_range_is_the_same_for_every_function(lib: cbridge.CLib, arm: str, name: str) -> None:
+    """[0, ADE_PAYLOAD_MAX_KG] (bounds and -0 included): ADE_OK and finite; outside: ADE_E_ARG; NaN/Inf:
+    ADE_E_NONFINITE; the output untouched on every error."""
+    dyn = Dyn(lib)
+    big = float(np.finfo(lib.dtype).max)
+    top = float(np.nextafter(lib.dtype(PAYLOAD_MAX_KG), lib.dtype(np.inf)))
+    tiny = float(np.finfo(lib.dtype).smallest_subnormal)
+    q, vecs = (0.3, 0.4, 0.5, 0.6), [np.full(4, 0.1)] * PAYLOAD_FUNCTIONS[name]
+    for payload, want in [(0.0, OK), (-0.0, OK), (tiny, OK), (0.25, OK), (PAYLOAD_MAX_KG, OK), (top, E_ARG),
+                          (1e7, E_ARG), (big, E_ARG), (-tiny, E_ARG), (-1.0, E_ARG), (-big, E_ARG),
+                          (np.nan, E_NONFINITE), (np.inf, E_NONFINITE), (-np.inf, E_NONFINITE)]:
+        st, out = dyn.call(name, cbridge.ARM_ID[arm], payload, q, *vecs)
+        assert st == want, (name, payload, st)
+        assert np.all(np.isfinite(out)) if st == OK else np.all(out == SENTINEL)
+
+
+def _fd_reference(arm: str, q: np.ndarray, qd: np.ndarray, tau: np.ndarray, payload: float) -> np.ndarray:
+    """q'' by the NumPy route (derive.numeric.dynamics, double, numpy's solver)."""
+    from derive.numeric import dynamics as nd
+
+    return nd.forward_dynamics(q, qd, tau, arm, payload)
+
+
+def test_forward_dynamics_answers_up_to_the_payload_bound(lib: cbridge.CLib, arm: str) -> None:
+    """The report's state (q = (0.3, 0.4, 0.5, 0.6), qd = tau = 0): 1e7 kg is refused (ADE_E_ARG, no
+    longer ADE_E_NONFINITE for a finite answer); at the bound and over random states at the bound the C
+    answers, near the double reference (float: 3e-3 relative, the conditioning of M at 1000 kg) and
+    with ID(FD(tau)) = tau."""
+    dyn = Dyn(lib)
+    a = cbridge.ARM_ID[arm]
+    st, out = dyn.call("forward_dynamics", a, 1e7, (0.3, 0.4, 0.5, 0.6), np.zeros(4), np.zeros(4))
+    assert st == E_ARG and np.all(out == SENTINEL)
+    rng = np.random.default_rng(92)
+    n = 300
+    qs = np.concatenate([[[0.3, 0.4, 0.5, 0.6]], rng.uniform(-np.pi, np.pi, (n, 4))]).astype(lib.dtype)
+    qds = np.concatenate([[np.zeros(4)], rng.uniform(-3, 3, (n, 4))]).astype(lib.dtype)
+    taus = np.concatenate([[np.zeros(4)], rng.uniform(-20, 20, (n, 4))]).astype(lib.dtype)
+    rel = 3e-3 if lib.precision == "float" else 1e-9
+    for q, qd, tau in zip(qs, qds, taus):
+        st, qdd = dyn.call("forward_dynamics", a, PAYLOAD_MAX_KG, q, qd, tau)
+        assert st == OK, (q, qd, tau)
+        ref = _fd_reference(arm, q.astype(float), qd.astype(float), tau.astype(float), PAYLOAD_MAX_KG)
+        assert np.abs(qdd - ref).max() <= rel * max(1.0, np.abs(ref).max()), (qdd, ref)
+        st, back = dyn.call("inverse_dynamics", a, PAYLOAD_MAX_KG, q, qd, qdd)
+        assert st == OK
+        _, h = dyn.call("bias", a, PAYLOAD_MAX_KG, q, qd)
+        scale = np.abs(tau).max() + np.abs(h).max()  # the size of the terms that cancel in tau - h
+        assert np.abs(back - tau).max() <= (1e-4 if lib.precision == "float" else 1e-12) * scale

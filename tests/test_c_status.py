@@ -48,8 +48,8 @@ def test_gravity_statuses(lib: cbridge.CLib, arm: str) -> None:
     assert list(st) == [E_NONFINITE] * 3 + [OK] * 2 and np.all(tau[:3] == SENTINEL)
     tau, st = lib.gravity(np.zeros((4, 4)), arm, np.array([np.nan, np.inf, -1.0, 0.0]))
     assert list(st) == [E_NONFINITE, E_NONFINITE, E_ARG, OK] and np.all(tau[:3] == SENTINEL)
-    tau, st = lib.gravity(np.full((1, 4), 0.3), arm, 1e308)  # overflow: refused, not written as inf
-    assert st[0] == E_NONFINITE and np.all(tau == SENTINEL)
+    tau, st = lib.gravity(np.full((1, 4), 0.3), arm, 1e308)  # beyond ADE_PAYLOAD_MAX_KG: refused
+    assert st[0] == E_ARG and np.all(tau == SENTINEL)
 
 
 def test_point_statuses(lib: cbridge.CLib, arm: str) -> None:

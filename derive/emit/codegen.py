@@ -36,6 +36,7 @@ from derive.emit.cprinter import AdePrinter, SinCos, fuse_joint_trig
 from derive.symbolic import gravity as grav
 from derive.symbolic import kinematics as kin
 from derive.numeric import api as numeric
+from derive.numeric.inputs import MAX_PAYLOAD_KG
 from derive.symbolic import pointing as pnt
 from derive.model.parse import ARMS, ArmModel
 from derive.symbolic.arms import load_model, mirror_map_of, per_structure, resolve
@@ -411,6 +412,7 @@ def spec(models: Models | None = None, model_file: str = SHIPPED_FILE) -> dict[s
         "constants": [{"name": a, "upper": a.upper(), "constants": constants(models[a])} for a in ARMS],
         "arm": arm_spec(models["left"]),
         "mirror": mirror_spec(models),
+        "payload_max_kg": repr(float(MAX_PAYLOAD_KG)),  # kg, the bound of every payload_kg argument
         **{name.replace(".", "_"): (TEMPLATE_DIR / name).read_text(encoding="utf-8") for name in HAND_WRITTEN_C},
     }
 

@@ -797,7 +797,7 @@ ade_status ade_gravity(ade_arm arm, const ade_real q[4], ade_real payload_kg, ad
     if (!all_finite(q, 4) || !ADE_ISFINITE(payload_kg)) {
         return ADE_E_NONFINITE;
     }
-    if (payload_kg < ADE_R(0.0)) {
+    if (!(payload_kg >= ADE_R(0.0) && payload_kg <= ADE_PAYLOAD_MAX_KG)) {
         return ADE_E_ARG;
     }
     left_sc(arm, q, sc);
@@ -806,7 +806,7 @@ ade_status ade_gravity(ade_arm arm, const ade_real q[4], ade_real payload_kg, ad
         mirror_q(out); /* tau = s * tau_left(s q) */
     }
     if (!all_finite(out, 4)) {
-        return ADE_E_NONFINITE; /* overflow with an absurd payload */
+        return ADE_E_NONFINITE; /* not reached with a bounded payload: the contract's guard */
     }
     copy_n(tau, out, 4);
     return ADE_OK;

@@ -39,7 +39,7 @@ typedef enum { ADE_LEFT = 0, ADE_RIGHT = 1 } ade_arm;
 
 typedef enum {
     ADE_OK = 0,        /* success */
-    ADE_E_ARG,         /* NULL pointer, unknown arm, invalid option (solution, payload < 0) */
+    ADE_E_ARG,         /* NULL pointer, unknown arm, invalid option (solution, payload_kg range) */
     ADE_E_NONFINITE,   /* NaN or Inf input (or a result that would overflow) */
     ADE_E_LIMITS,      /* ade_check_limits: a joint is outside its limits */
     ADE_E_UNREACHABLE, /* ade_point / ade_ik: no solution for this target */
@@ -67,10 +67,22 @@ ade_status ade_jacobian(ade_arm arm, const ade_real q[4], ade_real J[24]);
  * column i = [T_z_i ; S(T_p_i) T_z_i]. Returns ADE_OK, ADE_E_ARG, ADE_E_NONFINITE. */
 ade_status ade_jacobian_tool(ade_arm arm, const ade_real q[4], ade_real J[24]);
 
+/* Largest payload_kg (kg) that ade_gravity and the dynamics functions accept: beyond it, as below 0,
+ * they return ADE_E_ARG. It is far above what the arm can lift, and the bound of the Python API. It
+ * also keeps the forward dynamics well posed in float: a point payload m at the tool gives
+ * M(q) = M_arm(q) + m Jp^T Jp, whose condition number grows in proportion to m (up to about 7e4 at
+ * this bound), so float keeps qdd to about 1e-3 relative there; the Cholesky factorisation breaks
+ * down only from about 5e5 kg in float and 6e14 kg in double (docs/dynamics.md). */
+#ifdef ADE_SINGLE_PRECISION
+#define ADE_PAYLOAD_MAX_KG 1000.0f
+#else
+#define ADE_PAYLOAD_MAX_KG 1000.0
+#endif
+
 /* Static gravity: HOLDING torque tau = dV/dq (N*m) that the motors must apply to hold the arm
  * still (the document's M_i = sum r x m g is -tau), g = 9.81 m/s^2 along -z0, links pan, tilt, roll
- * and forearm with gripper, plus a point payload payload_kg (kg, >= 0) at the tool origin.
- * Returns ADE_OK, ADE_E_ARG (also payload_kg < 0), ADE_E_NONFINITE (also if tau would overflow). */
+ * and forearm with gripper, plus a point payload payload_kg (kg, 0 <= payload_kg <= ADE_PAYLOAD_MAX_KG)
+ * at the tool origin. Returns ADE_OK, ADE_E_ARG (also payload_kg out of that range), ADE_E_NONFINITE. */
 ade_status ade_gravity(ade_arm arm, const ade_real q[4], ade_real payload_kg, ade_real tau[4]);
 
 /* The document's pointing: pan_tilt = (theta1, theta2) in rad such that the y axis of frame 2 (a ray
@@ -138,10 +150,11 @@ ade_status ade_torque_to_sensor(ade_arm arm, const ade_real tau[4], ade_real raw
  * tau = M(q) qdd + C(q, qd) qd + g(q): recursive Newton-Euler generated from SymPy
  * (derive/symbolic/dynamics.py; docs/dynamics.md). Links pan, tilt, roll and forearm with gripper
  * (the same mass model as ade_gravity), inertias about the frame origins as the document prints
- * them (products read as +integral(xy dm)); payload_kg (kg, >= 0): a point mass at the tool origin.
+ * them (products read as +integral(xy dm)); payload_kg (kg, 0 <= payload_kg <= ADE_PAYLOAD_MAX_KG): a
+ * point mass at the tool origin.
  * q rad, qd rad/s, qdd rad/s^2, tau/h N*m, M kg*m^2 row-major M[4*row + col]. At qd = qdd = 0,
  * tau is ade_gravity's holding torque. Any finite input (limits are the caller's policy).
- * Returns ADE_OK, ADE_E_ARG (NULL, unknown arm, payload_kg < 0), ADE_E_NONFINITE (a NaN/Inf input,
+ * Returns ADE_OK, ADE_E_ARG (NULL, unknown arm, payload_kg out of range), ADE_E_NONFINITE (a NaN/Inf input,
  * or a result that would overflow); on error the outputs are untouched. No heap; each call's stack
  * is measured by tests/test_dynamics_c.py (<= 512 B on a Cortex-M4F in float). */
 

@@ -648,7 +648,7 @@ ade_status ade_inverse_dynamics(ade_arm arm, const ade_real q[4], const ade_real
     if (!all_finite(q, 4) || !all_finite(qd, 4) || !all_finite(qdd, 4) || !ADE_ISFINITE(payload_kg)) {
         return ADE_E_NONFINITE;
     }
-    if (payload_kg < ADE_R(0.0)) {
+    if (!(payload_kg >= ADE_R(0.0) && payload_kg <= ADE_PAYLOAD_MAX_KG)) {
         return ADE_E_ARG;
     }
     to_left(arm, q, ql);
@@ -686,7 +686,7 @@ ade_status ade_bias(ade_arm arm, const ade_real q[4], const ade_real qd[4], ade_
     if (!all_finite(q, 4) || !all_finite(qd, 4) || !ADE_ISFINITE(payload_kg)) {
         return ADE_E_NONFINITE;
     }
-    if (payload_kg < ADE_R(0.0)) {
+    if (!(payload_kg >= ADE_R(0.0) && payload_kg <= ADE_PAYLOAD_MAX_KG)) {
         return ADE_E_ARG;
     }
     to_left(arm, q, ql);
@@ -711,7 +711,7 @@ ade_status ade_forward_dynamics(ade_arm arm, const ade_real q[4], const ade_real
     if (!all_finite(q, 4) || !all_finite(qd, 4) || !all_finite(tau, 4) || !ADE_ISFINITE(payload_kg)) {
         return ADE_E_NONFINITE;
     }
-    if (payload_kg < ADE_R(0.0)) {
+    if (!(payload_kg >= ADE_R(0.0) && payload_kg <= ADE_PAYLOAD_MAX_KG)) {
         return ADE_E_ARG;
     }
     to_left(arm, q, ql);

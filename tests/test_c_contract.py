@@ -6,6 +6,8 @@ by the fuzzer (tests/fuzz, docs/testing.md), in both precisions and both arms:
 - the payload bound ADE_PAYLOAD_MAX_KG: every function taking payload_kg refuses a payload outside
   [0, ADE_PAYLOAD_MAX_KG] with ADE_E_ARG, and within it the forward dynamics answers (it returned
   ADE_E_NONFINITE for a finite answer once the Cholesky broke down at huge payloads);
+- ade_point with a finite target whose squared coordinates overflow (a float target beyond 1.8e19 m):
+  the pointing direction, not a wrong tilt or a wrong status.
 """
 
 from __future__ import annotations
@@ -219,3 +221,35 @@ def test_forward_dynamics_answers_up_to_the_payload_bound(lib: cbridge.CLib, arm
         _, h = dyn.call("bias", a, PAYLOAD_MAX_KG, q, qd)
         scale = np.abs(tau).max() + np.abs(h).max()  # the size of the terms that cancel in tau - h
         assert np.abs(back - tau).max() <= (1e-4 if lib.precision == "float" else 1e-12) * scale
+
+
+# ---- pointing at far targets ----
+
+def _point_reference(arm: str, target: np.ndarray, solution: int) -> np.ndarray:
+    """(pan, tilt) rad of the document's pointing (derive.symbolic.pointing, the right arm's own
+    expressions) at ``target``, evaluated exactly at 40 digits (no overflow for any double)."""
+    import sympy as sp
+
+    from derive.symbolic.pointing import TARGET as XYZ, pointing
+    from derive.symbolic.symbols import parameter_values
+
+    values = {k: sp.Float(v, 40) for k, v in parameter_values(derive.load_model(arm)).items()}
+    at = dict(zip(XYZ, (sp.Float(float(v), 40) for v in target)))
+    return np.array([float(sp.N(e.subs(values).subs(at), 40)) for e in pointing(arm)[solution]])
+
+
+def test_point_far_targets_give_the_direction(lib: cbridge.CLib, arm: str) -> None:
+    """Targets whose squared coordinates overflow the precision (up to the largest finite value): ADE_OK
+    and the exact angles of that target to rounding (the float build's tilt was -pi/2 for every target
+    beyond 1.8e19 m, and its status ADE_E_UNREACHABLE for some)."""
+    big = float(np.finfo(lib.dtype).max)
+    rows = np.array([[1e20, 0, 1e20], [1e30, 1e30, 1e30], [-3e25, 1e25, -2e25], [big, big, big],
+                     [0.3 * big, -big, 0.0], [1.0, 0.0, 1e35], [2e19, -1e19, -big]], dtype=lib.dtype)
+    tol = 1e-6 if lib.precision == "float" else 1e-14
+    for solution in (1, 2):
+        out, st = lib.point(rows, arm, solution)
+        assert np.all(st == OK), st
+        for row, got in zip(rows, out):
+            ref = _point_reference(arm, row, solution)
+            d = np.abs(np.angle(np.exp(1j * (got.astype(float) - ref))))  # angle difference, wrapped
+            assert d.max() <= tol, (row, got, ref)

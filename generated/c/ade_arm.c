@@ -46,6 +46,14 @@
 #define ADE_NOINLINE
 #endif
 #define ADE_PI ADE_R(3.14159265358979323846)
+/* m: ade_point scales a target whose |x| or |y| is beyond this down to it (its direction). There
+ * d2 / rho <= 1e-16 in double, 1e-9 in float, below the rounding of the angles, so the angles are the
+ * same to rounding, and x^2 + y^2 <= 2 ADE_POINT_FAR^2 cannot overflow. */
+#ifdef ADE_SINGLE_PRECISION
+#define ADE_POINT_FAR ADE_R(1e8)
+#else
+#define ADE_POINT_FAR ADE_R(1e15)
+#endif
 
 
 /* ==== Model constants, left arm (SI units; source: derive/model/data/model.toml) ==== */
@@ -812,6 +820,22 @@ ade_status ade_gravity(ade_arm arm, const ade_real q[4], ade_real payload_kg, ad
     return ADE_OK;
 }
 
+/* out = t, or t scaled down to the distance lim when the largest |coordinate| among its first n
+ * exceeds lim (a far target's direction; ade_point and ade_ik); returns that largest |coordinate| */
+static ADE_NOINLINE ade_real scale_far(const ade_real t[3], int n, ade_real lim, ade_real out[3])
+{
+    ade_real far = ADE_R(0.0);
+    int i;
+    for (i = 0; i < n; ++i) {
+        const ade_real m = ADE_FABS(t[i]);
+        far = m > far ? m : far;
+    }
+    for (i = 0; i < 3; ++i) {
+        out[i] = far > lim ? t[i] * (lim / far) : t[i];
+    }
+    return far;
+}
+
 ade_status ade_point(ade_arm arm, const ade_real target[3], int solution, ade_real pan_tilt[2])
 {
     ade_real out[2], a[3];
@@ -824,7 +848,7 @@ ade_status ade_point(ade_arm arm, const ade_real target[3], int solution, ade_re
     if (!(target[0] * target[0] + target[1] * target[1] > ADE_LEFT_D2 * ADE_LEFT_D2)) {
         return ADE_E_UNREACHABLE;
     }
-    copy_n(a, target, 3);
+    (void)scale_far(target, 2, ADE_POINT_FAR, a); /* |x| or |y| beyond ADE_POINT_FAR: its direction */
     if (arm == ADE_RIGHT) {
         a[ADE_MIRROR_AXIS] = -a[ADE_MIRROR_AXIS];
         solution = (solution == 1) ? 1 : 2;
@@ -1879,7 +1903,7 @@ ade_status ade_ik(ade_arm arm, const ade_real target[3], const ade_real q_seed[4
     ik_ctx c;
     ik_best best;
     ade_real *const q = q_out; /* the work array (stack budget): no input is read after the copies into c */
-    ade_real err, far = ADE_R(0.0);
+    ade_real err, far;
     int i;
     if (!arm_ok(arm) || target == NULL || q_seed == NULL || q_out == NULL || pos_err_m == NULL) {
         return ADE_E_ARG;
@@ -1897,15 +1921,9 @@ ade_status ade_ik(ade_arm arm, const ade_real target[3], const ade_real q_seed[4
     for (i = 0; i < 4; ++i) {
         c.seed[i] = clamp_joint(c.seed[i], i);
     }
-    for (i = 0; i < 3; ++i) {
-        const ade_real m = ADE_FABS(target[i]);
-        far = m > far ? m : far;
-    }
     /* a target farther than ADE_IK_FAR is solved for its direction at that distance (keeps the
      * arithmetic finite; the closest configuration is the same to within the arm's size / distance) */
-    for (i = 0; i < 3; ++i) {
-        c.target[i] = far > ADE_IK_FAR ? target[i] * (ADE_IK_FAR / far) : target[i];
-    }
+    far = scale_far(target, 3, ADE_IK_FAR, c.target);
     if (arm == ADE_RIGHT) {
         c.target[ADE_MIRROR_AXIS] = -c.target[ADE_MIRROR_AXIS];
     }

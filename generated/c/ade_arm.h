@@ -87,7 +87,9 @@ ade_status ade_gravity(ade_arm arm, const ade_real q[4], ade_real payload_kg, ad
 
 /* The document's pointing: pan_tilt = (theta1, theta2) in rad such that the y axis of frame 2 (a ray
  * from the frame-2 origin) passes through target (x, y, z in the base frame, m). solution 1 or 2 (the
- * two pan/tilt pairs); pan is wrapped to (-pi, pi]. The joint limits are not applied.
+ * two pan/tilt pairs); pan is wrapped to (-pi, pi]. The joint limits are not applied. Any finite
+ * target: one whose |x| or |y| exceeds 1e15 m (float: 1e8 m) is pointed at through its direction,
+ * the same angles to rounding (d2 / distance is below their resolution there).
  * Returns ADE_OK, ADE_E_ARG (also solution not 1 or 2), ADE_E_NONFINITE, ADE_E_UNREACHABLE when the
  * target is within |d2| of the pan axis (x^2 + y^2 <= d2^2: no pointing solution). */
 ade_status ade_point(ade_arm arm, const ade_real target[3], int solution, ade_real pan_tilt[2]);

@@ -1016,7 +1016,7 @@ ade_status ade_ik(ade_arm arm, const ade_real target[3], const ade_real q_seed[4
     ik_ctx c;
     ik_best best;
     ade_real *const q = q_out; /* the work array (stack budget): no input is read after the copies into c */
-    ade_real err, far = ADE_R(0.0);
+    ade_real err, far;
     int i;
     if (!arm_ok(arm) || target == NULL || q_seed == NULL || q_out == NULL || pos_err_m == NULL) {
         return ADE_E_ARG;
@@ -1034,15 +1034,9 @@ ade_status ade_ik(ade_arm arm, const ade_real target[3], const ade_real q_seed[4
     for (i = 0; i < 4; ++i) {
         c.seed[i] = clamp_joint(c.seed[i], i);
     }
-    for (i = 0; i < 3; ++i) {
-        const ade_real m = ADE_FABS(target[i]);
-        far = m > far ? m : far;
-    }
     /* a target farther than ADE_IK_FAR is solved for its direction at that distance (keeps the
      * arithmetic finite; the closest configuration is the same to within the arm's size / distance) */
-    for (i = 0; i < 3; ++i) {
-        c.target[i] = far > ADE_IK_FAR ? target[i] * (ADE_IK_FAR / far) : target[i];
-    }
+    far = scale_far(target, 3, ADE_IK_FAR, c.target);
     if (arm == ADE_RIGHT) {
         c.target[ADE_MIRROR_AXIS] = -c.target[ADE_MIRROR_AXIS];
     }

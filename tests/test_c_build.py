@@ -60,15 +60,19 @@ def _cc(cmd: list[str], cwd: Path | None = None) -> subprocess.CompletedProcess:
     return proc
 
 
+@pytest.mark.parametrize("opt", ["-O2", "-Os"])
 @pytest.mark.parametrize("precision", ["double", "float"])
 @pytest.mark.parametrize("cc", COMPILERS)
-def test_compiles_warning_free(cc: str, precision: str, tmp_path: Path) -> None:
-    obj = tmp_path / "ade_arm.o"
-    _cc([cc, "-O2", *WARNINGS, *PRECISION_FLAGS[precision], "-c", str(GENERATED_C / "ade_arm.c"), "-o", str(obj)])
-    undefined = set(_cc(["nm", "-u", str(obj)]).stdout.split()) - {"U"}
-    assert undefined <= LIBM, f"undefined symbols beyond libm: {sorted(undefined - LIBM)}"
-    if precision == "float":
-        assert not undefined & {"sin", "cos", "sincos", "atan2", "acos", "sqrt", "fabs"}, "double math in the float build"
+def test_compiles_warning_free(cc: str, precision: str, opt: str, tmp_path: Path) -> None:
+    """Every unit of the library, each with the shared kernel (ade_sincos.c) whose helpers a unit may not
+    call (clang's -Wunused-function covers static inline functions)."""
+    for unit in sorted(GENERATED_C.glob("ade_*.c")):
+        obj = tmp_path / f"{unit.stem}.o"
+        _cc([cc, opt, *WARNINGS, *PRECISION_FLAGS[precision], "-c", str(unit), "-o", str(obj)])
+        undefined = set(_cc(["nm", "-u", str(obj)]).stdout.split()) - {"U"}
+        assert undefined <= LIBM, f"{unit.name}: undefined symbols beyond libm: {sorted(undefined - LIBM)}"
+        if precision == "float":
+            assert not undefined & {"sin", "cos", "sincos", "atan2", "acos", "sqrt", "fabs"}, f"double math in the float {unit.name}"
 
 
 SANITIZE = ["-fsanitize=address,undefined"]

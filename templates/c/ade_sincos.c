@@ -179,8 +179,16 @@ static inline ade_sc ade_sincos(ade_real x)
 }
 #endif
 
+/* The four-angle helpers below: a unit may call neither (ade_dynamics.c: its bodies read q2..q4 only),
+ * which clang reports for a static inline function of the main file (-Wunused-function). */
+#if defined(__GNUC__)
+#define ADE_SC_MAYBE_UNUSED __attribute__((unused))
+#else
+#define ADE_SC_MAYBE_UNUSED
+#endif
+
 /* sc[i] = ade_sincos_near(q[i]), i = 0..3, for |q[i]| <= ADE_SC_MAX (the IK's clamped joints) */
-static inline void ade_sincos4_near(const ade_real q[4], ade_sc sc[4])
+static inline ADE_SC_MAYBE_UNUSED void ade_sincos4_near(const ade_real q[4], ade_sc sc[4])
 {
     int i;
     for (i = 0; i < 4; ++i) {
@@ -191,7 +199,7 @@ static inline void ade_sincos4_near(const ade_real q[4], ade_sc sc[4])
 /* sc[i] = ade_sincos(q[i]), i = 0..3: the prologue of every generated body, one call. The bodies then
  * read their sines and cosines from sc instead of keeping them in callee-saved registers across four
  * calls (the firmware's stack budget). */
-static inline void ade_sincos4(const ade_real q[4], ade_sc sc[4])
+static inline ADE_SC_MAYBE_UNUSED void ade_sincos4(const ade_real q[4], ade_sc sc[4])
 {
     int i;
     for (i = 0; i < 4; ++i) {

@@ -9,7 +9,7 @@ STAMP   = $(VENV)/.installed-stamp
 C_STAMP = $(VENV)/.c-sources-stamp
 C_SOURCES = generated/c/ade_*.c generated/c/ade_*.h derive/native/*.c
 
-.PHONY: all test install wheel-check bench clean FORCE
+.PHONY: all test install wheel-check bench fuzz clean FORCE
 
 all: $(STAMP)
 	$(VENV)/bin/derive all
@@ -39,6 +39,14 @@ bench: $(STAMP)
 	$(PY) bench/bench_ik.py
 	$(PY) bench/bench_c.py
 	$(PY) bench/bench_ik_boundary.py
+
+# libFuzzer + ASan/UBSan harnesses of every public C function, double and float (docs/testing.md):
+# `make fuzz` runs each for FUZZ_SECONDS (default 60), or FUZZ_RUNS executions if given; FUZZ=ik
+# picks harnesses (ik, ik/float, ...), FUZZ_JOBS how many run at once (default: the CPU count).
+FUZZ_SECONDS ?= 60
+fuzz: $(STAMP)
+	$(PY) tests/fuzz/fuzz.py $(if $(FUZZ_JOBS),--jobs $(FUZZ_JOBS)) run \
+	    $(if $(FUZZ_RUNS),--runs $(FUZZ_RUNS),--seconds $(FUZZ_SECONDS)) $(FUZZ)
 
 clean:
 	rm -rf $(VENV) build dist *.egg-info derive/native/_ade_*.so

@@ -46,6 +46,14 @@
 #define ADE_NOINLINE
 #endif
 #define ADE_PI ADE_R(3.14159265358979323846)
+/* m: ade_point scales a target whose |x| or |y| is beyond this down to it (its direction). There
+ * d2 / rho <= 1e-16 in double, 1e-9 in float, below the rounding of the angles, so the angles are the
+ * same to rounding, and x^2 + y^2 <= 2 ADE_POINT_FAR^2 cannot overflow. */
+#ifdef ADE_SINGLE_PRECISION
+#define ADE_POINT_FAR ADE_R(1e8)
+#else
+#define ADE_POINT_FAR ADE_R(1e15)
+#endif
 
 
 /* ==== Model constants, left arm (SI units; source: derive/model/data/model.toml) ==== */
@@ -304,8 +312,16 @@ static inline ade_sc ade_sincos(ade_real x)
 }
 #endif
 
+/* The four-angle helpers below: a unit may call neither (ade_dynamics.c: its bodies read q2..q4 only),
+ * which clang reports for a static inline function of the main file (-Wunused-function). */
+#if defined(__GNUC__)
+#define ADE_SC_MAYBE_UNUSED __attribute__((unused))
+#else
+#define ADE_SC_MAYBE_UNUSED
+#endif
+
 /* sc[i] = ade_sincos_near(q[i]), i = 0..3, for |q[i]| <= ADE_SC_MAX (the IK's clamped joints) */
-static inline void ade_sincos4_near(const ade_real q[4], ade_sc sc[4])
+static inline ADE_SC_MAYBE_UNUSED void ade_sincos4_near(const ade_real q[4], ade_sc sc[4])
 {
     int i;
     for (i = 0; i < 4; ++i) {
@@ -316,7 +332,7 @@ static inline void ade_sincos4_near(const ade_real q[4], ade_sc sc[4])
 /* sc[i] = ade_sincos(q[i]), i = 0..3: the prologue of every generated body, one call. The bodies then
  * read their sines and cosines from sc instead of keeping them in callee-saved registers across four
  * calls (the firmware's stack budget). */
-static inline void ade_sincos4(const ade_real q[4], ade_sc sc[4])
+static inline ADE_SC_MAYBE_UNUSED void ade_sincos4(const ade_real q[4], ade_sc sc[4])
 {
     int i;
     for (i = 0; i < 4; ++i) {
@@ -781,7 +797,7 @@ ade_status ade_gravity(ade_arm arm, const ade_real q[4], ade_real payload_kg, ad
     if (!all_finite(q, 4) || !ADE_ISFINITE(payload_kg)) {
         return ADE_E_NONFINITE;
     }
-    if (payload_kg < ADE_R(0.0)) {
+    if (!(payload_kg >= ADE_R(0.0) && payload_kg <= ADE_PAYLOAD_MAX_KG)) {
         return ADE_E_ARG;
     }
     left_sc(arm, q, sc);
@@ -790,10 +806,26 @@ ade_status ade_gravity(ade_arm arm, const ade_real q[4], ade_real payload_kg, ad
         mirror_q(out); /* tau = s * tau_left(s q) */
     }
     if (!all_finite(out, 4)) {
-        return ADE_E_NONFINITE; /* overflow with an absurd payload */
+        return ADE_E_NONFINITE; /* not reached with a bounded payload: the contract's guard */
     }
     copy_n(tau, out, 4);
     return ADE_OK;
+}
+
+/* out = t, or t scaled down to the distance lim when the largest |coordinate| among its first n
+ * exceeds lim (a far target's direction; ade_point and ade_ik); returns that largest |coordinate| */
+static ADE_NOINLINE ade_real scale_far(const ade_real t[3], int n, ade_real lim, ade_real out[3])
+{
+    ade_real far = ADE_R(0.0);
+    int i;
+    for (i = 0; i < n; ++i) {
+        const ade_real m = ADE_FABS(t[i]);
+        far = m > far ? m : far;
+    }
+    for (i = 0; i < 3; ++i) {
+        out[i] = far > lim ? t[i] * (lim / far) : t[i];
+    }
+    return far;
 }
 
 ade_status ade_point(ade_arm arm, const ade_real target[3], int solution, ade_real pan_tilt[2])
@@ -808,7 +840,7 @@ ade_status ade_point(ade_arm arm, const ade_real target[3], int solution, ade_re
     if (!(target[0] * target[0] + target[1] * target[1] > ADE_LEFT_D2 * ADE_LEFT_D2)) {
         return ADE_E_UNREACHABLE;
     }
-    copy_n(a, target, 3);
+    (void)scale_far(target, 2, ADE_POINT_FAR, a); /* |x| or |y| beyond ADE_POINT_FAR: its direction */
     if (arm == ADE_RIGHT) {
         a[ADE_MIRROR_AXIS] = -a[ADE_MIRROR_AXIS];
         solution = (solution == 1) ? 1 : 2;
@@ -851,7 +883,8 @@ ade_status ade_check_limits(ade_arm arm, const ade_real q[4])
  * For a pan angle t1 the target seen from O_2 in frame 1 is u = RotZ(-t1) target - (0, delta, 0).
  * theta4: k0 + k1 c4 + k2 s4 = |u|^2 (branch bit 0), theta3: P c3 + S s3 + R = u_y (branch bit 1),
  * theta2: (u_x, -u_z) = RotZ(theta2) (p_2x, p_2y). The in-limit solutions form four curves q_b(t1);
- * the one closest to the seed (sum of squared joint differences, the "cost") is searched:
+ * the one closest to the seed (sum of squared joint differences, the "cost"; the seed is first
+ * clamped into the joint limits) is searched:
  *   0. the tracking start: Newton (damped least squares) steps from the seed itself onto the curve,
  *      then steps along it (step 4) to a local minimum of the cost, c_local;
  *   1. the window: any q costs at least (t1 - seed_1)^2, so only pans with |t1 - seed_1| < sqrt(c0)
@@ -939,7 +972,6 @@ ade_status ade_check_limits(ade_arm arm, const ade_real q[4])
 #define ADE_IK_LM 40 /* projected Levenberg-Marquardt iterations (unreachable / fallback) */
 #endif
 #define ADE_IK_BIG ADE_R(1e20)      /* objective scale of infeasible points: BIG (1 + violation) */
-#define ADE_IK_COST_MAX ADE_R(1e19) /* rad^2: seed costs are capped here (below ADE_IK_BIG) */
 #define ADE_IK_R3_MIN ADE_R(1e-12)  /* m: below, the theta3 equation is degenerate */
 #define ADE_IK_LAMBDA0 ADE_R(1e-3)  /* m^2: initial LM damping of the fallback */
 #define ADE_IK_FAR ADE_R(100.0)     /* m: farther targets are solved for their direction (see ade_ik) */
@@ -1178,7 +1210,7 @@ static void ik_eval_pan(const ik_ctx *c, ade_real c1, ade_real s1, ik_pan *p)
 }
 
 /* squared joint distance to the seed of (t1, q3[0..2]) */
-static ade_real pan_cost(const ik_ctx *c, ade_real t1, const ade_real q3[3])
+static IK_SMALL ade_real pan_cost(const ik_ctx *c, ade_real t1, const ade_real q3[3])
 {
     ade_real s = (t1 - c->seed[0]) * (t1 - c->seed[0]);
     int i;
@@ -1186,7 +1218,7 @@ static ade_real pan_cost(const ik_ctx *c, ade_real t1, const ade_real q3[3])
         const ade_real d = q3[i] - c->seed[i + 1];
         s += d * d;
     }
-    return s < ADE_IK_COST_MAX ? s : ADE_IK_COST_MAX; /* absurd seeds: ties, still a solution */
+    return s; /* at most the squared diagonal of the joint box (about 47 rad^2): the seed is clamped */
 }
 
 static ADE_NOINLINE ade_real seed_cost(const ik_ctx *c, const ade_real q[4])
@@ -1372,10 +1404,12 @@ static ADE_NOINLINE ade_real ik_grid(const ik_ctx *c, ik_best *best, int samples
 {
     const ade_real hmax = (ik_hi[0] - ik_lo[0]) / (ade_real)(samples - 1);
     const ade_real width = c->hi - c->lo;
-    int n = (int)(width / hmax) + 2, k;
+    const ade_real cells = width / hmax; /* in [0, samples - 1]: the window lies within the pan limits */
+    int n, k;
     ade_real h, t = c->lo;
     unsigned prev;
-    n = n < 2 ? 2 : (n > samples ? samples : n);
+    /* (int)cells + 2 capped at samples, converted to int only within range (else undefined) */
+    n = (cells >= ADE_R(0.0) && cells < (ade_real)(samples - 2)) ? (int)cells + 2 : samples;
     h = width / (ade_real)(n - 1);
     (void)ik_visit(c, t, best, p, -1);
     prev = ik_feasible_mask(p);
@@ -1861,7 +1895,7 @@ ade_status ade_ik(ade_arm arm, const ade_real target[3], const ade_real q_seed[4
     ik_ctx c;
     ik_best best;
     ade_real *const q = q_out; /* the work array (stack budget): no input is read after the copies into c */
-    ade_real err, far = ADE_R(0.0);
+    ade_real err, far;
     int i;
     if (!arm_ok(arm) || target == NULL || q_seed == NULL || q_out == NULL || pos_err_m == NULL) {
         return ADE_E_ARG;
@@ -1874,15 +1908,14 @@ ade_status ade_ik(ade_arm arm, const ade_real target[3], const ade_real q_seed[4
     if (arm == ADE_RIGHT) {
         mirror_q(c.seed);
     }
-    for (i = 0; i < 3; ++i) {
-        const ade_real m = ADE_FABS(target[i]);
-        far = m > far ? m : far;
+    /* the seed clamped into the joint limits (ade_arm.h): costs stay below the joint box's squared
+     * diagonal and the pan window around the seed's pan is never empty, for any finite seed */
+    for (i = 0; i < 4; ++i) {
+        c.seed[i] = clamp_joint(c.seed[i], i);
     }
     /* a target farther than ADE_IK_FAR is solved for its direction at that distance (keeps the
      * arithmetic finite; the closest configuration is the same to within the arm's size / distance) */
-    for (i = 0; i < 3; ++i) {
-        c.target[i] = far > ADE_IK_FAR ? target[i] * (ADE_IK_FAR / far) : target[i];
-    }
+    far = scale_far(target, 3, ADE_IK_FAR, c.target);
     if (arm == ADE_RIGHT) {
         c.target[ADE_MIRROR_AXIS] = -c.target[ADE_MIRROR_AXIS];
     }

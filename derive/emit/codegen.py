@@ -41,6 +41,7 @@ from derive.model.parse import ARMS, ArmModel
 from derive.symbolic.arms import load_model, mirror_map_of, per_structure, resolve
 from derive.native.resources import templates_dir
 from derive.emit.c_sensors import sensors_context
+from derive.emit.c_traj import traj_context
 from derive.symbolic.symbols import COM, DISTANCES, FRAME_ORIGIN, G, LINK_NAMES, MASS, PAYLOAD, Q, model_symbols, parameter_values
 
 #: Bump when the generated C changes for a reason other than the model data.
@@ -61,7 +62,8 @@ HAND_WRITTEN_C = ("ik_search.c", "ade_sincos.c")
 #: The context function takes the models being emitted, {"left": ArmModel, "right": ArmModel}; one
 #: without parameters can only be emitted for the shipped model data (see :func:`_unit_context`).
 UnitContext = Callable[..., dict[str, object]]
-EXTRA_UNITS: tuple[tuple[str, UnitContext], ...] = (("ade_sensors.c", sensors_context), ("ade_dynamics.c", dynamics_context))
+EXTRA_UNITS: tuple[tuple[str, UnitContext], ...] = (("ade_sensors.c", sensors_context), ("ade_dynamics.c", dynamics_context),
+                                                     ("ade_traj.c", traj_context))
 Models = Mapping[str, ArmModel]
 
 #: Local symbols of the IK helpers: cos/sin of theta3 and theta4.

@@ -26,6 +26,12 @@ STATUS = ("ADE_OK", "ADE_E_ARG", "ADE_E_NONFINITE", "ADE_E_LIMITS", "ADE_E_UNREA
           "ADE_E_NOCONVERGE")
 #: precision -> (NumPy dtype, ctypes scalar, compiler flags)
 PRECISIONS = {"double": (np.float64, ctypes.c_double, []), "float": (np.float32, ctypes.c_float, ["-DADE_SINGLE_PRECISION"])}
+#: ade_traj_limits: q_min[4], q_max[4], vel[4], acc[4], jerk[4]; ade_traj: duration, then per joint
+#: t[8], j[7], p[7], v[7], a[7] (ade_arm.h). Offsets within one joint's block of TRAJ_JOINT reals:
+TRAJ_LIMIT_FIELDS = ("q_min", "q_max", "vel", "acc", "jerk")
+TRAJ_SEGMENTS = 7
+TRAJ_JOINT = (TRAJ_SEGMENTS + 1) + 4 * TRAJ_SEGMENTS
+TRAJ_REALS = 1 + 4 * TRAJ_JOINT
 #: The batch shim compiled beside the library's units (both builds).
 BATCH_SOURCE = Path(__file__).resolve().parent / "batch.c"
 
@@ -56,6 +62,11 @@ class Library:
         self._lib.ade_batch_gravity.argtypes = [ctypes.c_int, ctypes.c_long, ptr, ptr, ptr, ptr]
         self._lib.ade_batch_point.argtypes = [ctypes.c_int, ctypes.c_long, ptr, ctypes.c_int, ptr, ptr]
         self._lib.ade_batch_ik.argtypes = [ctypes.c_int, ctypes.c_long, ptr, ptr, ptr, ptr, ptr]
+        self._lib.ade_batch_traj_plan.argtypes = [ctypes.c_long, ptr, ptr, ptr, ptr, ptr, ptr, ptr]
+        self._lib.ade_batch_traj_sample.argtypes = [ctypes.c_long, ctypes.c_long, ptr, ptr, ptr, ptr, ptr, ptr]
+        self._lib.ade_batch_traj_limits_of.argtypes = [ctypes.c_int, ptr, ptr]
+        if self._lib.ade_batch_traj_reals() != TRAJ_REALS:
+            raise RuntimeError(f"{path}: ade_traj has {self._lib.ade_batch_traj_reals()} reals, expected {TRAJ_REALS}")
 
     def _arr(self, a: object, cols: int, name: str) -> np.ndarray:
         """(cols,) or (N, cols) -> contiguous (N, cols) in the library's precision. Non-finite values are
@@ -132,3 +143,49 @@ class Library:
         st = np.zeros(len(t), dtype=np.intc)
         self._lib.ade_batch_ik(self._arm(arm), len(t), self._p(t), self._p(s), self._p(q), self._p(err), self._p(st))
         return q, err, st
+
+    def traj_limits_of(self, arm: str | int = "left") -> np.ndarray:
+        """ade_traj_limits_of: the model's limits, (5, 4): q_min, q_max, vel, acc, jerk per joint."""
+        lim = np.zeros(20, dtype=self.dtype)
+        st = np.zeros(1, dtype=np.intc)
+        self._lib.ade_batch_traj_limits_of(self._arm(arm), self._p(lim), self._p(st))
+        if st[0] != 0:
+            raise ValueError(f"ade_traj_limits_of: {STATUS[st[0]]}")
+        return lim.reshape(5, 4)
+
+    def traj_plan(self, limits: object, q0: object, qd0: object, qdd0: object, q_goal: object) -> tuple[np.ndarray, np.ndarray]:
+        """ade_traj_plan on N rows: limits (5, 4) or (N, 5, 4) (q_min, q_max, vel, acc, jerk), states
+        (N, 4): (traj (N, TRAJ_REALS) raw ade_traj structs, status (N,)). :func:`traj_fields` reads them."""
+        a = [self._arr(x, 4, name) for x, name in ((q0, "q0"), (qd0, "qd0"), (qdd0, "qdd0"), (q_goal, "q_goal"))]
+        n = max(len(x) for x in a)
+        a = [np.ascontiguousarray(np.broadcast_to(x, (n, 4))) for x in a]
+        lim = np.ascontiguousarray(np.broadcast_to(np.asarray(limits, dtype=self.dtype).reshape(-1, 20), (n, 20)))
+        out = self._out(n, TRAJ_REALS)
+        st = np.zeros(n, dtype=np.intc)
+        self._lib.ade_batch_traj_plan(n, self._p(lim), *(self._p(x) for x in a), self._p(out), self._p(st))
+        return out, st
+
+    def traj_sample(self, traj: np.ndarray, t: object) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """ade_traj_sample of each trajectory (N, TRAJ_REALS) at its row of times t (N, M) (or (M,) for
+        one trajectory): (q, qd, qdd) each (N, M, 4), status (N, M)."""
+        tr = np.ascontiguousarray(np.asarray(traj, dtype=self.dtype).reshape(-1, TRAJ_REALS))
+        tt = np.asarray(t, dtype=self.dtype)
+        tt = np.ascontiguousarray(np.broadcast_to(tt.reshape(-1, tt.shape[-1]) if tt.ndim else tt.reshape(1, 1),
+                                                  (len(tr), tt.shape[-1] if tt.ndim else 1)))
+        n, m = tt.shape
+        q, qd, qdd = (self._out(n * m, 4) for _ in range(3))
+        st = np.zeros(n * m, dtype=np.intc)
+        self._lib.ade_batch_traj_sample(n, m, self._p(tr), self._p(tt), self._p(q), self._p(qd), self._p(qdd), self._p(st))
+        return q.reshape(n, m, 4), qd.reshape(n, m, 4), qdd.reshape(n, m, 4), st.reshape(n, m)
+
+
+def traj_fields(traj: np.ndarray) -> dict[str, np.ndarray]:
+    """The fields of raw ade_traj structs (N, TRAJ_REALS): duration (N,), and per joint (N, 4, ...):
+    t (8 segment boundaries), j, p, v, a (7 segments)."""
+    tr = np.asarray(traj).reshape(-1, TRAJ_REALS)
+    joints = tr[:, 1:].reshape(-1, 4, TRAJ_JOINT)
+    k = TRAJ_SEGMENTS
+    out = {"duration": tr[:, 0], "t": joints[:, :, :k + 1]}
+    for i, name in enumerate(("j", "p", "v", "a")):
+        out[name] = joints[:, :, k + 1 + i * k:k + 1 + (i + 1) * k]
+    return out

@@ -497,7 +497,15 @@ def build_parser() -> argparse.ArgumentParser:
     from derive.calibrate.parser import add_parser as add_identify  # derive identify
 
     add_identify(sub)
+    _add_move(sub)
     return parser
+
+
+def _add_move(sub: argparse._SubParsersAction) -> None:
+    """derive move (derive.trajectory.command)."""
+    from derive.trajectory.command import add_parser as add_move
+
+    add_move(sub, EPILOG)
 
 
 def _fail(message: str) -> int:

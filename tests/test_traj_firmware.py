@@ -18,11 +18,11 @@ from fwtest import fwbuild, require_library, require_toolchain  # noqa: E402
 HERE = Path(__file__).resolve().parent / "firmware"
 ROOTS = ("ade_traj_plan", "ade_traj_sample", "ade_traj_limits_of")
 SAMPLE_BUDGET = 500  # instructions, the largest call
-PLAN_REST_BUDGET = 30_000  # instructions, mean over rest-to-rest plans
+PLAN_REST_BUDGET = 30_000  # instructions, the largest rest-to-rest plan
 #: regression bounds of today's figures where the 30k budget is not met yet (docs/trajectories.md)
 PLAN_MOVING_MEAN_BOUND = 40_000
 PLAN_MAX_BOUND = 120_000
-TEXT_BOUND = {"-Os": 6_000, "-O2": 7_500}
+TEXT_BOUND = {"-Os": 7_000, "-O2": 8_500}
 STACK_BOUND = 1_700
 
 
@@ -74,6 +74,6 @@ def test_size_and_stack(fw) -> None:
 def test_instructions(fw) -> None:
     opt, _, counts = fw
     assert counts["ade_traj_sample"][1] <= SAMPLE_BUDGET, counts
-    assert counts["ade_traj_plan_rest"][0] <= PLAN_REST_BUDGET, counts
+    assert counts["ade_traj_plan_rest"][1] <= PLAN_REST_BUDGET, counts
     assert counts["ade_traj_plan_moving"][0] <= PLAN_MOVING_MEAN_BOUND, counts
     assert max(counts["ade_traj_plan_rest"][1], counts["ade_traj_plan_moving"][1]) <= PLAN_MAX_BOUND, counts

@@ -21,7 +21,7 @@ SAMPLE_BUDGET = 500  # instructions, the largest call
 PLAN_REST_BUDGET = 30_000  # instructions, the largest rest-to-rest plan
 #: regression bounds of today's figures where the 30k budget is not met yet (docs/trajectories.md)
 PLAN_MOVING_MEAN_BOUND = 40_000
-PLAN_MAX_BOUND = 120_000
+PLAN_MAX_BOUND = 100_000
 TEXT_BOUND = {"-Os": 7_000, "-O2": 8_500}
 STACK_BOUND = 1_700
 

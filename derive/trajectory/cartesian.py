@@ -97,12 +97,12 @@ def _static_check(s: np.ndarray, points: np.ndarray, qs: np.ndarray, model: ArmM
 
 
 def line_move(target: object, q0: object, arm: str | ArmModel = "left", dt: float = 0.001,
-              velocity_scale: float = 1.0, acceleration_scale: float = 1.0, payload_kg: float = 0.0,
-              gridpoints: int = 201) -> Trajectory:
+              velocity_scale: float = 1.0, acceleration_scale: float = 1.0, effort_scale: float = 1.0,
+              payload_kg: float = 0.0, gridpoints: int = 201) -> Trajectory:
     """The tool origin along the straight line from its position at q0 (at rest) to ``target``
     (base frame, m), to rest there: the path sampled through the IK's tracking path, then
     time-optimal under the joint velocity and acceleration limits (times the scales) and the joint
-    torque limits (effort), torques from derive.inverse_dynamics, by TOPP-RA on ``gridpoints``
+    torque limits (effort, times its scale), torques from derive.inverse_dynamics, by TOPP-RA on ``gridpoints``
     stages. PathError (a ValueError) says where the line leaves the workspace, the joint range or
     the torque limits; the joint values of the line's points stay within the joint limits (the IK's
     answers are)."""
@@ -110,7 +110,7 @@ def line_move(target: object, q0: object, arm: str | ArmModel = "left", dt: floa
     model = resolve(arm)
     start = _vector(q0, "q0")
     check_goal(start, model, "the start q0")
-    limits = model_limits(model, velocity_scale, acceleration_scale)
+    limits = model_limits(model, velocity_scale, acceleration_scale, effort_scale=effort_scale)
     s, points, qs = _path(target, start, model)
     _static_check(s, points, qs, model, limits["effort"], payload_kg)
     logging.getLogger("toppra").setLevel(logging.WARNING)

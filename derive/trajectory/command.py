@@ -45,6 +45,8 @@ def add_parser(subparsers: Any, epilog: str = "") -> None:
     for name in ("velocity", "acceleration", "jerk"):
         p.add_argument(f"--{name}-scale", type=float, default=1.0, metavar="S",
                        help=f"fraction (0, 1] of the model's {name} limits to plan with (default 1)")
+    p.add_argument("--effort-scale", type=float, default=1.0, metavar="S",
+                   help="with --to-point: fraction (0, 1] of the model's torque limits to time the line with (default 1)")
     p.add_argument("--payload", type=float, default=0.0, metavar="KG", help="point payload at the tool origin, kg (default 0)")
     p.set_defaults(func=run)
 
@@ -89,7 +91,8 @@ def run(args: argparse.Namespace) -> int:
             traj = joint_move(np.asarray(unit(np.asarray(args.to_q, dtype=float))), q0=start, arm=model, dt=args.dt,
                               jerk_scale=args.jerk_scale, payload_kg=args.payload, **scales)
         else:
-            traj = line_move(args.to_point, q0=start, arm=model, dt=args.dt, payload_kg=args.payload, **scales)
+            traj = line_move(args.to_point, q0=start, arm=model, dt=args.dt, payload_kg=args.payload,
+                             effort_scale=args.effort_scale, **scales)
     except PathError as exc:
         print(f"derive move: not reachable along the line: {exc}", file=sys.stderr)
         return EXIT_NEGATIVE

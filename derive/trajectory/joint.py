@@ -79,9 +79,9 @@ class Trajectory:
 
 
 def model_limits(model: ArmModel, velocity_scale: float = 1.0, acceleration_scale: float = 1.0,
-                 jerk_scale: float = 1.0) -> dict[str, np.ndarray]:
-    """The model's per-joint limits (magnitudes), the kinematic ones scaled by factors in (0, 1]."""
-    scales = {"velocity": velocity_scale, "acceleration": acceleration_scale, "jerk": jerk_scale, "effort": 1.0}
+                 jerk_scale: float = 1.0, effort_scale: float = 1.0) -> dict[str, np.ndarray]:
+    """The model's per-joint limits (magnitudes), each scaled by a factor in (0, 1]."""
+    scales = {"velocity": velocity_scale, "acceleration": acceleration_scale, "jerk": jerk_scale, "effort": effort_scale}
     out = {}
     for name, attr in LIMIT_FIELDS.items():
         s = float(scales[name])

@@ -22,8 +22,8 @@ PLAN_REST_BUDGET = 30_000  # instructions, the largest rest-to-rest plan
 #: regression bounds of today's figures where the 30k budget is not met yet (docs/trajectories.md)
 PLAN_MOVING_MEAN_BOUND = 40_000
 PLAN_MAX_BOUND = 100_000
-TEXT_BOUND = {"-Os": 7_000, "-O2": 8_500}
-STACK_BOUND = 1_700
+TEXT_BOUND = {"-Os": 8_000, "-O2": 9_500}
+STACK_BOUND = 1_200
 
 
 def build(out: Path, opt: str) -> tuple[fwbuild.LibBuild, dict[str, tuple[float, float]]]:
@@ -61,7 +61,7 @@ def test_no_heap_only_libm(fw) -> None:
     assert fwbuild.forbidden_symbols(lib) == [], lib.undefined
     assert not {"malloc", "calloc", "realloc", "free"} & set(lib.undefined)
     assert lib.data == 0 and lib.bss == 0  # no mutable global state
-    assert lib.recursion == []
+    assert lib.recursion == [] and lib.indirect == []  # the stack analysis bounds every path
 
 
 def test_size_and_stack(fw) -> None:

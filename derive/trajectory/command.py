@@ -85,6 +85,10 @@ def run(args: argparse.Namespace) -> int:
     unit = np.radians if args.deg else np.asarray
     start = np.asarray(unit(np.asarray(args.from_q, dtype=float)))
     model = _model(args)
+    from derive.symbolic.arms import resolve
+    from derive.trajectory.joint import check_goal
+
+    check_goal(start, resolve(model), "--from-q")
     scales = {"velocity_scale": args.velocity_scale, "acceleration_scale": args.acceleration_scale}
     try:
         if args.to_q is not None:

@@ -227,6 +227,65 @@ ade_status ade_bias(ade_arm arm, const ade_real q[4], const ade_real qd[4], ade_
 /* Forward dynamics: qdd = M^-1 (tau - h) (rad/s^2), M with the payload, by Cholesky (no heap). */
 ade_status ade_forward_dynamics(ade_arm arm, const ade_real q[4], const ade_real qd[4], const ade_real tau[4],
                                 ade_real payload_kg, ade_real qdd[4]);
+/* ---- Jerk-limited joint trajectories (ade_traj.c; docs/trajectories.md) ----
+ * Plan once into a caller-owned ade_traj, then sample q, qd, qdd at any t (e.g. once per control cycle).
+ * Each joint follows at most ADE_TRAJ_SEGMENTS pieces of constant jerk (a 7-segment profile: jerk
+ * +-jerk[i] or 0, acceleration within +-acc[i], velocity within +-vel[i]) from its state (q0, qd0, qdd0)
+ * to q_goal at rest (zero velocity and acceleration). The duration is the smallest time in which
+ * every joint can finish (the slowest joint's time-optimal profile); the other joints are
+ * re-planned to finish at that same time (time-synchronised). */
+#define ADE_TRAJ_SEGMENTS 7
+
+/* The limits a plan respects: joint range (rad) and magnitudes of velocity (rad/s), acceleration
+ * (rad/s^2) and jerk (rad/s^3), per joint. ade_traj_limits_of fills them from the model file. */
+typedef struct {
+    ade_real q_min[4];
+    ade_real q_max[4];
+    ade_real vel[4];
+    ade_real acc[4];
+    ade_real jerk[4];
+} ade_traj_limits;
+
+/* One joint's profile: segment k runs from t[k] to t[k + 1] (s, from the start of the trajectory)
+ * with jerk j[k], starting from position p[k], velocity v[k], acceleration a[k]. After t[7] the
+ * joint rests at its goal. */
+typedef struct {
+    ade_real t[ADE_TRAJ_SEGMENTS + 1];
+    ade_real j[ADE_TRAJ_SEGMENTS];
+    ade_real p[ADE_TRAJ_SEGMENTS];
+    ade_real v[ADE_TRAJ_SEGMENTS];
+    ade_real a[ADE_TRAJ_SEGMENTS];
+} ade_traj_joint;
+
+/* A planned trajectory (caller-owned; written by ade_traj_plan, read by ade_traj_sample). */
+typedef struct {
+    ade_real duration;              /* s: every joint is at its goal, at rest, from then on */
+    ade_traj_joint joint[4];
+} ade_traj;
+
+/* The model's limits for arm: the joint limits ('Limitations des axes', p. 5) and the actuator
+ * limits of the model file's [actuators] (ADE_<ARM>_Qi_VELOCITY_MAX, _ACCEL_MAX, _JERK_MAX; see
+ * ADE_ACTUATOR_LIMITS_PLACEHOLDER). Returns ADE_OK, ADE_E_ARG (NULL, unknown arm). */
+ade_status ade_traj_limits_of(ade_arm arm, ade_traj_limits *lim);
+
+/* Plans the move from (q0, qd0, qdd0) (rad, rad/s, rad/s^2) to q_goal at rest, within lim.
+ * q0 may lie outside the joint range (the move must not go farther out); q_goal must lie inside it.
+ *   ADE_OK: *traj written; every joint's profile ends at q_goal by traj->duration.
+ *   ADE_E_ARG: NULL pointer, a limit <= 0 (vel, acc, jerk) or q_min > q_max.
+ *   ADE_E_NONFINITE: a NaN/Inf input or limit.
+ *   ADE_E_LIMITS: q_goal outside [q_min, q_max]; |qd0| > vel or |qdd0| > acc; a state whose
+ *     velocity passes the velocity limit whatever the jerk (|qd0 + qdd0 |qdd0| / (2 jerk)| > vel);
+ *     or a move that would leave the joint range (an overshoot from a moving start).
+ * On error *traj is untouched. Work is bounded (fixed iteration caps), no heap, no recursion. */
+ade_status ade_traj_plan(const ade_traj_limits *lim, const ade_real q0[4], const ade_real qd0[4],
+                         const ade_real qdd0[4], const ade_real q_goal[4], ade_traj *traj);
+
+/* The planned state at time t (s from the start): q (rad), qd (rad/s), qdd (rad/s^2). t <= 0 gives
+ * the start state, t >= traj->duration the goal at rest. Returns ADE_OK, ADE_E_ARG (NULL pointer,
+ * traj->duration negative), ADE_E_NONFINITE (t or traj->duration NaN/Inf, or a trajectory struct
+ * that was not written by ade_traj_plan and gives a non-finite state); outputs untouched on error. */
+ade_status ade_traj_sample(const ade_traj *traj, ade_real t, ade_real q[4], ade_real qd[4], ade_real qdd[4]);
+
 #ifdef __cplusplus
 }
 #endif

@@ -1,0 +1,733 @@
+/*
+ * ade_traj.c -- jerk-limited, time-synchronised joint trajectories of the two 4-DOF ADE arms.
+ *
+ * GENERATED FILE -- do not edit. Regenerate with `derive all` (templates/c/ade_traj.c.j2).
+ * Generator: derive 0.1.0 / codegen c-4
+ * Model data sha256: c3988c34094467a24d8bdbca9296e3cb77f679cffbbabd4194c16bda0d0beb41
+ *
+ * Per joint, from (p0, v0, a0) to (p0 + d, 0, 0) under |v| <= V, |a| <= A, |j| <= J (docs/trajectories.md):
+ *   * which way the joint finishes: let Db be the distance of the time-optimal stop from (v0, a0).
+ *     For d >= Db the joint finishes moving forwards ("up"), else backwards: the other case is the
+ *     same problem mirrored (d, v0, a0 negated), so the code solves the up case only.
+ *   * time-optimal profile (up case): push (jerk +J, acceleration capped at A) for a time u, then
+ *     stop time-optimally (jerk -J, plateau at -A if reached, jerk +J). The distance D(u) grows with
+ *     u; the u with D(u) = d is found by a bracketed root search. If the push would take the
+ *     velocity past V, the profile is instead: reach V, cruise, stop.
+ *   * every joint ends at the same time T (the slowest joint's optimum). A faster joint is planned
+ *     for T: first by lowering its cruise velocity vc (reach vc time-optimally, cruise, stop: the
+ *     rest-to-rest case always takes this form); where no vc fits, by finishing with a final
+ *     deceleration alpha (reach (v_h, -alpha) time-optimally, hold -alpha, ramp to zero), alpha
+ *     searched so that the duration is T. If neither fits the joint takes its time-optimal profile
+ *     and rests at its goal until T.
+ * Every profile has at most 7 pieces of constant jerk. No heap, no recursion, bounded loops.
+ */
+#include "ade_arm.h"
+
+#include <math.h>
+#include <stddef.h>
+
+#ifdef ADE_SINGLE_PRECISION
+#define ADE_R(x) x##f
+#define ADE_SQRT sqrtf
+#define ADE_CBRT cbrtf
+#define ADE_FABS fabsf
+#define TR_EPS ADE_R(1.1920929e-07)
+#define TR_MAXIT 40
+#define TR_SYNC_TOL ADE_R(1e-4)
+#define TR_FTOL ADE_R(64.0)
+#else
+#define ADE_R(x) x
+#define ADE_SQRT sqrt
+#define ADE_CBRT cbrt
+#define ADE_FABS fabs
+#define TR_EPS ADE_R(2.220446049250313e-16)
+#define TR_MAXIT 64
+#define TR_SYNC_TOL ADE_R(1e-9)
+#define TR_FTOL ADE_R(16.0)
+#endif
+#define ADE_ISFINITE(x) isfinite(x)
+/* TR_FTOL: the distance tolerance of the root searches, in rounding units of the joint's distances.
+ * TR_SYNC_TOL: the relative mismatch between a synchronised joint's end and the trajectory's
+ * duration that is taken as synchronised (root-search resolution; the joint then rests until the end). */
+/* Relative tolerance of the limit checks of an initial state (a state sampled from a previous plan
+ * may sit on a limit up to rounding). */
+#define TR_STATE_TOL (ADE_R(64.0) * TR_EPS)
+
+typedef ade_real R;
+
+/* ---- profiles: up to 7 pieces (jerk, duration) ---- */
+typedef struct {
+    R j[ADE_TRAJ_SEGMENTS];
+    R t[ADE_TRAJ_SEGMENTS];
+    int n;
+} tr_prof;
+
+/* One joint's limits. */
+typedef struct {
+    R V, A, J;
+} tr_lim;
+
+static R tr_max(R a, R b) { return a > b ? a : b; }
+static R tr_min(R a, R b) { return a < b ? a : b; }
+
+static void prof_add(tr_prof *p, R j, R t)
+{
+    if (p->n < ADE_TRAJ_SEGMENTS) {
+        p->j[p->n] = j;
+        p->t[p->n] = t > ADE_R(0.0) ? t : ADE_R(0.0);
+        p->n += 1;
+    }
+}
+
+/* Runs profile p from velocity v, acceleration a: returns the displacement; *v_out, *a_out, *dur. */
+static R prof_run(const tr_prof *p, R v, R a, R *v_out, R *a_out, R *dur)
+{
+    R x = ADE_R(0.0), T = ADE_R(0.0);
+    int k;
+    for (k = 0; k < p->n; ++k) {
+        const R t = p->t[k], j = p->j[k];
+        x += t * (v + t * (a * ADE_R(0.5) + t * j * (ADE_R(1.0) / ADE_R(6.0))));
+        v += t * (a + t * j * ADE_R(0.5));
+        a += t * j;
+        T += t;
+    }
+    *v_out = v;
+    *a_out = a;
+    *dur = T;
+    return x;
+}
+
+/* Appends the time-optimal change from (v, a) to (vt, at) (|a|, |at| <= A): a ramp of jerk sJ to
+ * the peak ap, a plateau at ap = sA if reached, a ramp of jerk -sJ to at. s = +1 when vt lies above
+ * the velocity a single ramp from a to at reaches. Returns the peak acceleration (signed). */
+static R transfer(R v, R a, R vt, R at, const tr_lim *L, tr_prof *p)
+{
+    const R J = L->J, A = L->A;
+    R vdir, s, dv, a1, at1, ap2, ap, tp = ADE_R(0.0);
+    if (at >= a) {
+        vdir = v + (at * at - a * a) / (ADE_R(2.0) * J);
+    } else {
+        vdir = v + (a * a - at * at) / (ADE_R(2.0) * J);
+    }
+    s = vt >= vdir ? ADE_R(1.0) : ADE_R(-1.0);
+    dv = s * (vt - v);
+    a1 = s * a;
+    at1 = s * at;
+    ap2 = J * dv + (a1 * a1 + at1 * at1) * ADE_R(0.5);
+    ap = ADE_SQRT(tr_max(ap2, ADE_R(0.0)));
+    /* the peak is the smaller root that is not below both ends (it is negative when both ends are
+     * and the velocity change is small) */
+    ap = -ap >= tr_max(a1, at1) ? -ap : tr_max(ap, tr_max(a1, at1));
+    if (ap > A) {
+        ap = A;
+        tp = (dv - (ADE_R(2.0) * A * A - a1 * a1 - at1 * at1) / (ADE_R(2.0) * J)) / A;
+    }
+    prof_add(p, s * J, (ap - a1) / J);
+    prof_add(p, ADE_R(0.0), tp);
+    prof_add(p, -s * J, (ap - at1) / J);
+    return s * ap;
+}
+
+/* ---- bracketed root search (Anderson-Bjorck), f(lo) <= 0 <= f(hi) ----
+ * One copy per function it searches (TR_ROOT), called directly: no calls through pointers, so the
+ * static stack analysis bounds every path. Returns the x with the smallest |f| seen. */
+#define TR_ROOT(name, F, CTX)                                                                          \
+    static R name(const CTX *ctx, R a, R fa, R b, R fb, R ftol)                                       \
+    {                                                                                                 \
+        R best = ADE_FABS(fa) < ADE_FABS(fb) ? a : b, fbest = tr_min(ADE_FABS(fa), ADE_FABS(fb));    \
+        R width = ADE_FABS(b - a);                                                                    \
+        int it;                                                                                       \
+        for (it = 0; it < TR_MAXIT && fbest > ftol; ++it) {                                           \
+            R c, fc;                                                                                  \
+            const R lo = tr_min(a, b), hi = tr_max(a, b);                                             \
+            c = fb != fa ? b - fb * (b - a) / (fb - fa) : ADE_R(0.5) * (a + b);                        \
+            /* bisect when the secant leaves the bracket or the bracket stopped halving */            \
+            if (!(c > lo && c < hi) || (it % 4 == 3 && ADE_FABS(b - a) > ADE_R(0.5) * width)) {      \
+                c = ADE_R(0.5) * (a + b);                                                             \
+            }                                                                                         \
+            if (it % 4 == 3) {                                                                        \
+                width = ADE_FABS(b - a);                                                              \
+            }                                                                                         \
+            if (!(c > lo && c < hi) || hi - lo <= ADE_R(4.0) * TR_EPS * (ADE_FABS(lo) + ADE_FABS(hi))) { \
+                break; /* the bracket is a few ulps wide */                                           \
+            }                                                                                         \
+            fc = F(ctx, c);                                                                           \
+            if (ADE_FABS(fc) < fbest) {                                                               \
+                best = c;                                                                             \
+                fbest = ADE_FABS(fc);                                                                 \
+            }                                                                                         \
+            if ((fc < ADE_R(0.0)) != (fb < ADE_R(0.0))) {                                             \
+                a = b;                                                                                \
+                fa = fb;                                                                              \
+            } else {                                                                                  \
+                const R m = ADE_R(1.0) - fc / fb;                                                     \
+                fa *= m > ADE_R(0.0) ? m : ADE_R(0.5);                                                \
+            }                                                                                         \
+            b = c;                                                                                    \
+            fb = fc;                                                                                  \
+        }                                                                                             \
+        return best;                                                                                  \
+    }
+
+/* ---- one joint, up case: d >= Db ---- */
+typedef struct {
+    R d, v0, a0, T;     /* distance, initial velocity and acceleration, target duration */
+    R alpha;            /* final deceleration of the K family */
+    R ftol;             /* tolerance of the distance (root searches) */
+    tr_lim L;
+} tr_joint;
+
+/* The push of duration u from a0: jerk +J, then a plateau at A. */
+static void push(const tr_joint *c, R u, tr_prof *p)
+{
+    const R tr = (c->L.A - c->a0) / c->L.J;
+    prof_add(p, c->L.J, tr_min(u, tr));
+    prof_add(p, ADE_R(0.0), u - tr);
+}
+
+/* Push u then stop: the time-optimal family. Returns the distance; *peak: the stop's peak deceleration. */
+static R push_stop(const tr_joint *c, R u, tr_prof *p, R *peak)
+{
+    R v, a, T;
+    p->n = 0;
+    push(c, u, p);
+    (void)prof_run(p, c->v0, c->a0, &v, &a, &T);
+    *peak = -transfer(v, a, ADE_R(0.0), ADE_R(0.0), &c->L, p);
+    return prof_run(p, c->v0, c->a0, &v, &a, &T);
+}
+
+static R f_push(const tr_joint *ctx, R u)
+{
+    const tr_joint *c = ctx;
+    tr_prof p;
+    R peak;
+    return push_stop(c, u, &p, &peak) - c->d;
+}
+
+TR_ROOT(root_push, f_push, tr_joint)
+
+/* Reach (vc, 0), [cruise], stop: returns the distance without cruise, *T12 its duration. */
+static R cruise_prof(const tr_joint *c, R vc, tr_prof *p, R *T12)
+{
+    R v, a, T1, T2, x1, x2;
+    tr_prof q;
+    int k;
+    p->n = 0;
+    q.n = 0;
+    (void)transfer(c->v0, c->a0, vc, ADE_R(0.0), &c->L, p);
+    x1 = prof_run(p, c->v0, c->a0, &v, &a, &T1);
+    (void)transfer(vc, ADE_R(0.0), ADE_R(0.0), ADE_R(0.0), &c->L, &q);
+    x2 = prof_run(&q, vc, ADE_R(0.0), &v, &a, &T2);
+    prof_add(p, ADE_R(0.0), ADE_R(0.0));
+    for (k = 0; k < q.n; ++k) {
+        prof_add(p, q.j[k], q.t[k]);
+    }
+    *T12 = T1 + T2;
+    return x1 + x2;
+}
+
+/* g(vc) = D12(vc) + vc (T - T12(vc)) - d: zero when the cruise at vc fills the duration T. */
+static R f_cruise(const tr_joint *ctx, R vc)
+{
+    const tr_joint *c = ctx;
+    tr_prof p;
+    R T12, D12 = cruise_prof(c, vc, &p, &T12);
+    return D12 + vc * (c->T - T12) - c->d;
+}
+
+TR_ROOT(root_cruise, f_cruise, tr_joint)
+
+/* The K family at c->alpha: reach (v_h, -alpha), v_h = alpha^2 / (2J) + alpha w, hold -alpha for w,
+ * ramp to zero. Returns the distance; *T its duration, *vmax its largest velocity. */
+static R k_prof(const tr_joint *c, R w, tr_prof *p, R *T, R *vmax)
+{
+    const R al = c->alpha, J = c->L.J;
+    const R vh = al * al / (ADE_R(2.0) * J) + al * w;
+    R v, a, ap, x;
+    p->n = 0;
+    ap = transfer(c->v0, c->a0, vh, -al, &c->L, p);
+    *vmax = tr_max(c->v0, vh);
+    if (ap > ADE_R(0.0)) { /* the velocity peaks where the acceleration passes zero on the way down */
+        *vmax = tr_max(*vmax, vh + al * al / (ADE_R(2.0) * J));
+    }
+    prof_add(p, ADE_R(0.0), w);
+    prof_add(p, J, al / J);
+    x = prof_run(p, c->v0, c->a0, &v, &a, T);
+    return x;
+}
+
+static R f_k_dist(const tr_joint *ctx, R w)
+{
+    const tr_joint *c = ctx;
+    tr_prof p;
+    R T, vmax;
+    return k_prof(c, w, &p, &T, &vmax) - c->d;
+}
+
+TR_ROOT(root_kdist, f_k_dist, tr_joint)
+
+/* The K profile at alpha that travels d: returns its duration (negative when none exists within V). */
+static R k_solve(tr_joint *c, R alpha, R ftol, tr_prof *p)
+{
+    R lo = ADE_R(0.0), hi, flo, fhi, w, T, vmax;
+    int k;
+    c->alpha = alpha;
+    flo = f_k_dist(c, lo);
+    if (flo > ftol) {
+        return ADE_R(-1.0);
+    }
+    /* an upper bracket: the hold alone covers the rest at its smallest velocity */
+    hi = ADE_SQRT(ADE_R(2.0) * tr_max(c->d - (flo + c->d), ADE_R(0.0)) / alpha) + c->L.A / c->L.J;
+    fhi = f_k_dist(c, hi);
+    for (k = 0; k < 60 && fhi < ADE_R(0.0); ++k) {
+        lo = hi;
+        flo = fhi;
+        hi *= ADE_R(2.0);
+        fhi = f_k_dist(c, hi);
+    }
+    if (fhi < ADE_R(0.0)) {
+        return ADE_R(-1.0);
+    }
+    w = ADE_FABS(flo) <= ftol ? lo : root_kdist(c, lo, flo, hi, fhi, ftol);
+    (void)k_prof(c, w, p, &T, &vmax);
+    if (vmax > c->L.V * (ADE_R(1.0) + TR_STATE_TOL)) {
+        return ADE_R(-1.0);
+    }
+    return T;
+}
+
+static R f_k_time(const tr_joint *ctx, R alpha)
+{
+    tr_joint c = *ctx;
+    tr_prof p;
+    const R T = k_solve(&c, alpha, c.ftol, &p);
+    return T < ADE_R(0.0) ? ADE_R(-1e30) : T - c.T;
+}
+
+TR_ROOT(root_ktime, f_k_time, tr_joint)
+
+/* Scale of the distance errors of a joint (for the root-search tolerances). */
+static R dist_scale(const tr_joint *c)
+{
+    const R tau = c->L.A / c->L.J + c->L.V / c->L.A;
+    return ADE_FABS(c->d) + (ADE_FABS(c->v0) + c->L.V) * tau + c->L.A * tau * tau;
+}
+
+/* Rest to rest (v0 = a0 = 0), Ta(v): the time to reach v from rest (and to stop from v), ramps of
+ * jerk J, a plateau at A if reached (v J >= A^2): v / A + A / J, else 2 sqrt(v / J).
+ * The peak velocity of the profile without cruise over d >= 0: vp Ta(vp) = d. */
+static R rest_peak(R d, const tr_lim *L)
+{
+    const R A = L->A, J = L->J, h = A / J;
+    const R vp = ADE_R(0.5) * A * (-h + ADE_SQRT(h * h + ADE_R(4.0) * d / A));
+    if (vp * J >= A * A) {
+        return vp;
+    }
+    { /* 2 vp^(3/2) / sqrt(J) = d */
+        const R c = ADE_R(0.5) * d * ADE_SQRT(J);
+        return ADE_CBRT(c * c);
+    }
+}
+
+/* Rest to rest, duration T: the cruise velocity vc <= vtop with vc (T - Ta(vc)) = d (< 0: none). */
+static R rest_cruise(R d, R T, R vtop, const tr_lim *L)
+{
+    const R A = L->A, J = L->J, h = T - A / J, disc = h * h - ADE_R(4.0) * d / A;
+    if (disc >= ADE_R(0.0)) {
+        const R vc = ADE_R(2.0) * d / (h + ADE_SQRT(disc)); /* the smaller root of vc^2 / A - h vc + d */
+        if (vc * J >= A * A && vc <= vtop) {
+            return vc;
+        }
+    }
+    { /* no plateau: with x = sqrt(vc / J), f(x) = J x^2 (T - 2x) - d = 0, f increasing on [0, T/3] */
+        R lo = ADE_R(0.0), hi = tr_min(T / ADE_R(3.0), ADE_SQRT(vtop / J)), x;
+        int k;
+        if (J * hi * hi * (T - ADE_R(2.0) * hi) < d) {
+            return ADE_R(-1.0);
+        }
+        x = tr_min(hi, ADE_SQRT(d / (J * T)));
+        for (k = 0; k < TR_MAXIT; ++k) { /* Newton, kept in the bracket */
+            const R f = J * x * x * (T - ADE_R(2.0) * x) - d, df = J * x * (ADE_R(2.0) * T - ADE_R(6.0) * x);
+            R xn;
+            if (f > ADE_R(0.0)) {
+                hi = x;
+            } else {
+                lo = x;
+            }
+            xn = df > ADE_R(0.0) ? x - f / df : ADE_R(0.5) * (lo + hi);
+            if (!(xn > lo && xn < hi)) {
+                xn = ADE_R(0.5) * (lo + hi);
+            }
+            if (ADE_FABS(xn - x) <= ADE_R(2.0) * TR_EPS * x) {
+                x = xn;
+                break;
+            }
+            x = xn;
+        }
+        return J * x * x;
+    }
+}
+
+/* Time-optimal profile of the up case into *p. *peak: its final deceleration level (the stop's
+ * peak); *vtop: the velocity where its acceleration passes zero before the stop (0 when it stays
+ * decelerating, V when it cruises): the top of the cruise family. */
+static void optimal(const tr_joint *c, tr_prof *p, R *peak, R *vtop)
+{
+    const R J = c->L.J, V = c->L.V;
+    tr_prof q;
+    R umin = ADE_R(0.0), uV, flo, fhi, u, v1, a1, T1;
+    const R vnat = c->v0 + c->a0 * ADE_FABS(c->a0) / (ADE_R(2.0) * J);
+    const R ftol = TR_FTOL * TR_EPS * dist_scale(c);
+    if (c->v0 == ADE_R(0.0) && c->a0 == ADE_R(0.0)) { /* rest to rest: closed form */
+        const R vp = tr_min(V, rest_peak(c->d, &c->L));
+        R T12, D12 = cruise_prof(c, vp, p, &T12);
+        p->t[3] = vp > ADE_R(0.0) ? tr_max((c->d - D12) / vp, ADE_R(0.0)) : ADE_R(0.0);
+        *peak = tr_min(c->L.A, ADE_SQRT(J * vp));
+        *vtop = vp;
+        return;
+    }
+    if (vnat < ADE_R(0.0)) { /* push at least until the velocity would come back to zero */
+        q.n = 0;
+        (void)transfer(c->v0, c->a0, ADE_R(0.0), ADE_R(0.0), &c->L, &q);
+        umin = q.t[0] + q.t[1];
+    }
+    q.n = 0;
+    (void)transfer(c->v0, c->a0, V, ADE_R(0.0), &c->L, &q);
+    uV = tr_max(q.t[0] + q.t[1], umin);
+    fhi = f_push(c, uV);
+    if (fhi <= ADE_R(0.0)) { /* reach V, cruise, stop */
+        R T12, D12 = cruise_prof(c, V, p, &T12);
+        p->t[3] = tr_max((c->d - D12) / V, ADE_R(0.0));
+        *peak = tr_min(c->L.A, ADE_SQRT(J * V));
+        *vtop = V;
+        return;
+    }
+    flo = f_push(c, umin);
+    u = flo >= ADE_R(0.0) ? umin : root_push(c, umin, flo, uV, fhi, ftol);
+    (void)push_stop(c, u, p, peak);
+    q.n = 0;
+    push(c, u, &q);
+    (void)prof_run(&q, c->v0, c->a0, &v1, &a1, &T1);
+    *vtop = a1 >= ADE_R(0.0) ? v1 + a1 * a1 / (ADE_R(2.0) * J) : ADE_R(0.0);
+}
+
+/* 1 when profile p ends at distance d (at rest by construction) by the time c->T, within rounding. */
+static int prof_ok(const tr_joint *c, const tr_prof *p, R ftol)
+{
+    R v, a, T;
+    const R x = prof_run(p, c->v0, c->a0, &v, &a, &T);
+    return ADE_FABS(x - c->d) <= ADE_R(16.0) * ftol && T <= c->T * (ADE_R(1.0) + TR_SYNC_TOL)
+           && T >= c->T * (ADE_R(1.0) - TR_SYNC_TOL);
+}
+
+/* A profile of duration c->T (>= the optimum) into *p: 1 if found, 0 if none of the families fits. */
+static int synchronised(tr_joint *c, R peak, R vtop, tr_prof *p)
+{
+    const R J = c->L.J;
+    const R ftol = TR_FTOL * TR_EPS * dist_scale(c);
+    const R vnat = c->v0 + c->a0 * ADE_FABS(c->a0) / (ADE_R(2.0) * J);
+    const R vm = tr_max(vnat, ADE_R(0.0));
+    if (c->v0 == ADE_R(0.0) && c->a0 == ADE_R(0.0)) { /* rest to rest: closed form */
+        const R vc = rest_cruise(c->d, c->T, vtop, &c->L);
+        if (vc > ADE_R(0.0)) {
+            R T12;
+            const R D12 = cruise_prof(c, vc, p, &T12);
+            p->t[3] = tr_max((c->d - D12) / vc, ADE_R(0.0));
+            if (prof_ok(c, p, ftol)) {
+                return 1;
+            }
+        }
+    }
+    /* 1. lower the cruise velocity: vc in [max(vnat, 0), vtop], then (a start that moves towards
+     * the goal: first slow down to vc, cruise, stop) in [0, vnat] */
+    if (vtop > vm) {
+        int pass;
+        for (pass = 0; pass < 2; ++pass) {
+            const R lo = pass == 0 ? vm : ADE_R(0.0), hi = pass == 0 ? vtop : vm;
+            const R glo = f_cruise(c, lo), ghi = f_cruise(c, hi);
+            if (hi > lo && glo <= ADE_R(0.0) && ghi >= ADE_R(0.0)) {
+                /* g's error over vc is the duration's error: keep it within a quarter of TR_SYNC_TOL */
+                const R gtol = tr_min(ftol, ADE_R(0.25) * TR_SYNC_TOL * c->T * tr_max(lo, ADE_R(1e-3) * hi));
+                const R vc = ADE_FABS(ghi) <= gtol ? hi : root_cruise(c, lo, glo, hi, ghi, gtol);
+                if (vc > ADE_R(0.0)) {
+                    R T12;
+                    const R D12 = cruise_prof(c, vc, p, &T12);
+                    p->t[3] = tr_max((c->d - D12) / vc, ADE_R(0.0));
+                    if (prof_ok(c, p, ftol)) {
+                        return 1;
+                    }
+                }
+            }
+        }
+    }
+    /* 2. the final deceleration alpha: T(alpha) falls from +inf (alpha -> 0) to the optimum at peak */
+    if (peak > ADE_R(0.0)) {
+        tr_joint ck = *c;
+        R ahi = peak, alo, thi, tlo, al;
+        int k;
+        ck.ftol = ftol;
+        thi = f_k_time(&ck, ahi);
+        for (k = 0; k < 40 && thi < ADE_R(-1e29); ++k) {
+            ahi *= ADE_R(0.75);
+            thi = f_k_time(&ck, ahi);
+        }
+        if (thi < ADE_R(-1e29) || thi > ADE_R(0.0)) {
+            return 0;
+        }
+        alo = ahi;
+        tlo = thi;
+        for (k = 0; k < 80 && tlo <= ADE_R(0.0); ++k) {
+            ahi = alo;
+            thi = tlo;
+            alo *= ADE_R(0.5);
+            tlo = f_k_time(&ck, alo);
+            if (tlo < ADE_R(-1e29)) {
+                return 0;
+            }
+        }
+        if (tlo <= ADE_R(0.0)) {
+            return 0;
+        }
+        al = thi == ADE_R(0.0) ? ahi
+             : root_ktime(&ck, ahi, thi, alo, tlo, ADE_R(8.0) * TR_EPS * tr_max(c->T, ADE_R(1.0)));
+        return k_solve(&ck, al, ftol, p) >= ADE_R(0.0) && prof_ok(c, p, ftol);
+    }
+    return 0;
+}
+
+/* ---- public functions ---- */
+static int finite_n(const R *x, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        if (!ADE_ISFINITE(x[i])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+static const ade_traj_limits TRAJ_LIMITS[2] = {
+    {   /* ADE_LEFT */
+        { ADE_LEFT_Q1_MIN, ADE_LEFT_Q2_MIN, ADE_LEFT_Q3_MIN, ADE_LEFT_Q4_MIN },
+        { ADE_LEFT_Q1_MAX, ADE_LEFT_Q2_MAX, ADE_LEFT_Q3_MAX, ADE_LEFT_Q4_MAX },
+        { ADE_LEFT_Q1_VELOCITY_MAX, ADE_LEFT_Q2_VELOCITY_MAX, ADE_LEFT_Q3_VELOCITY_MAX, ADE_LEFT_Q4_VELOCITY_MAX },
+        { ADE_LEFT_Q1_ACCEL_MAX, ADE_LEFT_Q2_ACCEL_MAX, ADE_LEFT_Q3_ACCEL_MAX, ADE_LEFT_Q4_ACCEL_MAX },
+        { ADE_LEFT_Q1_JERK_MAX, ADE_LEFT_Q2_JERK_MAX, ADE_LEFT_Q3_JERK_MAX, ADE_LEFT_Q4_JERK_MAX },
+    },
+    {   /* ADE_RIGHT */
+        { ADE_RIGHT_Q1_MIN, ADE_RIGHT_Q2_MIN, ADE_RIGHT_Q3_MIN, ADE_RIGHT_Q4_MIN },
+        { ADE_RIGHT_Q1_MAX, ADE_RIGHT_Q2_MAX, ADE_RIGHT_Q3_MAX, ADE_RIGHT_Q4_MAX },
+        { ADE_RIGHT_Q1_VELOCITY_MAX, ADE_RIGHT_Q2_VELOCITY_MAX, ADE_RIGHT_Q3_VELOCITY_MAX, ADE_RIGHT_Q4_VELOCITY_MAX },
+        { ADE_RIGHT_Q1_ACCEL_MAX, ADE_RIGHT_Q2_ACCEL_MAX, ADE_RIGHT_Q3_ACCEL_MAX, ADE_RIGHT_Q4_ACCEL_MAX },
+        { ADE_RIGHT_Q1_JERK_MAX, ADE_RIGHT_Q2_JERK_MAX, ADE_RIGHT_Q3_JERK_MAX, ADE_RIGHT_Q4_JERK_MAX },
+    },
+};
+
+ade_status ade_traj_limits_of(ade_arm arm, ade_traj_limits *lim)
+{
+    if ((arm != ADE_LEFT && arm != ADE_RIGHT) || lim == NULL) {
+        return ADE_E_ARG;
+    }
+    *lim = TRAJ_LIMITS[arm];
+    return ADE_OK;
+}
+
+/* Position extremes of profile p run from (p0, v0, a0): *lo, *hi. */
+static void prof_range(const tr_prof *p, R x, R v, R a, R *lo, R *hi)
+{
+    int k;
+    *lo = x;
+    *hi = x;
+    for (k = 0; k < p->n; ++k) {
+        const R t = p->t[k], j = p->j[k];
+        R r[2];
+        int m = 0, i;
+        if (j != ADE_R(0.0)) { /* v + a s + j s^2 / 2 = 0 */
+            const R disc = a * a - ADE_R(2.0) * j * v;
+            if (disc >= ADE_R(0.0)) {
+                const R sq = ADE_SQRT(disc);
+                r[m++] = (-a + sq) / j;
+                r[m++] = (-a - sq) / j;
+            }
+        } else if (a != ADE_R(0.0)) {
+            r[m++] = -v / a;
+        }
+        for (i = 0; i < m; ++i) {
+            const R s = r[i];
+            if (s > ADE_R(0.0) && s < t) {
+                const R xs = x + s * (v + s * (a * ADE_R(0.5) + s * j * (ADE_R(1.0) / ADE_R(6.0))));
+                *lo = tr_min(*lo, xs);
+                *hi = tr_max(*hi, xs);
+            }
+        }
+        x += t * (v + t * (a * ADE_R(0.5) + t * j * (ADE_R(1.0) / ADE_R(6.0))));
+        v += t * (a + t * j * ADE_R(0.5));
+        a += t * j;
+        *lo = tr_min(*lo, x);
+        *hi = tr_max(*hi, x);
+    }
+}
+
+/* Distance of the time-optimal stop from (v0, a0). */
+static R stop_distance(R v0, R a0, const tr_lim *L)
+{
+    tr_prof p;
+    R v, a, T;
+    p.n = 0;
+    (void)transfer(v0, a0, ADE_R(0.0), ADE_R(0.0), L, &p);
+    return prof_run(&p, v0, a0, &v, &a, &T);
+}
+
+ade_status ade_traj_plan(const ade_traj_limits *lim, const ade_real q0[4], const ade_real qd0[4],
+                         const ade_real qdd0[4], const ade_real q_goal[4], ade_traj *traj)
+{
+    tr_joint c[4];
+    tr_prof prof[4];
+    R sign[4], peak[4], vtop[4], Topt[4], T = ADE_R(0.0);
+    int i;
+    if (lim == NULL || q0 == NULL || qd0 == NULL || qdd0 == NULL || q_goal == NULL || traj == NULL) {
+        return ADE_E_ARG;
+    }
+    if (!finite_n(lim->q_min, 4) || !finite_n(lim->q_max, 4) || !finite_n(lim->vel, 4)
+        || !finite_n(lim->acc, 4) || !finite_n(lim->jerk, 4) || !finite_n(q0, 4) || !finite_n(qd0, 4)
+        || !finite_n(qdd0, 4) || !finite_n(q_goal, 4)) {
+        return ADE_E_NONFINITE;
+    }
+    for (i = 0; i < 4; ++i) {
+        if (!(lim->vel[i] > ADE_R(0.0)) || !(lim->acc[i] > ADE_R(0.0)) || !(lim->jerk[i] > ADE_R(0.0))
+            || !(lim->q_min[i] <= lim->q_max[i])) {
+            return ADE_E_ARG;
+        }
+    }
+    for (i = 0; i < 4; ++i) {
+        const R V = lim->vel[i], A = lim->acc[i], J = lim->jerk[i];
+        R v0 = qd0[i], a0 = qdd0[i], vnat, d, Db;
+        if (q_goal[i] < lim->q_min[i] || q_goal[i] > lim->q_max[i]) {
+            return ADE_E_LIMITS;
+        }
+        if (ADE_FABS(a0) > A * (ADE_R(1.0) + TR_STATE_TOL) || ADE_FABS(v0) > V * (ADE_R(1.0) + TR_STATE_TOL)) {
+            return ADE_E_LIMITS;
+        }
+        a0 = tr_max(-A, tr_min(A, a0));
+        v0 = tr_max(-V, tr_min(V, v0));
+        vnat = v0 + a0 * ADE_FABS(a0) / (ADE_R(2.0) * J);
+        if (ADE_FABS(vnat) > V * (ADE_R(1.0) + TR_STATE_TOL)) {
+            return ADE_E_LIMITS;
+        }
+        c[i].L.V = V;
+        c[i].L.A = A;
+        c[i].L.J = J;
+        d = q_goal[i] - q0[i];
+        Db = stop_distance(v0, a0, &c[i].L);
+        sign[i] = d >= Db ? ADE_R(1.0) : ADE_R(-1.0);
+        c[i].d = sign[i] * d;
+        c[i].v0 = sign[i] * v0;
+        c[i].a0 = sign[i] * a0;
+        if (ADE_FABS(c[i].v0 + c[i].a0 * ADE_FABS(c[i].a0) / (ADE_R(2.0) * J)) > V) {
+            /* rounding of a state on the velocity limit: keep the natural velocity within V */
+            c[i].v0 = tr_min(c[i].v0, V - c[i].a0 * ADE_FABS(c[i].a0) / (ADE_R(2.0) * J));
+        }
+        c[i].alpha = ADE_R(0.0);
+        c[i].ftol = ADE_R(0.0);
+        c[i].T = ADE_R(0.0);
+        optimal(&c[i], &prof[i], &peak[i], &vtop[i]);
+        {
+            R v, a;
+            (void)prof_run(&prof[i], c[i].v0, c[i].a0, &v, &a, &Topt[i]);
+        }
+        T = tr_max(T, Topt[i]);
+    }
+    for (i = 0; i < 4; ++i) {
+        if (Topt[i] < T) {
+            tr_prof p;
+            c[i].T = T;
+            p.n = 0;
+            if (synchronised(&c[i], peak[i], vtop[i], &p)) {
+                prof[i] = p;
+            }
+        }
+    }
+    /* un-mirror; the joint range (before anything is written) */
+    for (i = 0; i < 4; ++i) {
+        R lo, hi;
+        int k;
+        for (k = 0; k < prof[i].n; ++k) {
+            prof[i].j[k] *= sign[i];
+        }
+        prof_range(&prof[i], q0[i], sign[i] * c[i].v0, sign[i] * c[i].a0, &lo, &hi);
+        if (!ADE_ISFINITE(lo) || !ADE_ISFINITE(hi)) {
+            return ADE_E_NONFINITE;
+        }
+        if (lo < tr_min(lim->q_min[i], q0[i]) - TR_STATE_TOL * (ADE_R(1.0) + ADE_FABS(lim->q_min[i]))
+            || hi > tr_max(lim->q_max[i], q0[i]) + TR_STATE_TOL * (ADE_R(1.0) + ADE_FABS(lim->q_max[i]))) {
+            return ADE_E_LIMITS;
+        }
+    }
+    /* store, integrated from the initial state */
+    traj->duration = ADE_R(0.0);
+    for (i = 0; i < 4; ++i) {
+        ade_traj_joint *jt = &traj->joint[i];
+        R x = q0[i], v = sign[i] * c[i].v0, a = sign[i] * c[i].a0, t = ADE_R(0.0);
+        int k;
+        for (k = 0; k < ADE_TRAJ_SEGMENTS; ++k) {
+            const R dt = k < prof[i].n ? prof[i].t[k] : ADE_R(0.0), j = k < prof[i].n ? prof[i].j[k] : ADE_R(0.0);
+            jt->t[k] = t;
+            jt->j[k] = j;
+            jt->p[k] = x;
+            jt->v[k] = v;
+            jt->a[k] = a;
+            x += dt * (v + dt * (a * ADE_R(0.5) + dt * j * (ADE_R(1.0) / ADE_R(6.0))));
+            v += dt * (a + dt * j * ADE_R(0.5));
+            a += dt * j;
+            t += dt;
+        }
+        jt->t[ADE_TRAJ_SEGMENTS] = t;
+        traj->duration = tr_max(traj->duration, t);
+    }
+    return ADE_OK;
+}
+
+ade_status ade_traj_sample(const ade_traj *traj, ade_real t, ade_real q[4], ade_real qd[4], ade_real qdd[4])
+{
+    R x[4], v[4], a[4];
+    int i;
+    if (traj == NULL || q == NULL || qd == NULL || qdd == NULL) {
+        return ADE_E_ARG;
+    }
+    if (!ADE_ISFINITE(t) || !ADE_ISFINITE(traj->duration)) {
+        return ADE_E_NONFINITE;
+    }
+    if (traj->duration < ADE_R(0.0)) {
+        return ADE_E_ARG;
+    }
+    for (i = 0; i < 4; ++i) {
+        const ade_traj_joint *jt = &traj->joint[i];
+        const R tend = jt->t[ADE_TRAJ_SEGMENTS];
+        R tt = t < tend ? t : tend, dt, j;
+        int k = 0;
+        tt = tt > ADE_R(0.0) ? tt : ADE_R(0.0);
+        while (k < ADE_TRAJ_SEGMENTS - 1 && tt >= jt->t[k + 1]) {
+            ++k;
+        }
+        dt = tt - jt->t[k];
+        dt = dt > ADE_R(0.0) ? dt : ADE_R(0.0);
+        j = jt->j[k];
+        x[i] = jt->p[k] + dt * (jt->v[k] + dt * (jt->a[k] * ADE_R(0.5) + dt * j * (ADE_R(1.0) / ADE_R(6.0))));
+        v[i] = jt->v[k] + dt * (jt->a[k] + dt * j * ADE_R(0.5));
+        a[i] = jt->a[k] + dt * j;
+    }
+    /* one test for the 12 values: a NaN or Inf among them makes the sum of their magnitudes non-finite
+     * (so does a sum beyond the range, a state no plan writes) */
+    if (!ADE_ISFINITE(ADE_FABS(x[0]) + ADE_FABS(x[1]) + ADE_FABS(x[2]) + ADE_FABS(x[3]) + ADE_FABS(v[0])
+                      + ADE_FABS(v[1]) + ADE_FABS(v[2]) + ADE_FABS(v[3]) + ADE_FABS(a[0]) + ADE_FABS(a[1])
+                      + ADE_FABS(a[2]) + ADE_FABS(a[3]))) {
+        return ADE_E_NONFINITE;
+    }
+    for (i = 0; i < 4; ++i) {
+        q[i] = x[i];
+        qd[i] = v[i];
+        qdd[i] = a[i];
+    }
+    return ADE_OK;
+}

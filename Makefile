@@ -39,6 +39,7 @@ bench: $(STAMP)
 	$(PY) bench/bench_ik.py
 	$(PY) bench/bench_c.py
 	$(PY) bench/bench_ik_boundary.py
+	$(PY) bench/bench_traj.py
 
 clean:
 	rm -rf $(VENV) build dist *.egg-info derive/native/_ade_*.so

@@ -243,6 +243,30 @@ def cases() -> list[Case]:
     add(Case("workspace: --plot the --model file", ("workspace", "--plot", "m.toml", "--model", "m.toml"), {"m.toml": MODEL_TEXT}))
     c += _model_cases(("workspace", "--plot", "ws.png"), "workspace", ["400-digit mass", "torque scale 1e200", "folder"],
                       not_written=("ws.png",))
+    # ---- move
+    mv = ("--csv", "m.csv")
+    add(Case("move: no goal", ("move", *mv), not_written=("m.csv",)))
+    add(Case("move: --to-q and --to-point", ("move", "--to-q", *Q, "--to-point", *REACHABLE, *mv), not_written=("m.csv",)))
+    for label in ("text", "NaN", "inf", "underscore -9_0", "overflow 1e999", "full-width digits"):
+        add(Case(f"move: --to-q {label}", ("move", "--to-q", BAD_NUMBERS[label], "0", "0", "0", *mv), not_written=("m.csv",)))
+        add(Case(f"move: --to-point {label}", ("move", "--to-point", BAD_NUMBERS[label], "0", "-0.5", *mv), not_written=("m.csv",)))
+    add(Case("move: goal beyond the joint limits", ("move", "--to-q", "0", "0", "0", "3", *mv), not_written=("m.csv",)))
+    add(Case("move: --from-q beyond the joint limits", ("move", "--to-q", *Q, "--from-q", "0", "0", "0", "3", *mv),
+             not_written=("m.csv",)))
+    for opt in ("--velocity-scale", "--acceleration-scale", "--jerk-scale", "--effort-scale"):
+        for label, bad in {"zero": "0", "negative": "-0.5", "above 1": "1.5", "NaN": "nan"}.items():
+            add(Case(f"move: {opt} {label}", ("move", "--to-q", *Q, opt, bad, *mv), not_written=("m.csv",)))
+    for label, bad in {"zero": "0", "negative": "-0.001", "NaN": "nan"}.items():
+        add(Case(f"move: --dt {label}", ("move", "--to-q", *Q, "--dt", bad, *mv), not_written=("m.csv",)))
+    add(Case("move: --payload negative", ("move", "--to-q", *Q, "--payload", "-1", *mv), not_written=("m.csv",)))
+    add(Case("move: --csv in a missing folder", ("move", "--to-q", *Q, "--csv", "no/m.csv")))
+    add(Case("move: --csv a folder", ("move", "--to-q", *Q, "--csv", "p/"), {"p/": ""}))
+    add(Case("move: --plot not a PNG", ("move", "--to-q", *Q, "--plot", "m.jpg", *mv), not_written=("m.csv", "m.jpg")))
+    add(Case("move: --csv and --json", ("move", "--to-q", *Q, "--json", *mv), not_written=("m.csv",)))
+    add(Case("move: a line out of the workspace", ("move", "--to-point", "0.6", "0", "0", *mv), expect=1, not_written=("m.csv",)))
+    add(Case("move: a joint move", ("move", "--to-q", *Q), expect=0))
+    c += _model_cases(("move", "--to-q", *Q, *mv), "move", ["missing", "folder", "400-digit mass", "NaN mass"],
+                      not_written=("m.csv",))
     # ---- all
     add(Case("all: --out is a file", ("all", "--out", "f.txt"), {"f.txt": "x"}))
     add(Case("all: --out under a file", ("all", "--out", "f.txt/gen"), {"f.txt": "x"}))

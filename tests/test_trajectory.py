@@ -130,13 +130,16 @@ def test_move_cli_outputs(tmp_path: Path, capsys) -> None:
     (["--to-q", "0", "0", "0", "0.1", "--velocity-scale", "0"], 2, "velocity scale"),
     (["--to-q", "0", "0", "0", "0.1", "--dt", "0"], 2, "dt must be"),
     (["--to-q", "0", "0", "0", "0.1", "--from-q", "0", "0", "0", "2"], 2, "--from-q"),
-    (["--to-point", "0.6", "0", "0", "--from-q", "0.2", "-0.3", "0.1", "0.8"], 1, "not reachable along the line"),
+    (["--to-point", "0.6", "0", "0", "--from-q", "0.2", "-0.3", "0.1", "0.8"], 1, "NOT reachable along the line"),
 ])
 def test_move_cli_errors_write_nothing(tmp_path: Path, capsys, args: list[str], code: int, message: str) -> None:
     out_csv = tmp_path / "x.csv"
     got, out, err = _run(["move", *args, "--csv", str(out_csv)], capsys)
-    assert got == code and message in err and len(err.strip().splitlines()) == 1, err
-    assert not out_csv.exists() and out == ""
+    assert not out_csv.exists() and got == code
+    if code == 2:  # one error line
+        assert message in err and len(err.strip().splitlines()) == 1 and out == "", err
+    else:  # the negative answer on stdout, no error
+        assert message in out and err == "", (out, err)
 
 
 def test_move_cli_missing_folder(capsys) -> None:

@@ -1,7 +1,7 @@
 """``derive move``: a timed joint trajectory to a joint goal (--to-q) or along a straight tool line to
 a point (--to-point); docs/cli.md. Registered by derive.cli (add_parser); the work runs in
-:func:`run`. Exit status: 0 written, 1 the point cannot be reached along the line (the message says
-where), 2 an input error; nothing is written on an error."""
+:func:`run`. Exit status: 0 written, 1 the point cannot be reached along the line (stdout says
+where), 2 an input error; nothing is written unless the status is 0."""
 
 from __future__ import annotations
 
@@ -10,7 +10,6 @@ import csv
 import io
 import json
 import os
-import sys
 from pathlib import Path
 from typing import Any
 
@@ -21,33 +20,43 @@ from derive.model.parse import ARMS
 EXIT_OK, EXIT_NEGATIVE = 0, 1
 
 
+def _number(text: str) -> float:
+    """argparse type of every numeric value: a finite number in plain decimal or scientific notation."""
+    from derive.numeric.inputs import parse_number
+
+    try:
+        return parse_number(text)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+
+
 def add_parser(subparsers: Any, epilog: str = "") -> None:
     """Register ``move`` on an argparse subparsers object."""
     text = "timed jerk-limited joint trajectory to a joint goal, or along a straight tool line to a point"
     p = subparsers.add_parser("move", help=text, description=text, epilog=epilog,
                               formatter_class=argparse.RawDescriptionHelpFormatter)
     goal = p.add_mutually_exclusive_group(required=True)
-    goal.add_argument("--to-q", nargs=4, type=float, metavar=("Q1", "Q2", "Q3", "Q4"),
+    goal.add_argument("--to-q", nargs=4, type=_number, metavar=("Q1", "Q2", "Q3", "Q4"),
                       help="joint goal (rad, or deg with --deg): a jerk-limited, time-synchronised joint move")
-    goal.add_argument("--to-point", nargs=3, type=float, metavar=("X", "Y", "Z"),
+    goal.add_argument("--to-point", nargs=3, type=_number, metavar=("X", "Y", "Z"),
                       help="tool-origin target, base frame, m: a straight line, time-optimal under the velocity, "
                            "acceleration and torque limits")
-    p.add_argument("--from-q", nargs=4, type=float, metavar=("Q1", "Q2", "Q3", "Q4"), default=[0.0] * 4,
+    p.add_argument("--from-q", nargs=4, type=_number, metavar=("Q1", "Q2", "Q3", "Q4"), default=[0.0] * 4,
                    help="start, at rest (rad, or deg with --deg; default 0 0 0 0)")
     p.add_argument("--arm", choices=ARMS, default="left", help="arm (default: left)")
     p.add_argument("--model", metavar="FILE", help="model file (TOML) instead of the shipped one")
     p.add_argument("--deg", action="store_true", help="angles in degrees, in and out (default: radians)")
-    p.add_argument("--dt", type=float, default=0.001, help="sample period, s (default 0.001)")
+    p.add_argument("--dt", type=_number, default=0.001, help="sample period, s (default 0.001)")
     out = p.add_mutually_exclusive_group()
     out.add_argument("--csv", metavar="FILE", help="write the samples to FILE: t, q1..q4, qd1..qd4, qdd1..qdd4, tau1..tau4")
     out.add_argument("--json", action="store_true", help="print duration, peaks, limits and the samples as JSON")
     p.add_argument("--plot", metavar="FILE.png", help="plot q, qd, qdd and tau against the limits into FILE.png")
     for name in ("velocity", "acceleration", "jerk"):
-        p.add_argument(f"--{name}-scale", type=float, default=1.0, metavar="S",
+        p.add_argument(f"--{name}-scale", type=_number, default=1.0, metavar="S",
                        help=f"fraction (0, 1] of the model's {name} limits to plan with (default 1)")
-    p.add_argument("--effort-scale", type=float, default=1.0, metavar="S",
+    p.add_argument("--effort-scale", type=_number, default=1.0, metavar="S",
                    help="with --to-point: fraction (0, 1] of the model's torque limits to time the line with (default 1)")
-    p.add_argument("--payload", type=float, default=0.0, metavar="KG", help="point payload at the tool origin, kg (default 0)")
+    p.add_argument("--payload", type=_number, default=0.0, metavar="KG", help="point payload at the tool origin, kg (default 0)")
     p.set_defaults(func=run)
 
 
@@ -89,6 +98,9 @@ def run(args: argparse.Namespace) -> int:
     from derive.trajectory.joint import check_goal
 
     check_goal(start, resolve(model), "--from-q")
+    from derive.trajectory.joint import model_limits
+
+    model_limits(resolve(model), args.velocity_scale, args.acceleration_scale, args.jerk_scale, args.effort_scale)
     scales = {"velocity_scale": args.velocity_scale, "acceleration_scale": args.acceleration_scale}
     try:
         if args.to_q is not None:
@@ -97,8 +109,12 @@ def run(args: argparse.Namespace) -> int:
         else:
             traj = line_move(args.to_point, q0=start, arm=model, dt=args.dt, payload_kg=args.payload,
                              effort_scale=args.effort_scale, **scales)
-    except PathError as exc:
-        print(f"derive move: not reachable along the line: {exc}", file=sys.stderr)
+    except PathError as exc:  # the negative answer: where the line fails, on stdout; nothing written
+        if args.json:
+            print(json.dumps({"reachable": False, "s": exc.s, "point": exc.point.tolist(), "reason": str(exc)},
+                             sort_keys=True))
+        else:
+            print(f"NOT reachable along the line: {exc}")
         return EXIT_NEGATIVE
     rows = _rows(traj, args.deg)
     text = None

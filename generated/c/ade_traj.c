@@ -3,7 +3,7 @@
  *
  * GENERATED FILE -- do not edit. Regenerate with `derive all` (templates/c/ade_traj.c.j2).
  * Generator: derive 0.1.0 / codegen c-4
- * Model data sha256: c3988c34094467a24d8bdbca9296e3cb77f679cffbbabd4194c16bda0d0beb41
+ * Model data sha256: 61b2821a3999e6abcb9506d4d99c3c561fe2b8553d27afa49975aa5cd472b551
  *
  * Per joint, from (p0, v0, a0) to (p0 + d, 0, 0) under |v| <= V, |a| <= A, |j| <= J (docs/trajectories.md):
  *   * which way the joint finishes: let Db be the distance of the time-optimal stop from (v0, a0).

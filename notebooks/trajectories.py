@@ -20,6 +20,10 @@ from derive.native import cbridge
 from derive.native.clib import traj_fields
 from derive.trajectory import joint_move, line_move, naive_line_duration
 
+# Matplotlib's path simplification merges nearly collinear segments by a threshold: at the jumps of a
+# TOPP-RA acceleration its choices can flip with last-ulp changes of the data; off, the pictures depend
+# only on the data
+plt.rcParams["path.simplify"] = False
 ARM = "left"
 MODEL = derive.load_model(ARM)
 LIMITS = {"velocity": np.array(MODEL.velocity_max), "acceleration": np.array(MODEL.acceleration_max),

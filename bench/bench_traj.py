@@ -5,8 +5,9 @@ Cases (tests/traj_support.py, the model's limits): "rest" (rest to rest) and "mo
 within the limits: re-planning during a move), N of each. Per round, in an order rotated each round:
 ade_traj_plan over the N cases and ade_traj_sample over N times (one ctypes call per batch: the C
 loop times itself), Ruckig's calculate over the same N inputs, built beforehand, and Trajectory.at_time
-over N times. Ruckig's call overheads, measured the same way and subtracted: calculate on an input
-already at its target (validation and a trivial profile), at_time on that trivial trajectory.
+over N times. Ruckig's call overheads, measured the same way and subtracted: InputParameter.validate
+on the same inputs (one call into the binding with the input object, and the input check that
+calculate also makes), at_time on a trajectory of zero duration (the same arguments and results).
 Reported: the minimum and the median of the rounds' ns per call, and callgrind instructions per call
 (ours: the harness bench/c/bench_traj.c, k calls minus 0 calls; Ruckig: a Python process making k
 calls minus one making k overhead calls, so the interpreter's share cancels). Progress on stderr.
@@ -104,11 +105,14 @@ class Theirs:
         self.t = (self.traj.duration * np.random.default_rng(5).uniform(0, 1, len(self.inputs))).tolist()
 
     def plan(self, trivial: bool = False) -> float:
-        calc, traj = self.otg.calculate, self.traj
-        inputs = self.trivial if trivial else self.inputs
+        calc, traj, inputs = self.otg.calculate, self.traj, self.inputs
         t0 = time.perf_counter_ns()
-        for inp in inputs:
-            calc(inp, traj)
+        if trivial:  # the overhead: one call into the binding with the input, and its check
+            for inp in inputs:
+                inp.validate(False, False)
+        else:
+            for inp in inputs:
+                calc(inp, traj)
         return (time.perf_counter_ns() - t0) / len(inputs)
 
     def sample(self, trivial: bool = False) -> float:
@@ -151,26 +155,33 @@ inputs = []
 for i in range({n}):
     inp = InputParameter(4)
     inp.current_position = case["q0"][i]
-    inp.target_position = case["q0"][i] if trivial else case["q_goal"][i]
-    if not trivial:
-        inp.current_velocity, inp.current_acceleration = case["qd0"][i], case["qdd0"][i]
+    inp.target_position = case["q_goal"][i]
+    inp.current_velocity, inp.current_acceleration = case["qd0"][i], case["qdd0"][i]
     inp.max_velocity, inp.max_acceleration, inp.max_jerk = case["vel"][i], case["acc"][i], case["jerk"][i]
     inputs.append(inp)
 otg.calculate(inputs[0], traj)
 ts = [traj.duration * (i % 97) / 96.0 for i in range(k)]
-if what == "plan":
+zero, z = Trajectory(4), InputParameter(4)
+z.current_position = z.target_position = case["q0"][0]
+z.max_velocity, z.max_acceleration, z.max_jerk = case["vel"][0], case["acc"][0], case["jerk"][0]
+otg.calculate(z, zero)  # a trajectory of zero duration
+if what == "plan" and trivial:
+    for i in range(k):
+        inputs[i % {n}].validate(False, False)
+elif what == "plan":
     for i in range(k):
         otg.calculate(inputs[i % {n}], traj)
 else:
+    done = zero if trivial else traj
     for t in ts:
-        traj.at_time(0.0 if trivial else t)
+        done.at_time(0.0 if trivial else t)
 """
 
 
 def callgrind_ruckig(kind: str, seed: int, work: Path, k: int, n: int = 100) -> dict[str, float]:
-    """Ruckig's instructions per call: (Ir(k calls) - Ir(0 calls)) / k, for the real inputs less the
-    same for the overhead inputs (already at the target), each a Python process of its own with a
-    fixed hash seed (so that its start-up costs the same every run)."""
+    """Ruckig's instructions per call: (Ir(k calls) - Ir(0 calls)) / k, for the real calls less the
+    same for the overhead calls (validate; at_time of a zero-duration trajectory), each a Python
+    process of its own with a fixed hash seed (so that its start-up costs the same every run)."""
     script = work / f"ruckig_{kind}.py"
     script.write_text(_RUCKIG_SCRIPT.format(tests=str(ROOT / "tests"), n=n, kind=kind, seed=seed), encoding="utf-8")
     env = dict(os.environ, PYTHONHASHSEED="0")
@@ -245,7 +256,7 @@ def main(argv: list[str] | None = None) -> int:
         over = {w: np.median(times["rest", "ruckig_overhead", w]) for w in ("plan", "sample")}
         print()
         cg = ir_rk.get("rest", {})
-        print(f"Ruckig call overheads subtracted (median): calculate {over['plan']:.0f} ns, at_time {over['sample']:.0f} ns"
+        print(f"Ruckig call overheads subtracted (median): calculate (validate) {over['plan']:.0f} ns, at_time {over['sample']:.0f} ns"
               + (f"; {cg['plan_overhead']:,.0f} and {cg['sample_overhead']:,.0f} instructions." if cg else "."))
     finally:
         shutil.rmtree(work, ignore_errors=True)

@@ -39,6 +39,7 @@ bench: $(STAMP)
 	$(PY) bench/bench_ik.py
 	$(PY) bench/bench_c.py
 	$(PY) bench/bench_ik_boundary.py
+	$(PY) bench/bench_traj.py
 
 # libFuzzer + ASan/UBSan harnesses of every public C function, double and float (docs/testing.md):
 # `make fuzz` runs each for FUZZ_SECONDS (default 60), or FUZZ_RUNS executions if given; FUZZ=ik

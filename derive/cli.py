@@ -904,7 +904,15 @@ def build_parser() -> argparse.ArgumentParser:
     from derive.calibrate.parser import add_parser as add_identify  # derive identify
 
     add_identify(sub, epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
+    _add_move(sub)
     return parser
+
+
+def _add_move(sub: argparse._SubParsersAction) -> None:
+    """derive move (derive.trajectory.command)."""
+    from derive.trajectory.command import add_parser as add_move
+
+    add_move(sub, EPILOG)
 
 
 def _fail(message: str) -> int:

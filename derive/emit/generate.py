@@ -17,10 +17,10 @@ def generators() -> list[tuple[str, Generator]]:
     """(name, generator) in the order `derive all` runs them."""
     from derive import verify
     from derive.emit import codegen
-    from derive.emit import numpy_code, ros, urdf
+    from derive.emit import mjcf, numpy_code, ros, urdf
 
     return [("verification", verify.write_reports), ("c", codegen.write_c), ("python", numpy_code.write_python),
-            ("urdf", urdf.write_urdf), ("ros", ros.write_ros)]
+            ("urdf", urdf.write_urdf), ("mujoco", mjcf.write_mjcf), ("ros", ros.write_ros)]
 
 
 def generate_all(root: Path, model_path: str | Path | None = None) -> dict[str, list[Path]]:
@@ -30,7 +30,8 @@ def generate_all(root: Path, model_path: str | Path | None = None) -> dict[str, 
     folder for another model. ``model_path``: a model file of the schema of docs/model-file.md
     (default None: the shipped derive/model/data/model.toml). Writes ``root``/verification.{json,md}
     (the document checked against this model), ``root``/c/ (C library: the model's numbers as named
-    constants, its sha256 in the headers) and ``root``/urdf/ade_{left,right}.urdf. Returns
+    constants, its sha256 in the headers), ``root``/urdf/ade_{left,right,arms}.urdf and
+    ``root``/mujoco/ade_{left,right,arms}.xml (MJCF). Returns
     {generator name: paths written}.
 
     The model file is validated before anything is written: bad data raise

@@ -93,7 +93,7 @@ def test_limits_actuators_and_sensors(arm: str) -> None:
         assert tuple(act.ctrlrange) == (-model.effort_max[i], model.effort_max[i])
         assert m.dof_damping[jnt.dofadr[0]] == 0.0 and m.dof_armature[jnt.dofadr[0]] == 0.0
     kinds = [mujoco.mjtSensor(t).name for t in m.sensor_type]
-    assert kinds == ["mjSENS_JOINTPOS"] * 4 + ["mjSENS_JOINTVEL"] * 4 + ["mjSENS_JOINTACTFRC"] * 4 + ["mjSENS_FRAMEPOS"]
+    assert kinds == ["mjSENS_JOINTPOS"] * 4 + ["mjSENS_JOINTVEL"] * 4 + ["mjSENS_FRAMEPOS"]
     assert np.all(m.geom_contype == 0) and np.all(m.geom_conaffinity == 0)
     np.testing.assert_array_equal(m.opt.gravity, model.gravity_g * np.asarray(model.gravity_direction))
     assert m.opt.timestep == 0.001

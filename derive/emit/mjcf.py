@@ -18,7 +18,9 @@ URDF come out at 7.2 g each). The MJCF is written directly instead, with the sam
   ``<arm>_tool``: its pose is ade_where's.
 * **Actuators**: one ``motor`` per joint (gear 1: the control is the joint torque, N*m, the toolkit's
   holding-torque sign), ``ctrlrange`` = +-the model's effort limit (placeholders while the model file
-  says so). **Sensors**: jointpos, jointvel, jointactuatorfrc per joint, framepos of the tool site.
+  says so). **Sensors**: jointpos and jointvel per joint, framepos of the tool site (no actuator-force
+  sensor: it is an acceleration-stage sensor, which would make every step compute the constraint forces'
+  RNE; the applied torque is MjData.actuator_force).
 * **Joints**: hinges about the DH z axis, q = the document's theta; limits from the model; no damping,
   armature or friction (the document gives none). Gravity: the model's. Time step 1 ms, ``implicitfast``.
 * Geoms are for display only: ``contype = conaffinity = 0`` (no contacts) and no mass.

@@ -6,7 +6,8 @@
      carry the C dynamics' mass model: pan, tilt, roll and forearm WITH gripper (docs/dynamics.md). The fingers
      are massless bodies welded to link 4 at the closed gripper: their mass is in the forearm-with-gripper block,
      and the arm's dynamics has no finger joints. <arm>_payload: a point mass at the tool origin, 0 kg here (a
-     simulation sets its body_mass). <arm>_tool: a site at the tool frame (ade_where). Motors: the joint torque
+     simulation sets its body_mass). <arm>_tool: a site at the tool frame (ade_where). Sensors: joint position and
+     velocity, the tool site's position. Motors: the joint torque
      (N*m, holding-torque sign), ctrlrange = the model file's effort limit. Geoms are display only (no contacts).
      PLACEHOLDERS: the document gives no actuator limits, so every ctrlrange below is a placeholder of the model
      file, not a motor rating.
@@ -88,10 +89,6 @@
     <jointvel name="right_tilt_vel" joint="right_tilt_joint"/>
     <jointvel name="right_roll_vel" joint="right_roll_joint"/>
     <jointvel name="right_elbow_vel" joint="right_elbow_joint"/>
-    <jointactuatorfrc name="right_pan_torque" joint="right_pan_joint"/>
-    <jointactuatorfrc name="right_tilt_torque" joint="right_tilt_joint"/>
-    <jointactuatorfrc name="right_roll_torque" joint="right_roll_joint"/>
-    <jointactuatorfrc name="right_elbow_torque" joint="right_elbow_joint"/>
     <framepos name="right_tool_pos" objtype="site" objname="right_tool"/>
   </sensor>
 </mujoco>

@@ -31,6 +31,7 @@ import numpy as np
 import sympy as sp
 
 from derive.version import __version__
+from derive.emit.c_ctrl import ctrl_context
 from derive.emit.c_dynamics import dynamics_context
 from derive.emit.cprinter import AdePrinter, SinCos, fuse_joint_trig
 from derive.symbolic import gravity as grav
@@ -61,7 +62,8 @@ HAND_WRITTEN_C = ("ik_search.c", "ade_sincos.c")
 #: The context function takes the models being emitted, {"left": ArmModel, "right": ArmModel}; one
 #: without parameters can only be emitted for the shipped model data (see :func:`_unit_context`).
 UnitContext = Callable[..., dict[str, object]]
-EXTRA_UNITS: tuple[tuple[str, UnitContext], ...] = (("ade_sensors.c", sensors_context), ("ade_dynamics.c", dynamics_context))
+EXTRA_UNITS: tuple[tuple[str, UnitContext], ...] = (("ade_sensors.c", sensors_context), ("ade_dynamics.c", dynamics_context),
+                                                    ("ade_ctrl.c", ctrl_context))
 Models = Mapping[str, ArmModel]
 
 #: Local symbols of the IK helpers: cos/sin of theta3 and theta4.
@@ -464,13 +466,17 @@ def write_c(out_root: Path, model_path: str | Path | None = None) -> list[Path]:
     context = spec(models, SHIPPED_FILE if model_path is None else f"model file {Path(model_path).name}")
     context["c_sources"] = ["ade_arm.c"] + [name for name, _ in EXTRA_UNITS]
     context["package_version"] = __version__  # CMake project() and pkg-config: numbers only
+    units = {name: _unit_context(name, unit_context, models) for name, unit_context in EXTRA_UNITS}
+    header = dict(context)
+    for unit in units.values():  # ade_arm.h includes every unit's header fragment
+        header.update(unit)
     written = []
     for name in OUTPUT_FILES:
         path = out_dir / name
-        path.write_text(render(name, context), encoding="utf-8", newline="\n")
+        path.write_text(render(name, header), encoding="utf-8", newline="\n")
         written.append(path)
-    for name, unit_context in EXTRA_UNITS:
+    for name, unit in units.items():
         path = out_dir / name
-        path.write_text(render(name, {**context, **_unit_context(name, unit_context, models)}), encoding="utf-8", newline="\n")
+        path.write_text(render(name, {**context, **unit}), encoding="utf-8", newline="\n")
         written.append(path)
     return written

@@ -497,6 +497,9 @@ def build_parser() -> argparse.ArgumentParser:
     from derive.calibrate.parser import add_parser as add_identify  # derive identify
 
     add_identify(sub)
+    from derive.sim.parser import add_parser as add_sim  # derive sim
+
+    add_sim(sub, EPILOG)
     return parser
 
 

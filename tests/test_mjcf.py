@@ -95,6 +95,7 @@ def test_limits_actuators_and_sensors(arm: str) -> None:
     kinds = [mujoco.mjtSensor(t).name for t in m.sensor_type]
     assert kinds == ["mjSENS_JOINTPOS"] * 4 + ["mjSENS_JOINTVEL"] * 4 + ["mjSENS_FRAMEPOS"]
     assert np.all(m.geom_contype == 0) and np.all(m.geom_conaffinity == 0)
+    assert m.opt.disableflags & int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
     np.testing.assert_array_equal(m.opt.gravity, model.gravity_g * np.asarray(model.gravity_direction))
     assert m.opt.timestep == 0.001
     if model.actuator_placeholder:

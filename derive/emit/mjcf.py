@@ -23,7 +23,8 @@ URDF come out at 7.2 g each). The MJCF is written directly instead, with the sam
   RNE; the applied torque is MjData.actuator_force).
 * **Joints**: hinges about the DH z axis, q = the document's theta; limits from the model; no damping,
   armature or friction (the document gives none). Gravity: the model's. Time step 1 ms, ``implicitfast``.
-* Geoms are for display only: ``contype = conaffinity = 0`` (no contacts) and no mass.
+* Geoms are for display only: ``contype = conaffinity = 0``, the contact flag off (MuJoCo skips collision
+  detection altogether: no collision is modelled, not even between the two arms) and no mass.
 
 Right arm: the model of ``load_model("right")``, i.e. the mirror of the left one's measured data, as
 everywhere else. ``ade_arms.xml`` mounts both on a ``body`` as ade_arms.urdf does (derive.emit.urdf.MOUNT_Y_M).

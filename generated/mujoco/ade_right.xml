@@ -8,13 +8,16 @@
      and the arm's dynamics has no finger joints. <arm>_payload: a point mass at the tool origin, 0 kg here (a
      simulation sets its body_mass). <arm>_tool: a site at the tool frame (ade_where). Sensors: joint position and
      velocity, the tool site's position. Motors: the joint torque
-     (N*m, holding-torque sign), ctrlrange = the model file's effort limit. Geoms are display only (no contacts).
+     (N*m, holding-torque sign), ctrlrange = the model file's effort limit. Geoms are display only (contype = conaffinity = 0, contacts
+     disabled: no collision is modelled).
      PLACEHOLDERS: the document gives no actuator limits, so every ctrlrange below is a placeholder of the model
      file, not a motor rating.
 -->
 <mujoco model="ade_right_arm">
   <compiler angle="radian" autolimits="true" inertiafromgeom="false" balanceinertia="false" fusestatic="false"/>
-  <option timestep="0.001" gravity="0 0 -9.81" integrator="implicitfast"/>
+  <option timestep="0.001" gravity="0 0 -9.81" integrator="implicitfast">
+    <flag contact="disable"/>
+  </option>
   <default>
     <joint type="hinge" axis="0 0 1" damping="0" armature="0" frictionloss="0"/>
     <geom contype="0" conaffinity="0" group="1" density="0"/>

@@ -9,8 +9,8 @@ themselves use fixed seeds and PNGs without metadata (nbhelpers). Needs the ``no
 (jupytext, nbclient, nbformat, ipykernel).
 
 A notebook is executed again only when one of its inputs changed: its source, nbhelpers.py, the
-package's code and data, or generated/verification.json (their SHA-256 is kept in the notebook's
-metadata ``ade.inputs_sha256``). Delete a .ipynb to force its execution.
+package's code and data, generated/verification.json, or the generated C library and MJCF files (their
+SHA-256 is kept in the notebook's metadata ``ade.inputs_sha256``). Delete a .ipynb to force its execution.
 """
 
 from __future__ import annotations
@@ -111,8 +111,10 @@ def build(source: Path) -> str:
 
 def inputs_digest(source: Path) -> str:
     """SHA-256 of everything a notebook's outputs depend on: its source, notebooks/nbhelpers.py, the
-    package's .py and data files, and generated/verification.json (paths relative, sorted)."""
+    package's .py and data files, generated/verification.json, and the generated C and MJCF the notebooks
+    run (paths relative, sorted)."""
     files = {Path(source), NOTEBOOK_DIR / "nbhelpers.py", REPO / "generated" / "verification.json"}
+    files |= set((REPO / "generated" / "c").glob("ade_*.[ch]")) | set((REPO / "generated" / "mujoco").glob("*.xml"))
     package = REPO / "derive"
     files |= {p for p in package.rglob("*") if p.suffix in (".py", ".toml") and "__pycache__" not in p.parts}
     h = hashlib.sha256()

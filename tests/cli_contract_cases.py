@@ -310,6 +310,33 @@ def cases() -> list[Case]:
                        "too few (2)": "2", "1_0": "1_0", "full-width": "\uff18"}.items():
         add(Case(f"identify: --plan {label}", (idc, "--plan", bad)))
     c += _model_cases((idc, "--plan", "8"), "identify --plan", ["400-digit mass", "missing", "torque scale 1e200"])
+    # ---- sim
+    add(Case("sim: no SCENARIO", ("sim",)))
+    add(Case("sim: unknown scenario", ("sim", "walk")))
+    add(Case("sim: two scenarios", ("sim", "hold", "line")))
+    add(Case("sim: --arm middle", ("sim", "hold", "--arm", "middle")))
+    add(Case("sim: --mode unknown", ("sim", "hold", "--mode", "lqr")))
+    add(Case("sim: --precision half", ("sim", "hold", "--precision", "half")))
+    for label, bad in BAD_NUMBERS.items():
+        add(Case(f"sim: --payload {label}", ("sim", "hold", "--payload", bad)))
+    add(Case("sim: --payload negative", ("sim", "hold", "--payload", "-0.1")))
+    add(Case("sim: --payload 1e6 kg", ("sim", "hold", "--payload", "1e6")))
+    for label, bad in {"NaN": "nan", "inf": "inf", "text": "abc", "negative": "-1"}.items():
+        add(Case(f"sim: --kp {label}", ("sim", "line", "--kp", bad), not_written=("r.json",)))
+    add(Case("sim: --kd two values", ("sim", "line", "--kd", "1", "2")))
+    add(Case("sim: --ki five values", ("sim", "line", "--ki", "1", "2", "3", "4", "5")))
+    add(Case("sim: unstable gains", ("sim", "line", "--kp", "10", "--kd", "0.1", "--ki", "500", "--record", "r.json"),
+             not_written=("r.json",)))
+    add(Case("sim: gains too fast for 1 kHz", ("sim", "line", "--kd", "5000")))
+    add(Case("sim: --plot a folder", ("sim", "hold", "--plot", "o/"), {"o/": ""}))
+    add(Case("sim: --plot in a missing folder", ("sim", "hold", "--plot", "no/p.png")))
+    add(Case("sim: --record in a missing folder", ("sim", "hold", "--record", "no/r.json")))
+    add(Case("sim: --record is the --model", ("sim", "hold", "--model", "m.toml", "--record", "m.toml"), {"m.toml": MODEL_TEXT}))
+    add(Case("sim: --plot and --record the same file", ("sim", "hold", "--plot", "x", "--record", "x"), not_written=("x",)))
+    c += _model_cases(("sim", "hold", "--record", "r.json"), "sim", ["missing", "folder", "400-digit mass", "not UTF-8",
+                                                                       "invalid TOML", "NaN mass"], not_written=("r.json",))
+    add(Case("sim: line, JSON without timing", ("sim", "line", "--json", "--no-timing"), expect=0))
+    add(Case("sim: hold, payload +0.1", ("sim", "hold", "--payload", "+0.1"), expect=0))
     names = [x.name for x in c]
     assert len(names) == len(set(names)), [n for n in names if names.count(n) > 1]
     return c

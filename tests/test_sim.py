@@ -186,15 +186,16 @@ def test_cli_writes_plot_and_record(tmp_path: Path) -> None:
 
 @pytest.mark.parametrize("args,message", [
     (["walk"], "invalid choice: 'walk'"),
-    (["hold", "--payload", "-0.1"], "--payload must be a finite mass >= 0 kg"),
+    (["hold", "--payload", "-0.1"], "--payload must be a mass in [0, 1000] kg"),
+    (["hold", "--payload", "2000"], "--payload must be a mass in [0, 1000] kg"),
     (["hold", "--payload", "nan"], "--payload"),
     (["hold", "--kp", "-1"], "--kp: gains must be >= 0"),
-    (["hold", "--kd", "inf"], "--kd: gains must be finite"),
+    (["hold", "--kd", "inf"], "argument --kd: not a finite number"),
     (["line", "--ki", "1", "2"], "--ki: give one value"),
     (["line", "--kp", "10", "--kd", "0.1", "--ki", "500"], "not stable"),
     (["line", "--kd", "5000"], "too fast for the 1000 Hz loop"),
     (["hold", "--arm", "middle"], "invalid choice: 'middle'"),
-    (["hold", "--plot", "/nonexistent/dir/x.png"], "no such folder"),
+    (["hold", "--plot", "/nonexistent/dir/x.png"], "does not exist"),
     (["hold", "--model", "/nonexistent/model.toml"], "no such model file"),
 ])
 def test_bad_input_exits_2_with_one_line(args: list[str], message: str) -> None:

@@ -29,18 +29,6 @@ def require_mujoco() -> None:
     raise ValueError(EXTRA_HINT)
 
 
-def _output(name: str | None, option: str) -> Path | None:
-    """An output file's path, checked before the run: its folder exists, it is not a folder."""
-    if name is None:
-        return None
-    p = Path(name)
-    if not name or p.is_dir():
-        raise ValueError(f"{option} {name!r}: not a file name")
-    if not p.parent.is_dir():
-        raise ValueError(f"{option} {name}: no such folder {p.parent}")
-    return p
-
-
 def gains(args: argparse.Namespace) -> dict[str, list[float] | None]:
     """--kp/--kd/--ki as 4 values each (or None), checked: one or four, finite, >= 0."""
     out: dict[str, list[float] | None] = {}
@@ -80,12 +68,23 @@ def check_stability(mode: str, kp: list[float], kd: list[float], ki: list[float]
 
 
 def run(args: argparse.Namespace) -> int:
+    from derive.numeric.inputs import MAX_PAYLOAD_KG, output_file
+
     require_mujoco()
-    plot_path, record_path = _output(args.plot, "--plot"), _output(args.record, "--record")
-    if args.payload is not None and (not math.isfinite(args.payload) or args.payload < 0):
-        raise ValueError(f"--payload must be a finite mass >= 0 kg, got {args.payload!r}")
-    if args.model is not None and not Path(args.model).is_file():
-        raise ValueError(f"{args.model}: no such model file" if not Path(args.model).exists() else f"{args.model}: not a file")
+    if args.model is not None:
+        from derive.model.parse import ARMS
+        from derive.symbolic.arms import load_model
+
+        if not Path(args.model).is_file():
+            raise ValueError(f"{args.model}: no such model file" if not Path(args.model).exists() else f"{args.model}: not a file")
+        for arm in ARMS:  # validated before anything is generated or run
+            load_model(arm, args.model)
+    plot_path = None if args.plot is None else output_file(args.plot, (args.model,), "--plot")
+    record_path = None if args.record is None else output_file(args.record, (args.model,), "--record")
+    if plot_path is not None and record_path is not None and Path(args.plot).resolve() == Path(args.record).resolve():
+        raise ValueError("--plot and --record name the same file")
+    if args.payload is not None and not 0.0 <= args.payload <= MAX_PAYLOAD_KG:
+        raise ValueError(f"--payload must be a mass in [0, {MAX_PAYLOAD_KG:g}] kg, got {args.payload!r}")
     g = gains(args)
     from derive.sim import report
     from derive.sim.run import Settings, _library, arms_of, simulate

@@ -9,29 +9,41 @@ from typing import Any
 SCENARIOS = ("hold", "line", "payload-step", "both")  # derive.sim.scenarios.SCENARIOS (checked by the tests)
 
 
+def _number(text: str) -> float:
+    """argparse type of a numeric value: a finite number in plain decimal or scientific notation (the
+    syntax of every other command, derive.numeric.inputs.parse_number)."""
+    from derive.numeric.inputs import parse_number
+
+    try:
+        return parse_number(text)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+
+
 def _run(args: argparse.Namespace) -> int:
     from derive.sim.command import run
 
     return run(args)
 
 
-def add_parser(subparsers: Any, epilog: str | None = None) -> None:
-    """Register ``sim`` on an argparse subparsers object."""
+def add_parser(subparsers: Any, **kwargs: Any) -> argparse.ArgumentParser:
+    """Register ``sim`` on an argparse subparsers object (``kwargs``: more add_parser arguments, e.g. the
+    epilog)."""
     text = ("closed loop in simulation: MuJoCo (the generated MJCF) at 1 kHz driven by the generated C controller "
             "(ade_ctrl_step, compiled into the package); scenarios hold, line, payload-step, both (docs/sim.md)")
-    p = subparsers.add_parser("sim", help=text, description=text, epilog=epilog,
-                              formatter_class=argparse.RawDescriptionHelpFormatter)
+    kwargs.setdefault("formatter_class", argparse.RawDescriptionHelpFormatter)
+    p = subparsers.add_parser("sim", help=text, description=text, **kwargs)
     p.add_argument("scenario", choices=SCENARIOS, metavar="SCENARIO", help=f"one of: {', '.join(SCENARIOS)}")
     p.add_argument("--arm", choices=("left", "right", "both"), default="left",
                    help="arm(s) to simulate; the right arm runs the mirror image of the left's scenario (default: "
                         "left; the scenario 'both' always runs both)")
-    p.add_argument("--payload", type=float, metavar="KG",
+    p.add_argument("--payload", type=_number, metavar="KG",
                    help="payload at the tool origin, kg >= 0 (default: 0.35 for hold and payload-step, 0 for line and "
                         "both; payload-step: the step the controller is not told of)")
     p.add_argument("--mode", choices=("computed-torque", "pd"), default="computed-torque",
                    help="control law (default computed-torque; docs/sim.md)")
     for name, unit in (("kp", "1/s^2 (pd: N*m/rad)"), ("kd", "1/s (pd: N*m*s/rad)"), ("ki", "1/s^3 (pd: N*m/(rad*s))")):
-        p.add_argument(f"--{name}", type=float, nargs="+", metavar="K",
+        p.add_argument(f"--{name}", type=_number, nargs="+", metavar="K",
                        help=f"{name}, one value for every joint or four, >= 0, {unit} (default: the controller's)")
     p.add_argument("--no-feedforward", action="store_true", help="turn the model feed-forward off")
     p.add_argument("--precision", choices=("double", "float"), default="double",
@@ -44,3 +56,4 @@ def add_parser(subparsers: Any, epilog: str | None = None) -> None:
     p.add_argument("--plot", metavar="FILE.png", help="write joint errors, torques and the tool path (PNG)")
     p.add_argument("--record", metavar="FILE.json", help="write the run as a joint trajectory (docs/sim.md)")
     p.set_defaults(func=_run)
+    return p

@@ -3,7 +3,7 @@
  *
  * GENERATED FILE -- do not edit. Regenerate with `derive all` (templates/c/ade_ctrl.c.j2).
  * Generator: derive 0.1.0 / codegen c-4
- * Model data sha256: c3988c34094467a24d8bdbca9296e3cb77f679cffbbabd4194c16bda0d0beb41
+ * Model data sha256: 61b2821a3999e6abcb9506d4d99c3c561fe2b8553d27afa49975aa5cd472b551
  *
  * The contract (law, references, statuses, hold) is stated in ade_arm.h ("Joint controller"); this
  * unit is built on the library's public functions only: ade_sensor_to_q / ade_sensor_to_torque,

@@ -289,9 +289,10 @@ ade_status ade_forward_dynamics(ade_arm arm, const ade_real q[4], const ade_real
  *   ade_inverse_dynamics(q_last, 0, 0, payload) + I; feed-forward off: the integral term alone),
  *   saturated; zero torque if no valid frame was ever read. A fault never makes the command non-finite.
  *
- * Cost (docs/sim.md): a joint-reference cycle is one ade_inverse_dynamics plus the sensor conversions; a
- * Cartesian cycle adds one tracking ade_ik and one ade_jacobian. Stack: ade_ctrl_step's frame plus
- * ade_ik's, measured by tests/test_ctrl_c.py. */
+ * Cost: a joint-reference cycle is one ade_inverse_dynamics plus the sensor conversions; a Cartesian cycle
+ * adds one tracking ade_ik and one ade_jacobian. On a Cortex-M4F in float (QEMU, tests/firmware/ctrl_fw.py;
+ * docs/sim.md): about 2.8k / 13k instructions per joint / Cartesian cycle at -Os (2.5k / 8.7k at -O2); stack
+ * of ade_ctrl_step, ade_ik included, measured 728 B (-Os) / 720 B (-O2) with libm. */
 
 /* ade_ctrl_config.mode */
 #define ADE_CTRL_COMPUTED_TORQUE 0

@@ -344,6 +344,33 @@ def test_random_inputs_never_give_a_bad_command(lib: nctrl.CtrlLib, arm: str) ->
             assert np.all(np.isfinite(arr(getattr(run.out, name)))), name
 
 
+def test_corrupted_state_is_refused(lib: nctrl.CtrlLib) -> None:
+    """A state with the right magic but garbage elsewhere (a memory fault, an uninitialised struct that
+    happens to hold the magic): ADE_E_ARG, nothing written; random bytes likewise never reach the law."""
+    q = np.array([0.1, 1.0, -0.2, 0.6])
+    f, r = frame(lib, "left", q), joint_ref(lib, q)
+    run = Run(lib, "left")
+    assert run.step(f, r) == OK
+    for field, value in (("fault", 7), ("arm", 2), ("primed", 3), ("have_ref", -1), ("cart_prev", 9)):
+        st = lib.types["State"].from_buffer_copy(bytes(run.st))
+        setattr(st, field, value)
+        assert lib.step(st, run.cfg, f, r, run.out) == E_ARG
+    for field in ("q", "qd", "q_ref", "qd_ref", "integ"):
+        st = lib.types["State"].from_buffer_copy(bytes(run.st))
+        getattr(st, field)[1] = float("nan")
+        before = bytes(run.out)
+        assert lib.step(st, run.cfg, f, r, run.out) == E_ARG and bytes(run.out) == before
+    rng = np.random.default_rng(3)
+    size = ctypes.sizeof(lib.types["State"])
+    for _ in range(500):
+        st = lib.types["State"].from_buffer_copy(rng.integers(0, 256, size, dtype=np.uint8).tobytes())
+        st.magic = 0x41444543
+        status = lib.step(st, run.cfg, f, r, run.out)
+        assert status in (OK, E_ARG, E_NONFINITE, E_LIMITS, E_UNREACHABLE)
+        if status != E_ARG:
+            assert np.all(np.isfinite(arr(run.out.tau))) and np.all(np.abs(arr(run.out.tau)) <= 30.0 + 1e-6)
+
+
 # ---- builds -----------------------------------------------------------------------------------------
 
 COMPILERS = [c for c in ("gcc", "clang") if shutil.which(c)]

@@ -268,7 +268,7 @@ ade_status ade_forward_dynamics(ade_arm arm, const ade_real q[4], const ade_real
  *   joint limit (ade_ik's solutions are within the limits by contract).
  *
  * Status of ade_ctrl_step:
- *   ADE_E_ARG: a NULL pointer, a state ade_ctrl_init did not set up, a configuration that
+ *   ADE_E_ARG: a NULL pointer, a state ade_ctrl_init did not set up (or corrupted since), a configuration that
  *     ade_ctrl_check_config refuses (any reason, a non-finite number included) or an unknown
  *     reference kind. NOTHING is written, neither out nor the state: the caller applies its own safe
  *     state (nothing was computed).
@@ -291,8 +291,8 @@ ade_status ade_forward_dynamics(ade_arm arm, const ade_real q[4], const ade_real
  *
  * Cost: a joint-reference cycle is one ade_inverse_dynamics plus the sensor conversions; a Cartesian cycle
  * adds one tracking ade_ik and one ade_jacobian. On a Cortex-M4F in float (QEMU, tests/firmware/ctrl_fw.py;
- * docs/sim.md): about 2.8k / 13k instructions per joint / Cartesian cycle at -Os (2.5k / 8.7k at -O2); stack
- * of ade_ctrl_step, ade_ik included, measured 728 B (-Os) / 720 B (-O2) with libm. */
+ * docs/sim.md): about 3.0k / 13k instructions per joint / Cartesian cycle at -Os (2.7k / 8.9k at -O2); stack
+ * of ade_ctrl_step, ade_ik included, measured 736 B (-Os and -O2) with libm. */
 
 /* ade_ctrl_config.mode */
 #define ADE_CTRL_COMPUTED_TORQUE 0

@@ -308,6 +308,18 @@ static CTRL_NOINLINE ade_status law(const ade_ctrl_state *st, const ade_ctrl_con
     return finite_n(tau, 4) ? ADE_OK : ADE_E_NONFINITE;
 }
 
+/* A state ade_ctrl_init set up and nothing corrupted since: the magic, the arm, a documented fault,
+ * flags 0 or 1, finite numbers. */
+static int state_ok(const ade_ctrl_state *st)
+{
+    return st->magic == CTRL_MAGIC && arm_ok(st->arm)
+           && (st->fault == (int)ADE_OK || st->fault == (int)ADE_E_NONFINITE || st->fault == (int)ADE_E_LIMITS
+               || st->fault == (int)ADE_E_UNREACHABLE)
+           && (st->primed == 0 || st->primed == 1) && (st->have_ref == 0 || st->have_ref == 1)
+           && (st->cart_prev == 0 || st->cart_prev == 1) && finite_n(st->q, 4) && finite_n(st->qd, 4)
+           && finite_n(st->q_ref, 4) && finite_n(st->qd_ref, 4) && finite_n(st->integ, 4);
+}
+
 ade_status ade_ctrl_step(ade_ctrl_state *st, const ade_ctrl_config *cfg, const ade_ctrl_sensors *in,
                          const ade_ctrl_ref *ref, ade_ctrl_output *out)
 {
@@ -315,8 +327,8 @@ ade_status ade_ctrl_step(ade_ctrl_state *st, const ade_ctrl_config *cfg, const a
     unsigned flags = 0u;
     int i, valid, arm;
     ade_status s = ADE_OK;
-    if (st == NULL || cfg == NULL || in == NULL || ref == NULL || out == NULL || st->magic != CTRL_MAGIC
-        || !arm_ok(st->arm) || (ref->kind != ADE_CTRL_REF_JOINT && ref->kind != ADE_CTRL_REF_CARTESIAN)
+    if (st == NULL || cfg == NULL || in == NULL || ref == NULL || out == NULL || !state_ok(st)
+        || (ref->kind != ADE_CTRL_REF_JOINT && ref->kind != ADE_CTRL_REF_CARTESIAN)
         || ade_ctrl_check_config((ade_arm)st->arm, cfg) != ADE_OK) {
         return ADE_E_ARG;
     }

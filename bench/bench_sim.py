@@ -4,7 +4,8 @@ the C controller in the loop, no rendering.
     .venv/bin/python bench/bench_sim.py [--rounds 7] [--precision double]
 
 Real-time factor = simulated time / wall time of the loop (model loading, plans and figures excluded),
-min and median over interleaved rounds. Rows: the hold (a joint reference: one inverse dynamics per cycle)
+median and best over interleaved rounds, and simulated time / CPU time of this process in the loop (what
+the loop costs, whatever else shares the machine: on a shared machine the wall-clock figure is lower). Rows: the hold (a joint reference: one inverse dynamics per cycle)
 and the line (a Cartesian reference: one tracking ade_ik more), each with the cycle in MuJoCo's control
 callback (what `derive sim` runs) and in the Python loop (what a controller other than the library's, or
 an emulated firmware, plugs into), and MuJoCo alone (mj_step with zero torque, the plant's share).
@@ -31,8 +32,8 @@ from derive.sim.plant import Plant  # noqa: E402
 from derive.sim.run import Settings, _library, _run, _where, configure  # noqa: E402
 
 
-def loop_rtf(scenario: str, arms: tuple[str, ...], which: str, precision: str) -> float:
-    """One run of ``scenario`` on ``arms``: simulated seconds per wall second of the loop."""
+def loop_rtf(scenario: str, arms: tuple[str, ...], which: str, precision: str) -> tuple[float, float]:
+    """One run of ``scenario`` on ``arms``: simulated seconds per wall second and per CPU second of the loop."""
     lib = _library(precision, None)
     plant = Plant(arms)
     left = sc.plan(scenario, sc.DEFAULT_PAYLOAD_KG[scenario], plant.dt, lambda q: _where(lib, "left", q))
@@ -40,13 +41,14 @@ def loop_rtf(scenario: str, arms: tuple[str, ...], which: str, precision: str) -
     plans = {a: left if a == "left" else sc.mirrored(left, signs, pmap) for a in arms}
     if which == "mujoco":
         plant.reset({a: pl.q0 for a, pl in plans.items()})
-        t0 = time.perf_counter()
+        c0, t0 = time.process_time(), time.perf_counter()
         mujoco.mj_step(plant.m, plant.d, left.n)
-        return left.n * plant.dt / (time.perf_counter() - t0)
+        wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+        return left.n * plant.dt / wall, left.n * plant.dt / max(cpu, 1e-9)
     configs = {a: configure(lib, a, Settings(), plans[a]) for a in arms}
     models = {a: plant.io[a].model for a in arms}
     trace, _, _ = _run(lib, plant, models, plans, configs, loop.run_native if which == "c" else loop.run)
-    return left.n * plant.dt / trace.wall_s
+    return left.n * plant.dt / trace.wall_s, left.n * plant.dt / max(trace.cpu_s, 1e-9)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -56,22 +58,24 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     cases = [(s, arms, which) for arms in (("left",), ("left", "right")) for s in ("hold", "line")
              for which in ("c", "python", "mujoco")]
-    results: dict[tuple, list[float]] = {c: [] for c in cases}
+    results: dict[tuple, list[tuple[float, float]]] = {c: [] for c in cases}
     for _ in range(args.rounds):  # interleaved: every case once per round
         for c in cases:
             results[c].append(loop_rtf(c[0], c[1], c[2], args.precision))
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     print(f"derive sim real-time factor ({args.precision} controller, 1 ms period, no rendering; {args.rounds} rounds, "
           f"load average {load:.1f} on {os.cpu_count()} cores)")
-    print("| arms | scenario | loop | real-time factor, median | min |")
-    print("| --- | --- | --- | ---: | ---: |")
+    print("| arms | scenario | loop | real-time factor (wall), median | best | per CPU second, median |")
+    print("| --- | --- | --- | ---: | ---: | ---: |")
     names = {"c": "C (control callback, derive sim)", "python": "Python (step(frame) per cycle)", "mujoco": "MuJoCo alone"}
     for c in cases:
-        v = results[c]
-        print(f"| {'one' if len(c[1]) == 1 else 'both'} | {c[0]} | {names[c[2]]} | {median(v):.0f}x | {min(v):.0f}x |")
-    one = median(results[("line", ("left",), "c")])
-    print(f"goal >= 100x real time for one arm: the line (the costlier cycle) runs at {one:.0f}x, "
-          f"the hold at {median(results[('hold', ('left',), 'c')]):.0f}x")
+        wall, cpu = [v[0] for v in results[c]], [v[1] for v in results[c]]
+        print(f"| {'one' if len(c[1]) == 1 else 'both'} | {c[0]} | {names[c[2]]} | {median(wall):.0f}x | {max(wall):.0f}x "
+              f"| {median(cpu):.0f}x |")
+    m = lambda k, i: median(v[i] for v in results[k])  # noqa: E731
+    line, hold = ("line", ("left",), "c"), ("hold", ("left",), "c")
+    print(f"goal >= 100x real time for one arm: line (the costlier cycle) {m(line, 0):.0f}x wall, {m(line, 1):.0f}x per "
+          f"CPU second; hold {m(hold, 0):.0f}x wall, {m(hold, 1):.0f}x per CPU second")
     return 0
 
 

@@ -53,10 +53,13 @@ class ArmTrace:
 
 @dataclass
 class Trace:
+    """One run: times t_k (s), per-arm records, the loop's wall-clock and CPU seconds (this process), events."""
+
     t: np.ndarray
     arms: dict[str, ArmTrace]
     wall_s: float
     events: list[Event] = field(default_factory=list)
+    cpu_s: float = float("nan")
 
 
 def run(plant: Plant, controllers: dict[str, Controller], n: int, events: list[Event] = ()) -> Trace:  # type: ignore[assignment]
@@ -75,7 +78,7 @@ def run(plant: Plant, controllers: dict[str, Controller], n: int, events: list[E
     sensordata = d.sensordata
     step = mujoco.mj_step
     pairs = list(enumerate(zip(io, ctl)))
-    t0 = time.perf_counter()
+    c0, t0 = time.process_time(), time.perf_counter()
     for k in range(n):
         if k in at:
             for e in at[k]:
@@ -89,14 +92,14 @@ def run(plant: Plant, controllers: dict[str, Controller], n: int, events: list[E
                 outs[i][k] = c.output_records[0]
         step(m, d)
         sens[k] = sensordata  # computed by this step's forward pass: the state at t_k
-    wall = time.perf_counter() - t0
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
     traces = {}
     for i, a in enumerate(arms):
         base = _sensor_base(m, a)
         traces[a] = ArmTrace(q=sens[:, base:base + 4].copy(), qd=sens[:, base + 4:base + 8].copy(),
                              tool=sens[:, base + 8:base + 11] - plant.io[a].base, tau=taus[i], status=status[i],
                              out=outs[i])
-    return Trace(t=np.arange(n) * plant.dt, arms=traces, wall_s=wall, events=list(events))
+    return Trace(t=np.arange(n) * plant.dt, arms=traces, wall_s=wall, events=list(events), cpu_s=cpu)
 
 
 def _sensor_base(m, arm: str) -> int:  # type: ignore[no-untyped-def]
@@ -179,7 +182,7 @@ def run_native(plant: Plant, controllers: dict, n: int, events: list[Event] = ()
             plant.set_payload(e.arm, e.payload_kg)
     so.ade_sim_bind(ctypes.addressof(ctx))
     mujoco.set_mjcb_control(so.ade_sim_control)
-    t0 = time.perf_counter()
+    c0, t0 = time.process_time(), time.perf_counter()
     try:
         start = 0
         for stop in [*at, n]:
@@ -192,7 +195,7 @@ def run_native(plant: Plant, controllers: dict, n: int, events: list[Event] = ()
     finally:
         mujoco.set_mjcb_control(None)
         so.ade_sim_bind(None)
-    wall = time.perf_counter() - t0
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
     if ctx.k != n:
         raise RuntimeError(f"the control callback ran {ctx.k} cycles of {n}")
     for i, a in enumerate(arms):
@@ -207,4 +210,4 @@ def run_native(plant: Plant, controllers: dict, n: int, events: list[Event] = ()
                              tool=sens[:, base + 8:base + 11] - plant.io[a].base, tau=taus[i], status=status[i],
                              out=outs[i])
     del keep
-    return Trace(t=np.arange(n) * plant.dt, arms=traces, wall_s=wall, events=list(events))
+    return Trace(t=np.arange(n) * plant.dt, arms=traces, wall_s=wall, events=list(events), cpu_s=cpu)

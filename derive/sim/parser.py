@@ -43,8 +43,9 @@ def add_parser(subparsers: Any, **kwargs: Any) -> argparse.ArgumentParser:
     p.add_argument("--mode", choices=("computed-torque", "pd"), default="computed-torque",
                    help="control law (default computed-torque; docs/sim.md)")
     for name, unit in (("kp", "1/s^2 (pd: N*m/rad)"), ("kd", "1/s (pd: N*m*s/rad)"), ("ki", "1/s^3 (pd: N*m/(rad*s))")):
+        default = "the controller's" + ("; hold: 0, no integral action" if name == "ki" else "")
         p.add_argument(f"--{name}", type=_number, nargs="+", metavar="K",
-                       help=f"{name}, one value for every joint or four, >= 0, {unit} (default: the controller's)")
+                       help=f"{name}, one value for every joint or four, >= 0, {unit} (default: {default})")
     p.add_argument("--no-feedforward", action="store_true", help="turn the model feed-forward off")
     p.add_argument("--precision", choices=("double", "float"), default="double",
                    help="the compiled-in library to run (float: the firmware's precision; default double)")

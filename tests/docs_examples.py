@@ -135,7 +135,8 @@ def output_matches(expected: tuple[str, ...], actual: str) -> bool:
             pattern.append(r"(?:.*\n)*?")
         else:
             pattern.append(".*?".join(re.escape(part) for part in line.rstrip().split("...")) + r"[ \t]*\n")
-    return re.fullmatch("".join(pattern), actual.rstrip() + "\n") is not None
+    text = actual.rstrip()
+    return re.fullmatch("".join(pattern), text + "\n" if text else "") is not None
 
 
 def environment(bin_dir: Path) -> dict[str, str]:
@@ -147,9 +148,10 @@ def environment(bin_dir: Path) -> dict[str, str]:
     return env
 
 
-def missing(example: Example) -> list[str]:
-    """The programs of the example's ``needs=`` that are not on PATH."""
-    return [p for p in example.needs if shutil.which(p) is None]
+def missing(example: Example, bin_dir: Path = Path(sys.executable).parent) -> list[str]:
+    """The programs of the example's ``needs=`` that are not on the PATH the example runs with."""
+    path = environment(bin_dir)["PATH"]
+    return [p for p in example.needs if shutil.which(p, path=path) is None]
 
 
 def run_shell(example: Example, cwd: Path, env: dict[str, str]) -> None:

@@ -905,6 +905,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     add_identify(sub, epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
     _add_move(sub)
+    from derive.sim.parser import add_parser as add_sim  # derive sim
+
+    add_sim(sub, epilog=EPILOG)
     return parser
 
 

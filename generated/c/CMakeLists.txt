@@ -25,7 +25,7 @@ option(ADE_ARM_INSTALL "install the library, its CMake package and ade_arm.pc" $
 
 include(GNUInstallDirs)
 
-add_library(ade_arm STATIC ade_arm.c ade_sensors.c ade_dynamics.c ade_traj.c ade_arm.h)
+add_library(ade_arm STATIC ade_arm.c ade_sensors.c ade_dynamics.c ade_traj.c ade_ctrl.c ade_arm.h)
 add_library(ade_arm::ade_arm ALIAS ade_arm)
 target_include_directories(ade_arm PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>

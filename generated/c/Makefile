@@ -12,7 +12,7 @@ AR      ?= ar
 CFLAGS  ?= -O2
 WARN     = -std=c99 -Wall -Wextra -Wpedantic -Wconversion -Wdouble-promotion -Wshadow
 DEFS     = $(if $(SINGLE),-DADE_SINGLE_PRECISION,)
-SOURCES  = ade_arm.c ade_sensors.c ade_dynamics.c ade_traj.c
+SOURCES  = ade_arm.c ade_sensors.c ade_dynamics.c ade_traj.c ade_ctrl.c
 OBJECTS  = $(SOURCES:.c=.o)
 FLAGS_FILE = .ade_build_flags
 # What the objects depend on besides their sources, as one line (single quotes escaped for the shell).

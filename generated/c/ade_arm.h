@@ -304,6 +304,175 @@ ade_status ade_traj_plan(const ade_traj_limits *lim, const ade_real q0[4], const
  * that was not written by ade_traj_plan and gives a non-finite state); outputs untouched on error. */
 ade_status ade_traj_sample(const ade_traj *traj, ade_real t, ade_real q[4], ade_real qd[4], ade_real qdd[4]);
 
+/* ---- Joint controller, one call per control cycle (ade_ctrl.c; docs/sim.md) ----
+ *
+ * Each cycle the firmware calls ade_ctrl_step once, with the raw sensor frame it has just read, the
+ * reference of this cycle (from any trajectory generator: a joint state, or a tool-origin point), the
+ * configuration (gains, limits, period) and the controller's state, which the caller owns and which
+ * ade_ctrl_init sets up. It returns the joint torque commands (N*m, the library's holding-torque sign:
+ * what each motor applies about its joint axis) and a status. No heap, no global state: one state per
+ * arm, any number of arms.
+ *
+ *     ade_ctrl_config cfg;  ade_ctrl_state st;  ade_ctrl_sensors in;  ade_ctrl_ref ref;  ade_ctrl_output out;
+ *     ade_ctrl_default_config(ADE_LEFT, ADE_CTRL_COMPUTED_TORQUE, &cfg);   (then adjust gains, payload)
+ *     ade_ctrl_init(ADE_LEFT, &st);
+ *     every period:  read in;  set ref;  s = ade_ctrl_step(&st, &cfg, &in, &ref, &out);
+ *                    s == ADE_E_ARG ? apply your safe state (nothing was computed) : apply out.tau
+ *
+ * Control law, per joint, e = q_ref - q, ed = qd_ref - qd (q from the position sensors, qd estimated):
+ *   ADE_CTRL_COMPUTED_TORQUE: v = qdd_ref + kp e + kd ed + I,  tau = ade_inverse_dynamics(q, qd, v, payload)
+ *     = M(q) v + C(q, qd) qd + g(q) (the payload included); kp 1/s^2, kd 1/s, ki 1/s^3, I rad/s^2.
+ *     Feed-forward off: tau = ade_mass_matrix(q) v (no gravity, Coriolis or payload).
+ *   ADE_CTRL_PD: tau = ade_inverse_dynamics(q, qd_ref, qdd_ref, payload) + kp e + kd ed + I (at rest: the
+ *     gravity and payload holding torque); kp N*m/rad, kd N*m*s/rad, ki N*m/(rad*s), I N*m.
+ *     Feed-forward off: tau = kp e + kd ed + I.
+ *   I: integral action, I += ki e period after each cycle, |I| <= i_max; not integrated on a cycle where a
+ *     torque saturates (no windup past the torque limits: the joints are coupled through M, so every joint's
+ *     term holds), nor while a fault holds. It removes a constant unmodelled load (an unannounced payload)
+ *     in the steady state.
+ *   Torque saturation: |tau_i| <= tau_max_i <= the named effort limit ADE_<ARM>_Qi_EFFORT_MAX.
+ *   qd: the backward difference of q over the period, low-pass filtered by qd_alpha (1: no filter).
+ *
+ * References (ade_ctrl_ref.kind):
+ *   ADE_CTRL_REF_JOINT: q (rad), qd (rad/s), qdd (rad/s^2) given by the caller.
+ *   ADE_CTRL_REF_CARTESIAN: p, the tool origin (m, base frame), and pd its velocity (m/s; 0 for a set
+ *     point). q_ref = ade_ik(p) seeded with the previous cycle's q_ref (its tracking path: the in-limit
+ *     solution closest to the seed); qd_ref = Jv^T (Jv Jv^T + ADE_CTRL_DAMPING_M2 I)^-1 pd, the
+ *     minimum-norm joint velocity that the tracking path follows (Jv: ade_jacobian's linear rows);
+ *     qdd_ref = the backward difference of qd_ref (0 on the first Cartesian cycle).
+ *   Joint limits: q_ref is clamped into [ADE_<ARM>_Qi_MIN, _MAX] (ADE_CTRL_F_REF_CLAMPED), and at a limit
+ *   qd_ref and qdd_ref are zeroed where they point outwards: the controller never commands motion past a
+ *   joint limit (ade_ik's solutions are within the limits by contract).
+ *
+ * Status of ade_ctrl_step:
+ *   ADE_E_ARG: a NULL pointer, a state ade_ctrl_init did not set up (or corrupted since), a configuration that
+ *     ade_ctrl_check_config refuses (any reason, a non-finite number included) or an unknown
+ *     reference kind. NOTHING is written, neither out nor the state: the caller applies its own safe
+ *     state (nothing was computed).
+ *   Every other status writes out with a finite, saturated command and advances the state:
+ *   ADE_OK: tracking.
+ *   ADE_E_NONFINITE: a NaN/Inf sensor value or reference (or a command that would overflow);
+ *   ADE_E_LIMITS: a position sensor reads beyond a joint limit by more than sensor_margin_rad;
+ *   ADE_E_UNREACHABLE: ade_ik finds no in-limit solution for the Cartesian reference.
+ *   These faults LATCH: every later cycle returns the first fault's status and commands the hold,
+ *   until ade_ctrl_init (re-initialise to resume from the current pose).
+ * Hold (ADE_CTRL_F_HOLDING): the reference becomes the hold pose, with zero velocity and acceleration:
+ *   the last reference accepted before the fault (so the arm stays where the last reachable reference
+ *   put it), or, when there was none, the first valid measured pose. With a valid sensor frame the law
+ *   above holds that pose (feedback, damping, the feed-forward as configured); the integral term keeps
+ *   its value and stops integrating. On a cycle whose sensor frame is invalid (ADE_CTRL_F_OPEN_LOOP) no
+ *   feedback is possible: tau = the feed-forward at the last valid measured pose, at rest, plus the
+ *   integral term (COMPUTED_TORQUE: ade_inverse_dynamics(q_last, 0, I, payload); PD:
+ *   ade_inverse_dynamics(q_last, 0, 0, payload) + I; feed-forward off: the integral term alone),
+ *   saturated; zero torque if no valid frame was ever read. A fault never makes the command non-finite.
+ *
+ * Cost: a joint-reference cycle is one ade_inverse_dynamics plus the sensor conversions; a Cartesian cycle
+ * adds one tracking ade_ik and one ade_jacobian. On a Cortex-M4F in float (QEMU, tests/firmware/ctrl_fw.py;
+ * docs/sim.md): about 3.0k / 13k instructions per joint / Cartesian cycle at -Os (2.7k / 8.9k at -O2); stack
+ * of ade_ctrl_step, ade_ik included, measured 736 B (-Os and -O2) with libm. */
+
+/* ade_ctrl_config.mode */
+#define ADE_CTRL_COMPUTED_TORQUE 0
+#define ADE_CTRL_PD 1
+/* ade_ctrl_ref.kind */
+#define ADE_CTRL_REF_JOINT 0
+#define ADE_CTRL_REF_CARTESIAN 1
+/* ade_ctrl_output.flags */
+#define ADE_CTRL_F_SATURATED 0x01u       /* a torque was clipped at tau_max this cycle */
+#define ADE_CTRL_F_REF_CLAMPED 0x02u     /* the joint reference was clamped into the joint limits */
+#define ADE_CTRL_F_HOLDING 0x04u         /* a fault is latched: the hold command */
+#define ADE_CTRL_F_OPEN_LOOP 0x08u       /* this cycle's sensor frame was invalid: open-loop hold */
+#define ADE_CTRL_F_INTEGRATOR_HELD 0x10u /* the integral terms were not integrated (saturation, hold) */
+/* Natural frequency of the default gains (rad/s): the error's three poles at -ADE_CTRL_OMEGA. */
+#define ADE_CTRL_OMEGA ADE_REAL(20.0)
+/* Damping of the Cartesian reference's velocity map (m^2): Jv Jv^T + ADE_CTRL_DAMPING_M2 I stays
+ * invertible at a singularity (and its Cholesky pivots are kept >= it); away from one it changes qd_ref by
+ * a relative ADE_CTRL_DAMPING_M2 / sigma_min(Jv)^2. Float: above the rounding of Jv Jv^T's entries. */
+#ifdef ADE_SINGLE_PRECISION
+#define ADE_CTRL_DAMPING_M2 1e-6f
+#else
+#define ADE_CTRL_DAMPING_M2 1e-9
+#endif
+
+/* One frame of the arm's sensors, raw: position sensors in rad in the sensor's own sign (converted by
+ * ade_sensor_to_q) and torque sensors in their units (ade_sensor_to_torque). */
+typedef struct {
+    ade_real position_rad[4];
+    ade_real torque_raw[4];
+} ade_ctrl_sensors;
+
+/* The reference of one cycle (see "References" above); the fields of the other kind are ignored. */
+typedef struct {
+    int kind;          /* ADE_CTRL_REF_JOINT or ADE_CTRL_REF_CARTESIAN */
+    ade_real q[4];     /* JOINT: rad */
+    ade_real qd[4];    /* JOINT: rad/s */
+    ade_real qdd[4];   /* JOINT: rad/s^2 */
+    ade_real p[3];     /* CARTESIAN: tool origin, m, base frame */
+    ade_real pd[3];    /* CARTESIAN: its velocity, m/s */
+} ade_ctrl_ref;
+
+/* Gains and limits; ade_ctrl_default_config fills it, the caller may change it between cycles. */
+typedef struct {
+    int mode;                    /* ADE_CTRL_COMPUTED_TORQUE or ADE_CTRL_PD */
+    int feedforward;             /* 1: the model terms of the law; 0: off (for comparison) */
+    ade_real kp[4], kd[4], ki[4]; /* >= 0, in the mode's units (see the law) */
+    ade_real i_max[4];           /* >= 0: bound of the integral term, the mode's units (rad/s^2 or N*m) */
+    ade_real tau_max[4];         /* N*m, 0 < tau_max_i <= ADE_<ARM>_Qi_EFFORT_MAX */
+    ade_real payload_kg;         /* the payload the feed-forward assumes (kg, the dynamics' range) */
+    ade_real period_s;           /* control period, 0 < period_s <= 1 (default 1e-3) */
+    ade_real qd_alpha;           /* velocity filter weight, 0 < qd_alpha <= 1 (1: plain difference) */
+    ade_real sensor_margin_rad;  /* >= 0: how far beyond a joint limit a position reading may be */
+} ade_ctrl_config;
+
+/* The controller's state, owned by the caller, set up by ade_ctrl_init; do not change its fields. */
+typedef struct {
+    unsigned magic;      /* set by ade_ctrl_init */
+    int arm;
+    int fault;           /* the latched ade_status, ADE_OK when none */
+    int primed;          /* a valid sensor frame was read */
+    int have_ref;        /* q_ref holds an accepted reference (or the hold pose) */
+    int cart_prev;       /* the previous cycle's reference was Cartesian (qd_ref valid for qdd_ref) */
+    unsigned stale;      /* invalid frames since the last valid one */
+    unsigned long cycles;
+    ade_real q[4];       /* last valid measured q (rad) */
+    ade_real qd[4];      /* velocity estimate (rad/s) */
+    ade_real q_ref[4];   /* last accepted reference: the next ade_ik seed, the hold pose on a fault */
+    ade_real qd_ref[4];  /* last qd_ref */
+    ade_real integ[4];   /* integral term I */
+} ade_ctrl_state;
+
+/* What one cycle computed. */
+typedef struct {
+    ade_real tau[4];        /* joint torque commands, N*m, |tau_i| <= tau_max_i: apply these */
+    ade_real q[4];          /* measured q (rad; the last valid one on an invalid frame) */
+    ade_real qd[4];         /* estimated qd (rad/s) */
+    ade_real q_ref[4];      /* the joint reference used (rad): clamped, ade_ik's solution, or the hold pose */
+    ade_real qd_ref[4];     /* rad/s */
+    ade_real tau_sensor[4]; /* the torque sensors as holding torque (N*m; 0 on an invalid frame) */
+    ade_real integral[4];   /* the integral term I after this cycle (the mode's units) */
+    ade_real ik_err_m;      /* Cartesian reference: ade_ik's position error (m); 0 otherwise */
+    unsigned flags;         /* ADE_CTRL_F_* */
+} ade_ctrl_output;
+
+/* cfg = the defaults for arm and mode (ADE_CTRL_COMPUTED_TORQUE or ADE_CTRL_PD): feed-forward on,
+ * period 1 ms, tau_max = the named effort limits, payload 0, no velocity filter, sensor margin 0.1 rad,
+ * and gains placing the error's poles at -ADE_CTRL_OMEGA (triple: kp = 3 w^2, kd = 3 w, ki = w^3 in
+ * computed torque; PD: the same times a nominal inertia per joint, docs/sim.md).
+ * Returns ADE_OK, ADE_E_ARG (NULL, unknown arm or mode; cfg untouched). */
+ade_status ade_ctrl_default_config(ade_arm arm, int mode, ade_ctrl_config *cfg);
+
+/* ADE_OK if cfg is valid for arm (the ranges in ade_ctrl_config); ADE_E_NONFINITE for a NaN/Inf
+ * number; ADE_E_ARG for anything else (NULL, unknown arm, mode or feedforward, a number out of range). */
+ade_status ade_ctrl_check_config(ade_arm arm, const ade_ctrl_config *cfg);
+
+/* Sets up st for arm: no fault, no sample yet, integral 0; the first valid frame seeds the velocity
+ * estimate (0) and the first Cartesian reference's ade_ik (the measured pose). Also clears a latched
+ * fault. Returns ADE_OK, ADE_E_ARG (NULL, unknown arm; st untouched). */
+ade_status ade_ctrl_init(ade_arm arm, ade_ctrl_state *st);
+
+/* One control cycle (see above). Returns the status; out and st written unless ADE_E_ARG. */
+ade_status ade_ctrl_step(ade_ctrl_state *st, const ade_ctrl_config *cfg, const ade_ctrl_sensors *in,
+                         const ade_ctrl_ref *ref, ade_ctrl_output *out);
 #ifdef __cplusplus
 }
 #endif

@@ -19,7 +19,12 @@ COMPILERS = [c for c in ("gcc", "clang") if shutil.which(c)]
 PRECISION_FLAGS = {"double": [], "float": ["-DADE_SINGLE_PRECISION"]}
 LIBM = {"sin", "cos", "sincos", "atan2", "acos", "sqrt", "fabs", "sinf", "cosf", "sincosf", "atan2f", "acosf",
         "sqrtf", "fabsf",
-        "floor", "floorf", "fmod", "fmodf"}  # the angle reduction before sin/cos (wrap_angle)
+        "floor", "floorf", "fmod", "fmodf",  # the angle reduction before sin/cos (wrap_angle)
+        "cbrt", "cbrtf"}  # ade_traj: the jerk-limited profile's cube roots
+
+FREESTANDING = {"memcpy", "memset", "memmove", "memcmp"}
+#: The public functions ade_arm.h declares: what one unit may take from another.
+PUBLIC = set(re.findall(r"^ade_\w+ (ade_\w+)\(", (GENERATED_C / "ade_arm.h").read_text(), re.M))
 
 #: Exercises every function, including the error paths, for the sanitizer run.
 PROGRAM = r"""
@@ -70,9 +75,12 @@ def test_compiles_warning_free(cc: str, precision: str, opt: str, tmp_path: Path
         obj = tmp_path / f"{unit.stem}.o"
         _cc([cc, opt, *WARNINGS, *PRECISION_FLAGS[precision], "-c", str(unit), "-o", str(obj)])
         undefined = set(_cc(["nm", "-u", str(obj)]).stdout.split()) - {"U"}
-        assert undefined <= LIBM, f"{unit.name}: undefined symbols beyond libm: {sorted(undefined - LIBM)}"
+        # a unit may call the library's other units (ade_ctrl.c does), and the compiler may emit calls to
+        # the four functions a freestanding C implementation must provide (GCC's rule) for struct copies
+        beyond = undefined - LIBM - PUBLIC - FREESTANDING
+        assert not beyond, f"{unit.name}: undefined symbols beyond libm and ade_arm.h: {sorted(beyond)}"
         if precision == "float":
-            assert not undefined & {"sin", "cos", "sincos", "atan2", "acos", "sqrt", "fabs"}, f"double math in the float {unit.name}"
+            assert not undefined & {"sin", "cos", "sincos", "atan2", "acos", "sqrt", "fabs", "cbrt"}, f"double math in the float {unit.name}"
 
 
 SANITIZE = ["-fsanitize=address,undefined"]

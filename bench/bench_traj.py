@@ -250,9 +250,13 @@ def main(argv: list[str] | None = None) -> int:
                 rk = np.array(times[k, "ruckig", what]) - np.median(times[k, "ruckig_overhead", what])
                 io = ir_ours.get(k, {}).get(what)
                 ir = ir_rk.get(k, {}).get(what)
+                # on a loaded machine the overhead's median can exceed the call's: no timing is then
+                # given (a negative time is noise, not a measurement); the instruction counts stand
+                timed = np.median(rk) > 0
                 print(f"| {k} {what} | {o.min():.0f} / {np.median(o):.0f} | {io:,.0f} |" if io is not None else f"| {k} {what} | {o.min():.0f} / {np.median(o):.0f} | - |",
-                      f"{rk.min():.0f} / {np.median(rk):.0f} |", f"{ir:,.0f} |" if ir is not None else "- |",
-                      f"{np.median(rk) / np.median(o):.1f} |")
+                      f"{rk.min():.0f} / {np.median(rk):.0f} |" if timed else "below the timing noise |",
+                      f"{ir:,.0f} |" if ir is not None else "- |",
+                      f"{np.median(rk) / np.median(o):.1f} |" if timed else "- |")
         over = {w: np.median(times["rest", "ruckig_overhead", w]) for w in ("plan", "sample")}
         print()
         cg = ir_rk.get("rest", {})

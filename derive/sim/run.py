@@ -47,6 +47,8 @@ class Settings:
     precision: str = "double"
     model_path: str | None = None
     loop: str = "c"  # "c": the cycle in MuJoCo's control callback (derive.sim.loop.run_native); "python": loop.run
+    pil: str | None = None  # "-Os" / "-O2": the firmware image on the emulated M4F (derive.sim.pil), float
+    cycles: int | None = None  # run this many cycles (the plan cut, or held at its last reference); None: the plan's
 
 
 @dataclass
@@ -62,6 +64,7 @@ class Result:
     tool_ref: dict[str, np.ndarray] = field(default_factory=dict)  # the tool origin's reference per cycle (m)
     extra: dict[str, Any] = field(default_factory=dict)
     without_feedforward: "Result | None" = None
+    pil: Any = None  # derive.sim.pil.PilInfo of a --pil run
 
 
 def arms_of(scenario: str, arm: str) -> tuple[str, ...]:
@@ -96,17 +99,30 @@ def simulate(scenario: str, arm: str = "left", settings: Settings | None = None)
     payload = sc.DEFAULT_PAYLOAD_KG[scenario] if settings.payload_kg is None else float(settings.payload_kg)
     if not math.isfinite(payload) or payload < 0:
         raise ValueError(f"--payload must be a finite mass >= 0 kg, got {payload!r}")
+    if settings.pil is not None:
+        if settings.precision != "float":
+            raise ValueError("--pil runs the float firmware: --precision double does not apply")
+        if settings.model_path is not None:
+            raise ValueError("--pil runs the firmware of the shipped model (generated/c): --model does not apply")
+        from derive.sim import pil
+
+        pil.require()
     lib = _library(settings.precision, settings.model_path)
     plant = Plant(arms, settings.model_path)
     models = {a: load_model(a, settings.model_path) for a in arms}
     left = sc.plan(scenario, payload, plant.dt, lambda q: _where(lib, "left", q))
     signs, pmap = sc.mirror(settings.model_path)
+    if settings.cycles is not None:
+        left = sc.resized(left, settings.cycles)
     plans = {a: left if a == "left" else sc.mirrored(left, signs, pmap) for a in arms}
     configs = {a: configure(lib, a, settings, plans[a]) for a in arms}
     if settings.loop not in ("c", "python"):
         raise ValueError(f"loop must be 'c' or 'python', got {settings.loop!r}")
-    result = _run(lib, plant, models, plans, configs, run_native if settings.loop == "c" else run)
-    out = Result(scenario, arms, settings, payload, plans, configs, result[0], result[1], result[2])
+    if settings.pil is not None:
+        result, info = _run_pil(lib, plant, models, plans, configs, settings.pil)
+    else:
+        result, info = _run(lib, plant, models, plans, configs, run_native if settings.loop == "c" else run), None
+    out = Result(scenario, arms, settings, payload, plans, configs, result[0], result[1], result[2], pil=info)
     if len(arms) == 2:
         q_l, q_r = out.trace.arms["left"].q, out.trace.arms["right"].q
         out.extra["mirror_error_rad"] = float(np.abs(q_r - signs * q_l).max())
@@ -123,16 +139,43 @@ def _where(lib: nctrl.CtrlLib, arm: str, q: np.ndarray) -> np.ndarray:
     return t[:, :3, 3] if np.ndim(q) == 2 else t[0, :3, 3]
 
 
-def _run(lib: nctrl.CtrlLib, plant: Plant, models, plans, configs, loop) -> tuple[Trace, dict, dict]:  # type: ignore[no-untyped-def]
+def _references(lib: nctrl.CtrlLib, pl: sc.Plan):  # type: ignore[no-untyped-def]
+    """The plan's references as a ctypes array of ade_ctrl_ref, one per cycle."""
+    refs = lib.references(pl.n)
+    if pl.kind == "joint":
+        nctrl.fill_joint(refs, pl.q, pl.qd, pl.qdd)
+    else:
+        nctrl.fill_cartesian(refs, pl.p, pl.pd)
+    return refs
+
+
+def _run_pil(lib: nctrl.CtrlLib, plant: Plant, models, plans, configs, opt: str):  # type: ignore[no-untyped-def]
+    """:func:`_run` with each arm's controller on its own emulated board (derive.sim.pil), the Python loop
+    in lockstep; returns (the _run tuple, the PilInfo)."""
+    from contextlib import ExitStack
+
+    from derive.sim import pil
+
+    image = pil.build(opt)
+    info = pil.PilInfo(image)
+    with ExitStack() as stack:
+        boards = {a: stack.enter_context(pil.Board(image)) for a in plans}
+        make = lambda a: pil.FirmwareController(boards[a], lib, a, configs[a])  # noqa: E731
+        result = _run(lib, plant, models, plans, configs, run, make)
+        for a, b in boards.items():
+            c = result[3][a]
+            info.reports[a] = c.finish()
+            info.cycles[a] = c.cycles
+            info.logs[a] = bytes(b.log)
+    info.wall_s = result[0].wall_s
+    return result[:3], info
+
+
+def _run(lib: nctrl.CtrlLib, plant: Plant, models, plans, configs, loop, make=None):  # type: ignore[no-untyped-def]
     controllers, events = {}, []
     for a, pl in plans.items():
-        refs = lib.references(pl.n)
-        if pl.kind == "joint":
-            nctrl.fill_joint(refs, pl.q, pl.qd, pl.qdd)
-        else:
-            nctrl.fill_cartesian(refs, pl.p, pl.pd)
-        c = nctrl.Controller(lib, a, configs[a])
-        c.set_references(refs)
+        c = nctrl.Controller(lib, a, configs[a]) if make is None else make(a)
+        c.set_references(_references(lib, pl))
         controllers[a] = c
         events += [Event(k, a, kg) for k, kg in pl.plant_payload]
     plant.reset({a: pl.q0 for a, pl in plans.items()})
@@ -140,7 +183,7 @@ def _run(lib: nctrl.CtrlLib, plant: Plant, models, plans, configs, loop) -> tupl
     trace = loop(plant, controllers, n, events)
     tool_ref = {a: pl.p if pl.kind == "cartesian" else _where(lib, a, pl.q) for a, pl in plans.items()}
     figs = {a: figures(trace, a, plans[a], tool_ref[a], models[a], configs[a], plant.dt) for a in plans}
-    return trace, figs, tool_ref
+    return (trace, figs, tool_ref) if make is None else (trace, figs, tool_ref, controllers)
 
 
 def _fig(x: float) -> float:

@@ -87,6 +87,27 @@ def plan(name: str, payload_kg: float, dt: float, where) -> Plan:  # type: ignor
     return Plan(name, n, q0, "cartesian", p=p, pd=pd, plant_payload=((0, payload_kg),), told_payload_kg=payload_kg)
 
 
+def resized(pl: Plan, n: int) -> Plan:
+    """The plan cut to its first ``n`` cycles, or extended by holding its last reference (a shortened or
+    lengthened run of the same scenario: its events after cycle n are dropped)."""
+    if n < 1:
+        raise ValueError(f"a run needs at least one cycle, got {n}")
+    f = lambda a: None if a is None else np.concatenate([a[:n], np.repeat(a[-1:], max(0, n - len(a)), axis=0)])  # noqa: E731
+    qd = None if pl.qd is None else f(pl.qd)
+    if qd is not None and n > pl.n:
+        qd[pl.n:] = 0.0
+    pd = None if pl.pd is None else f(pl.pd)
+    if pd is not None and n > pl.n:
+        pd[pl.n:] = 0.0
+    qdd = None if pl.qdd is None else f(pl.qdd)
+    if qdd is not None and n > pl.n:
+        qdd[pl.n:] = 0.0
+    step = pl.step_k if pl.step_k is not None and pl.step_k < n else None
+    return Plan(pl.name, n, pl.q0, pl.kind, q=f(pl.q), qd=qd, qdd=qdd, p=f(pl.p), pd=pd,
+                plant_payload=tuple(e for e in pl.plant_payload if e[0] < n), told_payload_kg=pl.told_payload_kg,
+                integral=pl.integral, step_k=step)
+
+
 def mirror(model_path: str | None = None) -> tuple[np.ndarray, np.ndarray]:
     """(S, P): the joint signs (right q = S left q) and the base-frame point map (a diagonal of +-1) of the
     sagittal mirror of the model file's two DH tables (derive.symbolic.mirror, NumPy route)."""

@@ -11,6 +11,7 @@ import importlib.util
 import math
 from pathlib import Path
 
+MIN_CYCLES, MAX_CYCLES = 10, 100_000
 EXTRA_HINT = "derive sim needs MuJoCo: install the sim extra (pip install 'derive-ade[sim]')"
 
 
@@ -85,14 +86,28 @@ def run(args: argparse.Namespace) -> int:
         raise ValueError("--plot and --record name the same file")
     if args.payload is not None and not 0.0 <= args.payload <= MAX_PAYLOAD_KG:
         raise ValueError(f"--payload must be a mass in [0, {MAX_PAYLOAD_KG:g}] kg, got {args.payload!r}")
+    if args.fw_opt is not None and not args.pil:
+        raise ValueError("--fw-opt applies to --pil runs only")
+    if args.cycles is not None and not MIN_CYCLES <= args.cycles <= MAX_CYCLES:
+        raise ValueError(f"--cycles must be in [{MIN_CYCLES}, {MAX_CYCLES}], got {args.cycles}")
+    if args.pil and args.precision == "double":
+        raise ValueError("--pil runs the float firmware: --precision double does not apply")
+    if args.pil and args.model is not None:
+        raise ValueError("--pil runs the firmware of the shipped model (generated/c): --model does not apply")
+    precision = args.precision or ("float" if args.pil else "double")
     g = gains(args)
+    if args.pil:
+        from derive.sim import pil
+
+        pil.require()
     from derive.sim import report
     from derive.sim.run import Settings, _library, arms_of, simulate
 
     settings = Settings(payload_kg=args.payload, mode=args.mode, gains=g, feedforward=not args.no_feedforward,
-                        precision=args.precision, model_path=args.model)
+                        precision=precision, model_path=args.model, cycles=args.cycles,
+                        pil=None if not args.pil else f"-{args.fw_opt or 'Os'}")
     if any(v is not None for v in g.values()):
-        lib = _library(args.precision, args.model)
+        lib = _library(precision, args.model)
         cfg = lib.default_config(arms_of(args.scenario, args.arm)[0], args.mode)
         final = {k: (g[k] if g[k] is not None else list(getattr(cfg, k))) for k in ("kp", "kd", "ki")}
         if args.scenario == "hold" and g["ki"] is None:
@@ -128,6 +143,16 @@ def _print_text(result, timing: bool) -> None:  # type: ignore[no-untyped-def]
                 rec = "never" if f["recovery_s"] is None else f"{f['recovery_s']:g} s"
                 line += f"; back within 1 mrad after the step: {rec}"
             print(line)
+    if result.pil is not None:
+        s = result.pil.summary()
+        print(f"  firmware in the loop: Cortex-M4F (QEMU mps2-an386, -icount), {s['opt']}, image .text "
+              f"{s['image']['text']} B, .data {s['image']['data']} B, .bss {s['image']['bss']} B")
+        for a, v in s["arms"].items():
+            c, io = v["instructions_per_cycle"], v["instructions_with_byte_io"]
+            rejected = sum(n for k, n in v["frames"].items() if k != "ok")
+            print(f"    {a}: instructions per cycle mean {c['mean']:,}, max {c['max']:,} (with the byte I/O "
+                  f"{io['mean']:,}, {io['max']:,}); stack {v['stack_bytes']} B; {v['frames']['ok']} frames accepted, "
+                  f"{rejected} not")
     if "mirror_error_rad" in result.extra:
         print(f"  right arm vs the mirrored left: {result.extra['mirror_error_rad']:.3g} rad at most")
     if timing:

@@ -47,8 +47,17 @@ def add_parser(subparsers: Any, **kwargs: Any) -> argparse.ArgumentParser:
         p.add_argument(f"--{name}", type=_number, nargs="+", metavar="K",
                        help=f"{name}, one value for every joint or four, >= 0, {unit} (default: {default})")
     p.add_argument("--no-feedforward", action="store_true", help="turn the model feed-forward off")
-    p.add_argument("--precision", choices=("double", "float"), default="double",
-                   help="the compiled-in library to run (float: the firmware's precision; default double)")
+    p.add_argument("--precision", choices=("double", "float"), default=None,
+                   help="the compiled-in library to run (float: the firmware's precision; default double, "
+                        "float with --pil)")
+    p.add_argument("--pil", action="store_true",
+                   help="firmware in the loop: the controller's firmware image (examples/firmware/pil, float) on an "
+                        "emulated Cortex-M4F (QEMU mps2-an386, -icount) in lockstep over its UART; needs a checkout, "
+                        "arm-none-eabi-gcc with newlib and qemu-system-arm (docs/pil.md)")
+    p.add_argument("--fw-opt", choices=("Os", "O2"), default=None,
+                   help="with --pil: the image's optimisation, -Os (default) or -O2")
+    p.add_argument("--cycles", type=int, metavar="N",
+                   help="run N control cycles (10 to 100000): the scenario cut short, or held at its last reference")
     p.add_argument("--model", metavar="FILE", help="model file instead of the shipped one (the MJCF and the C "
                    "controller are generated from it, and the C built now: needs a C compiler)")
     p.add_argument("--json", action="store_true", help="the figures as JSON")

@@ -283,6 +283,8 @@ class Board:
         """End the session: the board's report (stack bytes, frames per link code, last cycle's ticks)."""
         self.send(b"E", b"")
         kind, payload = self.receive()
+        while kind == b"C" and not self.lockstep:  # a free-running board's link-lost commands still in flight
+            kind, payload = self.receive()
         if kind != b"R":
             raise RuntimeError(f"the board answered {kind!r} to the end of the session")
         v = struct.unpack("<12I", payload)

@@ -20,7 +20,7 @@ RECORD_DECIMALS = 9
 
 def _controller(result: Result) -> dict[str, Any]:
     cfg = result.configs[result.arms[0]]
-    return {"mode": result.settings.mode, "precision": result.settings.precision, "loop": result.settings.loop,
+    return {"mode": result.settings.mode, "precision": result.settings.precision, "loop": "pil" if result.settings.pil else result.settings.loop,
             "feedforward": bool(cfg.feedforward), "payload_kg": _fig(cfg.payload_kg), "period_s": _fig(cfg.period_s),
             **{k: [_fig(v) for v in getattr(cfg, k)] for k in ("kp", "kd", "ki", "i_max", "tau_max")}}
 
@@ -37,6 +37,8 @@ def summary(result: Result, timing: bool = True) -> dict[str, Any]:
         out["mirror_error_rad"] = _fig(result.extra["mirror_error_rad"])
     if result.without_feedforward is not None:
         out["without_feedforward"] = {"figures": result.without_feedforward.figures}
+    if result.pil is not None:
+        out["pil"] = result.pil.summary()  # instruction counts: deterministic under -icount
     if timing:
         wall = result.trace.wall_s + (result.without_feedforward.trace.wall_s if result.without_feedforward else 0.0)
         sim = n * dt * (2 if result.without_feedforward else 1)

@@ -101,7 +101,7 @@ def test_instruction_budget_at_Os(pil_runs, scenario: str, kind: str, budget: in
     for a in r.arms:
         cyc, step = r.pil.instructions(a), r.pil.instructions(a, "step")
         assert np.all(np.isfinite(cyc)) and len(cyc) == SHORT[scenario]
-        assert np.all(step < cyc) and np.all(cyc < r.pil.instructions(a, "awake"))
+        assert np.all(step < cyc)
         assert cyc.max() <= budget, (kind, cyc.max())
 
 

@@ -148,11 +148,10 @@ def _print_text(result, timing: bool) -> None:  # type: ignore[no-untyped-def]
         print(f"  firmware in the loop: Cortex-M4F (QEMU mps2-an386, -icount), {s['opt']}, image .text "
               f"{s['image']['text']} B, .data {s['image']['data']} B, .bss {s['image']['bss']} B")
         for a, v in s["arms"].items():
-            c, io = v["instructions_per_cycle"], v["instructions_with_byte_io"]
+            c, st = v["instructions_per_cycle"], v["instructions_ade_ctrl_step"]
             rejected = sum(n for k, n in v["frames"].items() if k != "ok")
-            print(f"    {a}: instructions per cycle mean {c['mean']:,}, max {c['max']:,} (with the byte I/O "
-                  f"{io['mean']:,}, {io['max']:,}); stack {v['stack_bytes']} B; {v['frames']['ok']} frames accepted, "
-                  f"{rejected} not")
+            print(f"    {a}: instructions per cycle mean {c['mean']:,}, max {c['max']:,} (ade_ctrl_step {st['mean']:,}, "
+                  f"{st['max']:,}); stack {v['stack_bytes']} B; {v['frames']['ok']} frames accepted, {rejected} not")
     if "mirror_error_rad" in result.extra:
         print(f"  right arm vs the mirrored left: {result.extra['mirror_error_rad']:.3g} rad at most")
     if timing:

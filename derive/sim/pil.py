@@ -175,15 +175,14 @@ def sensor_payload(seq: int, frame8: np.ndarray, ref: np.void) -> bytes:
 @dataclass
 class Command:
     """A 'C' answer: the seq it answers, the controller's status (255: not run), the link code, the
-    ADE_CTRL_F_ flags, SysTick ticks: the previous cycle's processing (frame in to command ready) and
-    its whole work (byte I/O, SLIP and CRC included), this cycle's ade_ctrl_step; tau, q_ref, integral."""
+    ADE_CTRL_F_ flags, SysTick ticks: the previous cycle's processing (frame in to command ready), this
+    cycle's ade_ctrl_step; tau, q_ref, integral."""
 
     seq: int
     status: int
     link: int
     flags: int
     prev_cycle_ticks: int
-    prev_awake_ticks: int
     step_ticks: int
     tau: np.ndarray
     q_ref: np.ndarray
@@ -198,9 +197,9 @@ def parse(raw: bytes) -> tuple[bytes, bytes]:
 
 
 def command_of(payload: bytes) -> Command:
-    seq, status, link, flags, cyc, awake, stp = struct.unpack_from("<IBBHIII", payload)
-    f = np.frombuffer(payload, dtype="<f4", count=12, offset=20).astype(np.float64)
-    return Command(seq, status, link, flags, cyc, awake, stp, f[:4], f[4:8], f[8:12])
+    seq, status, link, flags, cyc, stp = struct.unpack_from("<IBBHII", payload)
+    f = np.frombuffer(payload, dtype="<f4", count=12, offset=16).astype(np.float64)
+    return Command(seq, status, link, flags, cyc, stp, f[:4], f[4:8], f[8:12])
 
 
 # ---- the emulated board -----------------------------------------------------------------------------
@@ -287,9 +286,9 @@ class Board:
             kind, payload = self.receive()
         if kind != b"R":
             raise RuntimeError(f"the board answered {kind!r} to the end of the session")
-        v = struct.unpack("<12I", payload)
+        v = struct.unpack("<11I", payload)
         self.report = {"stack_bytes": v[0], "frames": dict(zip(LINK, v[1:8])), "last_cycle_ticks": v[8],
-                       "last_awake_ticks": v[9], "max_cycle_ticks": v[10], "overhead_ticks": v[11]}
+                       "max_cycle_ticks": v[9], "overhead_ticks": v[10]}
         try:
             self.proc.wait(timeout=ANSWER_TIMEOUT_S)
         except subprocess.TimeoutExpired:
@@ -343,15 +342,13 @@ def _unslip(data: bytes) -> bytes:
 
 @dataclass
 class Cycle:
-    """What the host saw of one cycle: the link code, the status, the instructions of ade_ctrl_step, of
-    the cycle's processing and of all the core did in it (the last two filled one cycle later: the board
-    reports them in its next answer)."""
+    """What the host saw of one cycle: the link code, the status, the instructions of ade_ctrl_step and
+    of the cycle's processing (filled one cycle later: the board reports it in its next answer)."""
 
     link: int
     status: int
     step_instructions: float
     instructions: float = float("nan")
-    awake_instructions: float = float("nan")
 
 
 class FirmwareController:
@@ -399,7 +396,6 @@ class FirmwareController:
         """Take a command from the board as this cycle's: torques, status, the output record."""
         if self.cycles:
             self.cycles[-1].instructions = c.prev_cycle_ticks / TICKS_PER_INSTRUCTION
-            self.cycles[-1].awake_instructions = c.prev_awake_ticks / TICKS_PER_INSTRUCTION
         self.cycles.append(Cycle(c.link, c.status, c.step_ticks / TICKS_PER_INSTRUCTION))
         if c.status != STATUS_NOT_RUN:
             self.status = c.status
@@ -413,7 +409,6 @@ class FirmwareController:
         r = self.board.end()
         if self.cycles:
             self.cycles[-1].instructions = r["last_cycle_ticks"] / TICKS_PER_INSTRUCTION
-            self.cycles[-1].awake_instructions = r["last_awake_ticks"] / TICKS_PER_INSTRUCTION
         return r
 
 
@@ -429,9 +424,9 @@ class PilInfo:
 
     def instructions(self, arm: str, kind: str = "cycle") -> np.ndarray:
         """Instructions per cycle of an accepted sensor frame: ``kind`` 'cycle' (frame in to command
-        ready), 'step' (ade_ctrl_step) or 'awake' (all the core did, byte I/O, SLIP and CRC included)."""
-        return np.array([getattr(c, {"cycle": "instructions", "step": "step_instructions",
-                                     "awake": "awake_instructions"}[kind]) for c in self.cycles[arm] if c.link == 0])
+        ready) or 'step' (ade_ctrl_step)."""
+        return np.array([c.instructions if kind == "cycle" else c.step_instructions
+                         for c in self.cycles[arm] if c.link == 0])
 
     def summary(self) -> dict:
         """JSON-ready: image sizes, stack, instructions per cycle (mean, max) and the link counters per arm."""
@@ -439,8 +434,7 @@ class PilInfo:
                                                       "bss": self.image.bss}, "arms": {}}
         for a, r in self.reports.items():
             out["arms"][a] = {"stack_bytes": r["stack_bytes"], "frames": r["frames"]}
-            for kind, key in (("cycle", "instructions_per_cycle"), ("step", "instructions_ade_ctrl_step"),
-                              ("awake", "instructions_with_byte_io")):
+            for kind, key in (("cycle", "instructions_per_cycle"), ("step", "instructions_ade_ctrl_step")):
                 v = self.instructions(a, kind)
                 out["arms"][a][key] = {"mean": round(float(v.mean())), "max": round(float(v.max()))}
         return out

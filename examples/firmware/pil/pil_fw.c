@@ -88,8 +88,8 @@ void pil_exit(int code);
 #define CONFIG_LEN 100u
 #define SENSOR_HEAD_LEN 37u /* seq, reference kind, 8 sensors */
 #define REF_JOINT_AT_REST 2u /* a joint reference with qd = qdd = 0: only q is sent */
-#define COMMAND_LEN 68u
-#define REPORT_LEN 48u
+#define COMMAND_LEN 64u
+#define REPORT_LEN 44u
 #define STACK_PAINT 0xC5A5C5A5u
 
 
@@ -154,13 +154,12 @@ static ade_ctrl_ref ref;
 static ade_ctrl_output out;
 static ade_arm arm;
 static int configured, have_seq, have_cmd;
-static uint32_t last_seq, cycle_ticks, awake_ticks, step_ticks, max_cycle_ticks, overhead;
+static uint32_t last_seq, cycle_ticks, step_ticks, max_cycle_ticks, overhead;
 static uint32_t counters[LINK_CODES];
 static ade_real tau_cmd[4], tau_at_loss[4];
 
 /* The link watchdog (enabled by the config frame): TIMER0 ticks every millisecond of board time. */
 static int watchdog;
-static uint32_t awake_from, awake_acc; /* SysTick at the last wake-up; ticks awake since the last command */
 static uint32_t since_accept_ms, decay_ms;
 
 static uint32_t ticks(uint32_t t0, uint32_t t1)
@@ -234,11 +233,9 @@ static void sleep_until_event(void)
     }
     return;
 #endif
-    awake_acc += (awake_from - SYST_CVR) & SYST_MASK; /* the awake stretch that ends here */
     SYST_CSR = 0u;
     __asm volatile("dsb\n\twfi" ::: "memory");
     SYST_CSR = SYST_ENABLE_CPU_CLOCK;
-    awake_from = SYST_CVR;
 }
 
 /* A millisecond of board time has passed (the watchdog's timer wrapped): acknowledged. */
@@ -311,11 +308,10 @@ static uint32_t command(uint32_t seq, uint8_t status, uint8_t link)
     p[6] = (uint8_t)out.flags;
     p[7] = (uint8_t)(out.flags >> 8);
     put_u32(p + 8, cycle_ticks);
-    put_u32(p + 12, awake_ticks);
-    put_u32(p + 16, step_ticks);
-    put_reals(p + 20, tau_cmd, 4);
-    put_reals(p + 36, out.q_ref, 4);
-    put_reals(p + 52, out.integral, 4);
+    put_u32(p + 12, step_ticks);
+    put_reals(p + 16, tau_cmd, 4);
+    put_reals(p + 32, out.q_ref, 4);
+    put_reals(p + 48, out.integral, 4);
     counters[link] += 1u;
     return finish('C', COMMAND_LEN);
 }
@@ -470,9 +466,8 @@ static uint32_t report(void)
         put_u32(p + 4u + 4u * i, counters[i]);
     }
     put_u32(p + 32, cycle_ticks);
-    put_u32(p + 36, awake_ticks);
-    put_u32(p + 40, max_cycle_ticks);
-    put_u32(p + 44, overhead);
+    put_u32(p + 36, max_cycle_ticks);
+    put_u32(p + 40, overhead);
     return finish('R', REPORT_LEN);
 }
 
@@ -526,24 +521,24 @@ int main(void)
         best = ((t0 - t1) & SYST_MASK) < best ? (t0 - t1) & SYST_MASK : best;
     }
     overhead = best;
-    awake_from = SYST_CVR;
     while (!end) {
         uint32_t n, t0, t1;
         if (!receive_frame()) {
             send_frame(link_lost());
             continue;
         }
+        /* SysTick restarted here, a fixed number of instructions before every reading of the cycle: the
+         * phase of its 25 MHz ticks against the instructions (0.8 ticks each) is the same every cycle, so
+         * the counts do not depend on how long the board polled before the frame came */
+        SYST_CSR = 0u;
+        SYST_CVR = 0u;
+        SYST_CSR = SYST_ENABLE_CPU_CLOCK;
         t0 = SYST_CVR;
         n = handle(&end);
         t1 = SYST_CVR;
         cycle_ticks = ticks(t0, t1);
         max_cycle_ticks = cycle_ticks > max_cycle_ticks ? cycle_ticks : max_cycle_ticks;
         send_frame(n);
-        t1 = SYST_CVR; /* the core's work since the last command: its awake stretches, summed */
-        awake_acc += (awake_from - t1) & SYST_MASK;
-        awake_ticks = awake_acc > overhead ? awake_acc - overhead : 0u;
-        awake_acc = 0u;
-        awake_from = SYST_CVR;
     }
     return 0;
 }

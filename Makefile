@@ -9,7 +9,7 @@ STAMP   = $(VENV)/.installed-stamp
 C_STAMP = $(VENV)/.c-sources-stamp
 C_SOURCES = generated/c/ade_*.c generated/c/ade_*.h derive/native/*.c
 
-.PHONY: all test install wheel-check bench fuzz clean FORCE
+.PHONY: all test install wheel-check bench fuzz pil clean FORCE
 
 all: $(STAMP)
 	$(VENV)/bin/derive all
@@ -40,6 +40,13 @@ bench: $(STAMP)
 	$(PY) bench/bench_c.py
 	$(PY) bench/bench_ik_boundary.py
 	$(PY) bench/bench_traj.py
+
+# Firmware in the loop (docs/pil.md): a scenario of `derive sim` with the controller's firmware image on an
+# emulated Cortex-M4F; `make pil SCENARIO=payload-step FW_OPT=O2`. Needs the ARM toolchain and QEMU.
+SCENARIO ?= line
+FW_OPT ?= Os
+pil: $(STAMP)
+	$(VENV)/bin/derive sim $(SCENARIO) --pil --fw-opt $(FW_OPT)
 
 # libFuzzer + ASan/UBSan harnesses of every public C function, double and float (docs/testing.md):
 # `make fuzz` runs each for FUZZ_SECONDS (default 60), or FUZZ_RUNS executions if given; FUZZ=ik

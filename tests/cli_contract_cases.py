@@ -408,6 +408,14 @@ def cases() -> list[Case]:
     add(Case("sim: --plot and --record the same file", ("sim", "hold", "--plot", "x", "--record", "x"), not_written=("x",)))
     c += _model_cases(("sim", "hold", "--record", "r.json"), "sim", ["missing", "folder", "400-digit mass", "not UTF-8",
                                                                        "invalid TOML", "NaN mass"], not_written=("r.json",))
+    add(Case("sim: --pil with --precision double", ("sim", "hold", "--pil", "--precision", "double")))
+    add(Case("sim: --pil with --model", ("sim", "hold", "--pil", "--model", "m.toml"), {"m.toml": MODEL_TEXT}))
+    add(Case("sim: --fw-opt without --pil", ("sim", "hold", "--fw-opt", "O2")))
+    add(Case("sim: --fw-opt O3", ("sim", "hold", "--pil", "--fw-opt", "O3")))
+    add(Case("sim: --pil with a value", ("sim", "hold", "--pil=yes")))
+    for label, bad in (("0", "0"), ("9", "9"), ("1e6", "1000001"), ("not a number", "ten"), ("a fraction", "10.5")):
+        add(Case(f"sim: --cycles {label}", ("sim", "hold", "--cycles", bad)))
+    add(Case("sim: --pil, bad --payload before the emulator starts", ("sim", "hold", "--pil", "--payload", "-1")))
     add(Case("sim: line, JSON without timing", ("sim", "line", "--json", "--no-timing"), expect=0))
     add(Case("sim: hold, payload +0.1", ("sim", "hold", "--payload", "+0.1"), expect=0))
     names = [x.name for x in c]

@@ -308,3 +308,17 @@ def test_board_refuses_bad_config(image) -> None:  # type: ignore[no-untyped-def
         board.send(b"S", struct.pack("<IB8f", 0, 2, *[0.0] * 8) + bytes(16))
         c = board.command()
         assert pil.LINK[c.link] == "bad_frame" and c.status == pil.STATUS_NOT_RUN  # no controller yet
+
+
+def test_missing_toolchain_exits_2(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    """Without the cross compiler and QEMU on PATH: status 2, one line naming the packages to install."""
+    import subprocess
+    import sys
+
+    env = {**os.environ, "PATH": str(tmp_path)}
+    p = subprocess.run([sys.executable, "-m", "derive.cli", "sim", "hold", "--pil"], capture_output=True, text=True,
+                       env=env, timeout=120)
+    assert p.returncode == 2 and p.stdout == ""
+    lines = p.stderr.splitlines()
+    assert len(lines) == 1 and lines[0].startswith("derive: error: --pil needs the ARM cross toolchain")
+    assert pil.APT_PACKAGES in lines[0] and "qemu-system-arm" in lines[0]

@@ -2,32 +2,40 @@
  * mps2-an386 (Cortex-M4F), one sensor frame in and one torque command out per 1 ms control cycle over
  * UART0, in lockstep with the MuJoCo simulation on the host (derive sim SCENARIO --pil, docs/pil.md).
  *
- * Link: CMSDK APB UART0 (0x40004000), polled. Frames are SLIP-delimited (END 0xC0, ESC 0xDB): a frame
- * is [type u8][len u8][payload: len bytes][CRC-16/CCITT-FALSE of type..payload, u16], little-endian,
- * floats IEEE-754 binary32. The delimiter makes a truncated frame detectable (its byte count does not
- * match len) without a timer, and the receiver resynchronises on the next END.
- *   host -> board  'K' config (arm, mode, gains, limits; ade_ctrl_check_config, then ade_ctrl_init)
- *                  'S' sensor frame: seq u32, position sensors f32[4] (rad, sensor sign), torque sensors
- *                      f32[4] (raw units), reference kind u8 + 3 pad, joint q/qd/qdd f32[12] or
- *                      Cartesian p/pd f32[6] (m, m/s, base frame)
- *                  'E' end of the session: the board answers 'R' (its counters, stack) and stops
- *   board -> host  'A' config status; 'C' command: seq u32, status u8 (ade_status, 0xFF: the controller
- *                      did not run), link u8 (LINK_*), flags u16 (ADE_CTRL_F_*), the previous cycle's
- *                      SysTick ticks (whole cycle, ade_ctrl_step alone) u32 x2, tau f32[4] (N*m),
- *                      q_ref f32[4] (rad), integral f32[4]; 'R' report.
- * Every frame the board receives gets exactly one 'C' answer (lockstep: the host steps the simulation
- * when it has it). A rejected frame (LINK_* reason) leaves the controller untouched and repeats the last
- * command (zero-order hold, one cycle). No accepted sensor frame for LINK_TIMEOUT_MS of board time: the
- * link is lost, the board runs the controller's open-loop hold (ade_ctrl_step on an invalid frame: the
- * feed-forward at the last valid pose, at rest, plus the integral term; the fault latches, ADE_E_NONFINITE)
- * and the command decays linearly from the last one to that hold over LINK_DECAY_MS, one 'C'
- * (LINK_LOST) per millisecond, until a new 'K'.
+ * Link: CMSDK APB UART0 (0x40004000), a byte per RX interrupt (the core sleeps in WFI with PRIMASK set:
+ * interrupts wake it, no handler runs). Frames are SLIP-delimited (END 0xC0, ESC 0xDB): a frame is
+ * [type u8][len u8][payload: len bytes][CRC-16/CCITT-FALSE of type..payload, MSB first], little-endian
+ * payloads, floats IEEE-754 binary32. The delimiter makes a truncated frame detectable without a timer
+ * (its byte count does not match len) and the receiver resynchronises on the next END.
+ *   host -> board  'K' config: arm u8, mode u8, feedforward u8, watchdog u8, then f32 kp[4] kd[4] ki[4]
+ *                      i_max[4] tau_max[4] payload_kg period_s qd_alpha sensor_margin_rad
+ *                      (ade_ctrl_check_config, then ade_ctrl_init); answered 'A' (the status, u8)
+ *                  'S' sensor frame: seq u32, reference kind u8 (0 joint, 1 Cartesian, 2 joint at rest),
+ *                      position sensors f32[4] (rad, sensor sign), torque sensors f32[4] (raw units),
+ *                      the reference: joint q/qd/qdd f32[12], Cartesian p/pd f32[6] (m, m/s, base frame)
+ *                      or, at rest, q f32[4]
+ *                  'E' end of the session: answered 'R' (stack bytes, frames per link code, counts)
+ *   board -> host  'C' command: seq u32, status u8 (ade_status, 0xFF: the controller did not run),
+ *                      link u8 (LINK_*), flags u16 (ADE_CTRL_F_*), SysTick ticks of the previous cycle
+ *                      (u32) and of this cycle's ade_ctrl_step (u32), tau f32[4] (N*m), q_ref f32[4]
+ *                      (rad), integral f32[4]
+ * Every frame received gets exactly one answer (lockstep: the host steps the simulation when it has it).
+ * A rejected frame (LINK_* reason) leaves the controller untouched and repeats the last command
+ * (zero-order hold for that cycle). A skipped sequence number is rejected and resynchronises: the next
+ * frame in sequence after it is accepted.
+ * Watchdog (config flag, off in lockstep: there the board's clock stands still while it waits for the
+ * host, so a timeout on the host's silence has no meaning): TIMER0 ticks each millisecond of board time;
+ * no accepted sensor frame for LINK_TIMEOUT_MS: the link is lost, the board runs the controller's
+ * open-loop hold (ade_ctrl_step on an invalid frame: the feed-forward at the last valid pose, at rest,
+ * plus the integral term; the fault latches, ADE_E_NONFINITE) and the command decays linearly from the
+ * last one to that hold over LINK_DECAY_MS, one 'C' (LINK_LOST) per millisecond, until a new 'K'.
  *
- * Counting: SysTick runs free on the processor clock (no interrupt). Under QEMU -icount shift=5 it ticks
- * 0.8 times per instruction (tests/firmware/icount.c), so the ticks of a cycle / 0.8 are its instruction
- * count, a lower bound on its cycles. A cycle is counted from the END byte of the sensor frame received to
- * the command frame ready to send (CRC check, decode, sequence check, ade_ctrl_step, encode, CRC); the
- * byte I/O is not (a board would use DMA and an idle-line interrupt; here it is busy polling).
+ * Counting: SysTick on the processor clock, no interrupt, stopped while the core sleeps and restarted
+ * when a frame is complete. Under QEMU -icount shift=5 it ticks 0.8 times per instruction
+ * (tests/firmware/icount.c), so ticks / 0.8 = instructions, a lower bound on cycles. A cycle is counted
+ * from the frame's END byte to the command ready to send: decode, length and sequence checks,
+ * ade_ctrl_step, encode. The byte driver (UART register accesses, SLIP, the CRC computed as the bytes
+ * arrive and leave) is not: on a board it is a DMA channel, a CRC unit and an idle-line interrupt.
  * Stack: painted at boot, the deepest word written reported in 'R' (libm included).
  */
 #include <math.h>

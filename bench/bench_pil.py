@@ -60,15 +60,20 @@ def scenario_rows(scenarios: list[str], opts: list[str]) -> list[str]:
 
 
 def long_run(cycles: int) -> None:
+    import resource
+
     load = os.getloadavg()[0]
+    ru0 = [resource.getrusage(w) for w in (resource.RUSAGE_SELF, resource.RUSAGE_CHILDREN)]
     t0 = time.perf_counter()
     r = simulate("payload-step", "left", Settings(precision="float", pil="-Os", cycles=cycles))
     wall = time.perf_counter() - t0
+    ru1 = [resource.getrusage(w) for w in (resource.RUSAGE_SELF, resource.RUSAGE_CHILDREN)]
+    cpu = [(b.ru_utime + b.ru_stime) - (a.ru_utime + a.ru_stime) for a, b in zip(ru0, ru1)]
     loop = r.trace.wall_s
     print(f"{cycles:,} cycles (payload-step held on to {cycles / 1000:g} s, -Os, one board): {wall:.1f} s wall "
           f"(QEMU start and the host's plans included), the loop alone {loop:.1f} s ({1e3 * loop / cycles:.2f} ms "
           f"per cycle), {r.pil.reports['left']['frames']['ok']:,} frames accepted; load average before {load:.1f}, "
-          f"after {os.getloadavg()[0]:.1f}")
+          f"after {os.getloadavg()[0]:.1f}; CPU: this process {cpu[0]:.1f} s, QEMU {cpu[1]:.1f} s")
 
 
 def main() -> int:
@@ -77,7 +82,8 @@ def main() -> int:
     ap.add_argument("--opts", default="Os,O2")
     ap.add_argument("--scenarios", default="hold,line,payload-step,both")
     a = ap.parse_args()
-    scenario_rows(a.scenarios.split(","), a.opts.split(","))
+    if a.scenarios:
+        scenario_rows(a.scenarios.split(","), a.opts.split(","))
     if a.cycles:
         long_run(a.cycles)
     return 0

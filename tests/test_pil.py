@@ -103,6 +103,7 @@ def test_instruction_budget_at_Os(pil_runs, scenario: str, kind: str, budget: in
         assert np.all(np.isfinite(cyc)) and len(cyc) == SHORT[scenario]
         assert np.all(step < cyc)
         assert cyc.max() <= budget, (kind, cyc.max())
+        assert 0 < r.pil.reports[a]["stack_bytes"] <= 2048  # measured by painting (libm included)
 
 
 def test_O2_image(pil_runs) -> None:  # type: ignore[no-untyped-def]
@@ -322,3 +323,20 @@ def test_missing_toolchain_exits_2(tmp_path) -> None:  # type: ignore[no-untyped
     lines = p.stderr.splitlines()
     assert len(lines) == 1 and lines[0].startswith("derive: error: --pil needs the ARM cross toolchain")
     assert pil.APT_PACKAGES in lines[0] and "qemu-system-arm" in lines[0]
+
+
+def test_cli_pil_json(image) -> None:  # type: ignore[no-untyped-def]
+    """`derive sim line --pil --cycles 50 --json --no-timing`: status 0, the image and counts in "pil"."""
+    import json
+    import subprocess
+    import sys
+
+    p = subprocess.run([sys.executable, "-m", "derive.cli", "sim", "line", "--pil", "--cycles", "50", "--json",
+                        "--no-timing"], capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stderr
+    out = json.loads(p.stdout)
+    assert out["controller"]["loop"] == "pil" and out["controller"]["precision"] == "float"
+    left = out["pil"]["arms"]["left"]
+    assert out["pil"]["opt"] == "-Os" and out["pil"]["image"]["text"] == image.text
+    assert left["frames"]["ok"] == 50 and 0 < left["stack_bytes"] <= 4096
+    assert left["instructions_ade_ctrl_step"]["max"] < left["instructions_per_cycle"]["max"] <= 20000

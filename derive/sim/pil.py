@@ -21,7 +21,6 @@ import socket
 import struct
 import subprocess
 import tempfile
-import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -446,7 +445,3 @@ def log_digest(info: PilInfo) -> str:
     for a in sorted(info.logs):
         h.update(a.encode() + info.logs[a])
     return h.hexdigest()
-
-
-def wall_clock() -> float:
-    return time.perf_counter()

@@ -278,7 +278,7 @@ def test_host_stops_sending(rig) -> None:  # type: ignore[no-untyped-def]
     torque decaying linearly over LINK_DECAY_MS (100 ms) from the last command to the controller's
     open-loop hold (the feed-forward at the last valid pose, at rest, plus the integral term)."""
     r = rig(lockstep=False, watchdog=True)
-    r.cycles(10)
+    r.cycles(3)  # few: free-running, a host stall of 50 ms here would lose the link before the stop
     assert all(c.link == 0 for c in r.ctl.cycles)
     tau_last = r.ctl.tau.copy()
     t0 = time.perf_counter()

@@ -99,20 +99,35 @@ def build(opt: str = "-Os", out: Path | None = None, c_dir: Path = C_DIR) -> Ima
     key = (opt, _digest(opt, c_dir))
     if key in _IMAGES and _IMAGES[key].elf.is_file():
         return _IMAGES[key]
-    d = Path(out) if out is not None else Path(tempfile.mkdtemp(prefix="ade-pil-"))
+    # one image per (options, sources), shared by the processes of this user: built aside, then renamed
+    d = Path(out) if out is not None else Path(tempfile.gettempdir()) / f"ade-pil-{os.getuid()}"
     d.mkdir(parents=True, exist_ok=True)
-    elf = d / f"ade_pil{opt.replace('-', '_')}.elf"
+    elf = d / f"ade_pil{opt.replace('-', '_')}_{key[1]}.elf"
+    if elf.is_file() and out is None:
+        _IMAGES[key] = _sized(elf, opt)
+        return _IMAGES[key]
+    tmp = Path(tempfile.mkdtemp(prefix="ade-pil-build-", dir=d))
+    part = tmp / elf.name
     cmd = [CC, *CPU, *WARN, "-DADE_SINGLE_PRECISION", opt, "-ffunction-sections", "-fdata-sections", "-I", str(c_dir),
            *[str(FIRMWARE_DIR / s) for s in SOURCES], *[str(c_dir / s) for s in LIB_UNITS],
            "-nostartfiles", "--specs=nano.specs", "--specs=nosys.specs", "-T", str(FIRMWARE_DIR / "mps2_an386.ld"),
-           "-Wl,--gc-sections", "-lm", "-o", str(elf)]
-    p = subprocess.run(cmd, capture_output=True, text=True)
-    if p.returncode != 0:
-        raise RuntimeError(f"firmware build failed:\n{' '.join(cmd)}\n{p.stdout}{p.stderr}")
+           "-Wl,--gc-sections", "-lm", "-o", str(part)]
+    try:
+        p = subprocess.run(cmd, capture_output=True, text=True)
+        if p.returncode != 0:
+            raise RuntimeError(f"firmware build failed:\n{' '.join(cmd)}\n{p.stdout}{p.stderr}")
+        os.replace(part, elf)  # atomic: a concurrent build of the same image writes the same bytes
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+    _IMAGES[key] = _sized(elf, opt)
+    return _IMAGES[key]
+
+
+def _sized(elf: Path, opt: str) -> Image:
+    """The Image of a linked ELF: Berkeley sizes from arm-none-eabi-size."""
     text, data, bss = (int(v) for v in subprocess.run([SIZE, "-B", str(elf)], capture_output=True, text=True,
                                                        check=True).stdout.splitlines()[1].split()[:3])
-    _IMAGES[key] = Image(elf, opt, text, data, bss)
-    return _IMAGES[key]
+    return Image(elf, opt, text, data, bss)
 
 
 # ---- framing ----------------------------------------------------------------------------------------

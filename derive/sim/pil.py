@@ -47,6 +47,8 @@ SEQ_NONE = 0xFFFFFFFF
 SLIP_END, SLIP_ESC, SLIP_ESC_END, SLIP_ESC_ESC = 0xC0, 0xDB, 0xDC, 0xDD
 #: wall-clock limit on one answer of the board (a stuck emulator is an error, never a hang)
 ANSWER_TIMEOUT_S = 30.0
+#: a free-running board sends a command per millisecond with the link lost: at most this many before 'R'
+END_SKIP_MAX = 10_000
 
 
 def missing_tools() -> list[str]:
@@ -296,8 +298,10 @@ class Board:
         """End the session: the board's report (stack bytes, frames per link code, last cycle's ticks)."""
         self.send(b"E", b"")
         kind, payload = self.receive()
-        while kind == b"C" and not self.lockstep:  # a free-running board's link-lost commands still in flight
+        skipped = 0
+        while kind == b"C" and not self.lockstep and skipped < END_SKIP_MAX:  # link-lost commands in flight
             kind, payload = self.receive()
+            skipped += 1
         if kind != b"R":
             raise RuntimeError(f"the board answered {kind!r} to the end of the session")
         v = struct.unpack("<11I", payload)

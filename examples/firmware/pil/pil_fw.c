@@ -258,12 +258,17 @@ static int watchdog_tick(void)
     return 1;
 }
 
-/* Wait for a frame (1) or, with the link lost, for the next millisecond of board time (0). */
-static int receive_frame(void)
+static void rx_reset(void)
 {
     rx.n = 0u;
     rx.crc = CRC_INIT;
     rx.esc = rx.overflow = 0;
+}
+
+/* Wait for a frame (1) or, with the link lost, for the next millisecond of board time (0). A frame
+ * being received when a millisecond passes is kept: its next bytes continue it. */
+static int receive_frame(void)
+{
     for (;;) {
         while ((UART0_STATE & UART_STATE_RXFULL) == 0u) {
             if (watchdog_tick() && have_cmd && since_accept_ms >= LINK_TIMEOUT_MS) {
@@ -278,7 +283,7 @@ static int receive_frame(void)
         NVIC_ICPR0 = 1u << UART0_RX_IRQ;
         if (b == SLIP_END) {
             if (rx.n != 0u || rx.overflow) {
-                return 1;
+                return 1; /* main() resets rx once the frame is handled */
             }
             continue; /* an END opening a frame */
         }
@@ -529,6 +534,7 @@ int main(void)
         best = ((t0 - t1) & SYST_MASK) < best ? (t0 - t1) & SYST_MASK : best;
     }
     overhead = best;
+    rx_reset();
     while (!end) {
         uint32_t n, t0, t1;
         if (!receive_frame()) {
@@ -544,6 +550,7 @@ int main(void)
         t0 = SYST_CVR;
         n = handle(&end);
         t1 = SYST_CVR;
+        rx_reset();
         cycle_ticks = ticks(t0, t1);
         max_cycle_ticks = cycle_ticks > max_cycle_ticks ? cycle_ticks : max_cycle_ticks;
         send_frame(n);

@@ -908,6 +908,9 @@ def build_parser() -> argparse.ArgumentParser:
     from derive.sim.parser import add_parser as add_sim  # derive sim
 
     add_sim(sub, epilog=EPILOG)
+    from derive.view.parser import add_parser as add_view  # derive view
+
+    add_view(sub, epilog=EPILOG)
     return parser
 
 

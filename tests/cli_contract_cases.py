@@ -410,6 +410,35 @@ def cases() -> list[Case]:
                                                                        "invalid TOML", "NaN mass"], not_written=("r.json",))
     add(Case("sim: line, JSON without timing", ("sim", "line", "--json", "--no-timing"), expect=0))
     add(Case("sim: hold, payload +0.1", ("sim", "hold", "--payload", "+0.1"), expect=0))
+    # ---- view (--check: build the scene, serve it on the port, stop; --port 0: any free port)
+    rec = '{"format": "ade-sim-record/1", "t_s": [0, 0.001], "arms": {"right": {"q_rad": [[0, 0, 0, 0], [0, 0.1, 0, 0]]}}}'
+    add(Case("view: --arm middle", ("view", "--check", "--port", "0", "--arm", "middle")))
+    add(Case("view: --q three values", ("view", "--check", "--port", "0", "--q", "0", "0", "0")))
+    for label, bad in (("NaN", "nan"), ("inf", "inf"), ("1e999", "1e999"), ("a word", "pi")):
+        add(Case(f"view: --q {label}", ("view", "--check", "--port", "0", "--q", bad, "0", "0", "0")))
+    add(Case("view: --q beyond a limit", ("view", "--check", "--port", "0", "--q", "0", "0", "0", "1.5")))
+    add(Case("view: --q beyond a limit in deg", ("view", "--check", "--port", "0", "--deg", "--q", "0", "0", "0", "90")))
+    for label, bad in (("negative", "-1"), ("65536", "65536"), ("a word", "http"), ("1e3", "1e3")):
+        add(Case(f"view: --port {label}", ("view", "--check", "--port", bad)))
+    add(Case("view: --host unknown", ("view", "--check", "--port", "1234", "--host", "no-such-host.invalid")))
+    add(Case("view: --play missing", ("view", "--check", "--port", "0", "--play", "run.json")))
+    add(Case("view: --play a folder", ("view", "--check", "--port", "0", "--play", "o/"), {"o/": ""}))
+    add(Case("view: --play invalid JSON", ("view", "--check", "--port", "0", "--play", "r.json"), {"r.json": "{"}))
+    add(Case("view: --play not a record", ("view", "--check", "--port", "0", "--play", "r.json"), {"r.json": "[1, 2]"}))
+    add(Case("view: --play q_rad of 3 columns", ("view", "--check", "--port", "0", "--arm", "right", "--play", "r.json"),
+             {"r.json": rec.replace("[0, 0.1, 0, 0]", "[0, 0.1, 0]")}))
+    add(Case("view: --play t_s decreasing", ("view", "--check", "--port", "0", "--arm", "right", "--play", "r.json"),
+             {"r.json": rec.replace("[0, 0.001]", "[0.001, 0]")}))
+    add(Case("view: --play NaN angle", ("view", "--check", "--port", "0", "--arm", "right", "--play", "r.json"),
+             {"r.json": rec.replace("0.1", "NaN")}))
+    add(Case("view: --play of the other arm", ("view", "--check", "--port", "0", "--arm", "left", "--play", "r.json"),
+             {"r.json": rec}))
+    c += _model_cases(("view", "--check", "--port", "0"), "view", ["missing", "folder", "400-digit mass", "not UTF-8",
+                                                                  "invalid TOML", "NaN mass", "lower limit above upper"])
+    add(Case("view: --check, right arm, a record", ("view", "--check", "--port", "0", "--arm", "right", "--play", "r.json"),
+             {"r.json": rec}, expect=0))
+    add(Case("view: --check, both arms, --q in deg", ("view", "--check", "--port", "0", "--deg", "--q", "10", "20", "30", "40"),
+             expect=0))
     names = [x.name for x in c]
     assert len(names) == len(set(names)), [n for n in names if names.count(n) > 1]
     return c

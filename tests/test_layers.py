@@ -1,5 +1,5 @@
-"""The package's imports flow one way: model data -> symbolic -> numeric/native -> ik -> verify/trajectory -> emit
--> cli, with no import circle. Walks every import statement (module level and inside functions)."""
+"""The package's imports flow one way: model data -> symbolic -> numeric/native -> ik -> verify/trajectory -> emit, sim,
+view -> cli, with no import circle. Walks every import statement (module level and inside functions)."""
 
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ import pytest
 
 PACKAGE = Path(__file__).resolve().parents[1] / "derive"
 #: stage of each subpackage; a module may import only its own stage or lower ones.
-STAGES = {"version": 0, "model": 0, "symbolic": 1, "numeric": 2, "native": 2, "ik": 3, "verify": 4, "calibrate": 4, "trajectory": 4, "emit": 5, "sim": 5, "cli": 6}
+STAGES = {"version": 0, "model": 0, "symbolic": 1, "numeric": 2, "native": 2, "ik": 3, "verify": 4, "calibrate": 4, "trajectory": 4, "emit": 5, "sim": 5, "view": 5, "cli": 6}
 
 
 def _module_name(path: Path) -> str:

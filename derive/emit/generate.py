@@ -20,10 +20,11 @@ def generators() -> list[tuple[str, Generator]]:
     """(name, generator) in the order `derive all` runs them."""
     from derive import verify
     from derive.emit import codegen
-    from derive.emit import mjcf, numpy_code, ros, urdf
+    from derive.emit import figure, mjcf, numpy_code, ros, urdf
 
     return [("verification", verify.write_reports), ("c", codegen.write_c), ("python", numpy_code.write_python),
-            ("urdf", urdf.write_urdf), ("mujoco", mjcf.write_mjcf), ("ros", ros.write_ros)]
+            ("urdf", urdf.write_urdf), ("mujoco", mjcf.write_mjcf), ("ros", ros.write_ros),
+            ("figures", figure.write_figures)]
 
 
 def _run(name: str, run: Callable[[], list[Path]]) -> list[Path]:
@@ -49,7 +50,8 @@ def generate_all(root: Path, model_path: str | Path | None = None,
     (default None: the shipped derive/model/data/model.toml). Writes ``root``/verification.{json,md}
     (the document checked against this model), ``root``/c/ (C library: the model's numbers as named
     constants, its sha256 in the headers), ``root``/urdf/ade_{left,right,arms}.urdf and
-    ``root``/mujoco/ade_{left,right,arms}.xml (MJCF). Returns
+    ``root``/mujoco/ade_{left,right,arms}.xml (MJCF), ``root``/figures/arms.png (the README's picture of
+    the URDF geometry, derive.emit.figure). Returns
     {generator name: paths written}.
 
     The model file is validated before anything is written (the stage "model", :func:`check_model`):

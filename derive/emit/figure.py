@@ -4,7 +4,7 @@ cylinders, finger bars) on the common body frame, drawn offscreen with Matplotli
 `derive all` writes it as generated/figures/arms.png (:func:`write_figures`); the staleness and
 other-machine tests compare its bytes like every generated file. Byte-stable by construction: the
 Agg backend, a fixed size and dpi, no PNG metadata (no Matplotlib version, no date), and vertex
-coordinates rounded to ``ROUND_M`` so that a last-ulp difference of libm or NumPy's SIMD kernels never
+coordinates rounded to ``ROUND_DECIMALS`` (1 nm) so that a last-ulp difference of libm or NumPy's SIMD kernels never
 moves a drawn edge. The links are placed by the URDF's own chain (derive.emit.urdf: each joint's DH
 origin, then RotZ(q)), so the picture shows what the URDF and MJCF carry; the right arm is the
 model's mirror image (derive.symbolic.mirror), at the mirrored posture.
@@ -28,8 +28,8 @@ POSTURES = (
 )
 #: Colours of the arms (the viewer, derive view, uses the same).
 COLOURS = {"left": "#1f77b4", "right": "#d62728"}
-#: Vertices are rounded to this (m) before drawing: far below a pixel (~2 mm here), far above round-off.
-ROUND_M = 1e-9
+#: Decimals (m) of the vertices drawn: 1 nm, far below a pixel (~2 mm here), far above round-off.
+ROUND_DECIMALS = 9
 #: Facets around a cylinder.
 SIDES = 20
 FIGSIZE_IN, DPI = (9.0, 4.2), 80
@@ -69,8 +69,7 @@ def link_frames(model: ArmModel, q: np.ndarray) -> dict[str, np.ndarray]:
 
 def _primitive(shape: str) -> list[np.ndarray]:
     """The facets (each (k, 3), m) of a URDF <cylinder> (along z, centred) or <box> (centred)."""
-    nums = [float(v) for v in re.findall(r'"([^"]+)"', shape)[0].split()] + \
-           [float(v) for v in re.findall(r'"([^"]+)"', shape)[1:]]
+    nums = [float(v) for attr in re.findall(r'"([^"]+)"', shape) for v in attr.split()]
     if shape.startswith("<cylinder"):
         r, h = nums
         a = np.linspace(0.0, 2 * np.pi, SIDES + 1)
@@ -95,7 +94,7 @@ def arm_facets(model: ArmModel, q: np.ndarray, mount: np.ndarray) -> list[np.nda
         for g in parts:
             t = frames[link] @ _pose(g["xyz"], g["rpy"])
             for f in _primitive(g["shape"]):
-                out.append(np.round(f @ t[:3, :3].T + t[:3, 3] + mount, 9))
+                out.append(np.round(f @ t[:3, :3].T + t[:3, 3] + mount, ROUND_DECIMALS))
     return out
 
 
@@ -125,28 +124,27 @@ def render(path: Path, model_path: str | Path | None = None) -> Path:
 
     signs = np.array(mirror_map().joint_signs, dtype=float)
     models = {a: load_model(a, model_path) for a in ("left", "right")}
-    with matplotlib.rc_context({"svg.hashsalt": "ade", "path.simplify": False}):
-        fig = plt.figure(figsize=FIGSIZE_IN, dpi=DPI)
-        for k, (title, q) in enumerate(POSTURES):
-            ax = fig.add_subplot(1, len(POSTURES), k + 1, projection="3d")
-            for arm, sign in (("left", 1.0), ("right", -1.0)):
-                qa = np.array(q) if arm == "left" else signs * np.array(q)
-                facets = arm_facets(models[arm], qa, np.array([0.0, sign * MOUNT_Y_M, 0.0]))
-                ax.add_collection3d(Poly3DCollection(facets, facecolors=_shade(facets, COLOURS[arm]),
-                                                     edgecolors="none", label=f"{arm} arm"))
-            ax.plot([0, 0], [-MOUNT_Y_M, MOUNT_Y_M], [0, 0], "k-", lw=4)
-            ax.set_title(title)
-            ax.set_xlim(-0.45, 0.45), ax.set_ylim(-0.45, 0.45), ax.set_zlim(-0.6, 0.3)
-            ax.set_box_aspect((1, 1, 1))
-            ax.set_xlabel("x (m)"), ax.set_ylabel("y (m)"), ax.set_zlabel("z (m)")
-            ax.view_init(elev=20, azim=-50)
-            if k == 0:
-                ax.legend(loc="upper left")
-        fig.suptitle("ADE arms (URDF geometry) on the body frame: left blue, right (its mirror image) red", y=0.98)
-        fig.subplots_adjust(left=0.0, right=1.0, bottom=0.02, top=0.88, wspace=0.0)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        fig.savefig(path, dpi=DPI, format="png", metadata={"Software": None})
-        plt.close(fig)
+    fig = plt.figure(figsize=FIGSIZE_IN, dpi=DPI)
+    for k, (title, q) in enumerate(POSTURES):
+        ax = fig.add_subplot(1, len(POSTURES), k + 1, projection="3d")
+        for arm, sign in (("left", 1.0), ("right", -1.0)):
+            qa = np.array(q) if arm == "left" else signs * np.array(q)
+            facets = arm_facets(models[arm], qa, np.array([0.0, sign * MOUNT_Y_M, 0.0]))
+            ax.add_collection3d(Poly3DCollection(facets, facecolors=_shade(facets, COLOURS[arm]),
+                                                 edgecolors="none", label=f"{arm} arm"))
+        ax.plot([0, 0], [-MOUNT_Y_M, MOUNT_Y_M], [0, 0], "k-", lw=4)
+        ax.set_title(title)
+        ax.set_xlim(-0.45, 0.45), ax.set_ylim(-0.45, 0.45), ax.set_zlim(-0.6, 0.3)
+        ax.set_box_aspect((1, 1, 1))
+        ax.set_xlabel("x (m)"), ax.set_ylabel("y (m)"), ax.set_zlabel("z (m)")
+        ax.view_init(elev=20, azim=-50)
+        if k == 0:
+            ax.legend(loc="upper left")
+    fig.suptitle("ADE arms (URDF geometry) on the body frame: left blue, right (its mirror image) red", y=0.98)
+    fig.subplots_adjust(left=0.0, right=1.0, bottom=0.02, top=0.88, wspace=0.0)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=DPI, format="png", metadata={"Software": None})
+    plt.close(fig)
     return path
 
 

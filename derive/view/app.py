@@ -28,6 +28,8 @@ GIZMO_SCALE, MARKER_RADIUS_M = 0.2, 0.012
 REACHED_RGB, UNREACHABLE_RGB = (40, 170, 60), (230, 120, 0)
 #: Playback frame rate (Hz) of the Play button.
 PLAYBACK_HZ = 30.0
+#: Target updates whose latency is kept (bench/bench_view.py reads them).
+LATENCY_KEPT = 20000
 
 
 @dataclass
@@ -97,6 +99,8 @@ class ArmPanel:
         now = time.perf_counter()
         self.latency.samples.append(now - start)
         self.latency.done.append(now)
+        if len(self.latency.done) > LATENCY_KEPT:  # a long session keeps only the recent ones
+            del self.latency.samples[:LATENCY_KEPT // 2], self.latency.done[:LATENCY_KEPT // 2]
 
     def follow(self, target_m: np.ndarray) -> track.Follow:
         """Move the arm to the IK answer for ``target_m`` (base frame, m), seeded at its current pose; an

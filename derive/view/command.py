@@ -43,6 +43,7 @@ def check_port(host: str, port: int) -> None:
         raise ValueError(f"--host {host}: not an address of this machine ({exc.strerror})") from None
     family, _, _, _, addr = infos[0]
     with socket.socket(family, socket.SOCK_STREAM) as s:
+        s.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)  # as viser's server: a listener still refuses
         try:
             s.bind(addr)
         except OSError as exc:

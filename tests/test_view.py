@@ -9,8 +9,8 @@ The page is opened on a server of both arms; the browser's input events do what 
 - the IK gizmo dragged with the mouse along its x arrow moves the target, and the arm's scene tool
   frame ends on it within ADE_IK_TOL_M (read from the generated header).
 
-Screenshots: written under the session's temporary folder, their paths printed (pytest -s shows them;
-a failure shows them too). Adds about 25 s to a test run (chromium start-up and SwiftShader rendering).
+Screenshots: written under the session's temporary folder; the run's summary lists their paths
+("view screenshots", tests/conftest.py). Adds about 25 s to a test run (chromium start-up and SwiftShader rendering).
 """
 
 from __future__ import annotations
@@ -71,11 +71,12 @@ def page(tmp_path_factory):  # type: ignore[no-untyped-def]
         stop(server)
 
 
-def _shot(b: bs.Browser, shots: Path, name: str) -> np.ndarray:
-    """The page's pixels, the GUI panel (its blue sliders) blanked: only the 3-D view is counted."""
+def _shot(b: bs.Browser, shots: Path, name: str, record) -> np.ndarray:  # type: ignore[no-untyped-def]
+    """The page's pixels, the GUI panel (its blue sliders) blanked: only the 3-D view is counted. The
+    screenshot's path goes to the test report (the session's summary lists it, tests/conftest.py)."""
     path = shots / f"{name}.png"
     b.screenshot(path)
-    print(f"screenshot: {path}")
+    record("screenshot", str(path))
     img = bs.pixels(path.read_bytes())
     panel_x = b.eval("Math.min(...[...document.querySelectorAll('.mantine-Slider-root')]"
                      ".map(e => e.getBoundingClientRect().left))")
@@ -103,10 +104,10 @@ def _world(view, arm: str, T_base: np.ndarray) -> np.ndarray:  # type: ignore[no
     return T_base[:3, 3] + mount(arm, len(view.arms) == 2)
 
 
-def test_the_arms_are_drawn(page) -> None:  # type: ignore[no-untyped-def]
+def test_the_arms_are_drawn(page, record_property) -> None:  # type: ignore[no-untyped-def]
     server, view, b, shots = page
     w, h = b.eval("[innerWidth, innerHeight]")
-    img = _shot(b, shots, "both_arms_q0")
+    img = _shot(b, shots, "both_arms_q0", record_property)
     cam = _camera(server)
     for arm, panel in view.arms.items():
         mask = ARM_PIXELS[arm](img.astype(int))
@@ -124,7 +125,7 @@ def test_the_arms_are_drawn(page) -> None:  # type: ignore[no-untyped-def]
         visual.visible = False
         try:
             time.sleep(1.5)
-            hidden = int(ARM_PIXELS[arm](_shot(b, shots, f"{arm}_hidden").astype(int)).sum())
+            hidden = int(ARM_PIXELS[arm](_shot(b, shots, f"{arm}_hidden", record_property).astype(int)).sum())
         finally:
             visual.visible = True
         assert hidden <= HIDDEN_FRACTION * n, f"{arm} arm hidden: still {hidden} of its {n} pixels"
@@ -139,7 +140,7 @@ def _number_box(label: str) -> str:
             "return e && e.querySelector('.mantine-NumberInput-input'); })()")
 
 
-def test_a_joint_set_in_the_page_moves_the_tool_frame_to_ade_where(page) -> None:  # type: ignore[no-untyped-def]
+def test_a_joint_set_in_the_page_moves_the_tool_frame_to_ade_where(page, record_property) -> None:  # type: ignore[no-untyped-def]
     server, view, b, shots = page
     panel, other = view.arms["left"], view.arms["right"]
     right_before = other.scene.tool_pose()
@@ -160,7 +161,7 @@ def test_a_joint_set_in_the_page_moves_the_tool_frame_to_ade_where(page) -> None
     assert np.abs(scene_T[:3, :3] - c_T[:3, :3]).max() <= 1e-9
     assert np.abs(scene_T[:3, 3] - track.where("left", np.zeros(4))[:3, 3]).max() > 0.05  # it did move
     np.testing.assert_array_equal(other.scene.tool_pose(), right_before)  # the other arm did not
-    _shot(b, shots, "left_elbow_35deg")
+    _shot(b, shots, "left_elbow_35deg", record_property)
 
 
 def drag(b: bs.Browser, start: np.ndarray, end: np.ndarray, steps: int = 20, pause_s: float = 0.05) -> None:
@@ -174,7 +175,7 @@ def drag(b: bs.Browser, start: np.ndarray, end: np.ndarray, steps: int = 20, pau
     b.mouse("mouseReleased", *end, buttons=0)
 
 
-def test_a_dragged_target_is_reached(page) -> None:  # type: ignore[no-untyped-def]
+def test_a_dragged_target_is_reached(page, record_property) -> None:  # type: ignore[no-untyped-def]
     server, view, b, shots = page
     panel = view.arms["right"]
     w, h = b.eval("[innerWidth, innerHeight]")
@@ -196,7 +197,7 @@ def test_a_dragged_target_is_reached(page) -> None:  # type: ignore[no-untyped-d
     err = float(np.linalg.norm(panel.scene.tool_pose()[:3, 3] - p1))
     assert err <= tol, f"scene tool frame {err:.3g} m from the dragged target (ADE_IK_TOL_M {tol:g})"
     assert panel.ik_status.value.startswith("reached")
-    _shot(b, shots, "right_target_dragged")
+    _shot(b, shots, "right_target_dragged", record_property)
 
 
 # ---- server side: no browser needed ------------------------------------------------------------------

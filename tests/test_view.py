@@ -266,3 +266,20 @@ def test_a_missing_viser_names_the_extra(monkeypatch, capsys) -> None:  # type: 
     assert main(["view", "--check", "--port", "0"]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "pip install 'derive-ade[view]'" in err
+
+
+def test_both_arms_scene_tool_frames_are_ade_where() -> None:
+    """The scene (URDF geometry posed by yourdfpy, composed from the server's frames) against the
+    compiled ade_where, both arms (the right one the model's mirror image), at random in-limit q."""
+    from tests.conftest import random_q
+
+    server, view = serve([load_model("left"), load_model("right")], np.zeros(4), port=0)
+    try:
+        for arm, panel in view.arms.items():
+            for q in random_q(arm, 20, seed=7):
+                panel.set_q(q)
+                assert np.abs(panel.scene.tool_pose() - track.where(arm, q)).max() <= 1e-9, (arm, q)
+                tool = [float(v) for v in panel.tool_text.value.split()]
+                assert np.abs(np.array(tool) - track.where(arm, q)[:3, 3]).max() <= 5e-5  # shown to 0.1 mm
+    finally:
+        stop(server)

@@ -283,3 +283,25 @@ def test_both_arms_scene_tool_frames_are_ade_where() -> None:
                 assert np.abs(np.array(tool) - track.where(arm, q)[:3, 3]).max() <= 5e-5  # shown to 0.1 mm
     finally:
         stop(server)
+
+
+def test_a_model_file_is_shown_without_ik_target(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    """--model FILE: the scene is that file's arm (its tool frame is derive.where of that model, the NumPy
+    route), and there is no IK target (the compiled ade_ik is of the shipped model)."""
+    import derive
+    from derive.symbolic.arms import load_model_file
+
+    text = (Path(derive.__file__).parent / "model" / "data" / "model.toml").read_text(encoding="utf-8")
+    assert "d2 = 0.09471141" in text
+    f = tmp_path / "longer.toml"
+    f.write_text(text.replace("d2 = 0.09471141", "d2 = 0.1", 1), encoding="utf-8")
+    model = load_model_file("right", f)
+    q = np.array([0.2, -0.4, 0.3, 0.9])
+    server, view = serve([model], q, port=0)
+    try:
+        panel = view.arms["right"]
+        assert panel.target is None and not panel.ik and "no IK target" in panel.ik_status.value
+        assert np.abs(panel.scene.tool_pose() - derive.where(q, arm=model)).max() <= 1e-9
+        assert np.abs(panel.scene.tool_pose() - track.where("right", q)).max() > 1e-3  # not the shipped arm
+    finally:
+        stop(server)

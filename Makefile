@@ -9,7 +9,7 @@ STAMP   = $(VENV)/.installed-stamp
 C_STAMP = $(VENV)/.c-sources-stamp
 C_SOURCES = generated/c/ade_*.c generated/c/ade_*.h derive/native/*.c
 
-.PHONY: all test install wheel-check bench fuzz clean FORCE
+.PHONY: all test install wheel-check bench fuzz mutate clean FORCE
 
 all: $(STAMP)
 	$(VENV)/bin/derive all
@@ -48,6 +48,19 @@ FUZZ_SECONDS ?= 60
 fuzz: $(STAMP)
 	$(PY) tests/fuzz/fuzz.py $(if $(FUZZ_JOBS),--jobs $(FUZZ_JOBS)) run \
 	    $(if $(FUZZ_RUNS),--runs $(FUZZ_RUNS),--seconds $(FUZZ_SECONDS)) $(FUZZ)
+
+# Mutation testing (docs/testing.md, "Mutation testing"), in temporary copies of the checkout (never
+# written): every curated mutant of the hand-written C and the templates (regenerated and rebuilt each),
+# then mutmut 3.8 over the Python layers, MUTATE_PER_LAYER mutants drawn per layer (0: all) within
+# MUTATE_MINUTES each. Prints the score per layer; fails when a mutant survives unexplained.
+MUTATE_LAYERS ?= symbolic ik calibrate emit
+MUTATE_PER_LAYER ?= 40
+MUTATE_MINUTES ?= 15
+mutate: $(STAMP)
+	$(PY) -m pip install -q -e '.[mutate]'
+	@rc=0; $(PY) tests/mutation/curated.py || rc=1; \
+	$(PY) tests/mutation/mutmut_layers.py $(MUTATE_LAYERS) --per-layer $(MUTATE_PER_LAYER) \
+	    --minutes $(MUTATE_MINUTES) || rc=1; exit $$rc
 
 clean:
 	rm -rf $(VENV) build dist *.egg-info derive/native/_ade_*.so

@@ -242,3 +242,44 @@ def test_a_mis_rotated_inertia_is_seen(arm: str, c: C) -> None:
     mujoco.mj_forward(m, d)
     want_m, want_g = _expected(c, arm, q, mass, com_t, i_t)
     assert np.abs(full_mass(m, d) - want_m).max() > 1e-5 and np.abs(d.qfrc_bias - want_g).max() > 1e-3
+
+
+def assert_mjcf_limits_are_the_models(text: str, name: str, model_path=None) -> None:
+    """Every joint of an MJCF file is an arm joint carrying its model's position limits (rad), and every
+    motor its effort limit (N*m); each arm's four joints and motors are there, nothing else."""
+    root = ET.fromstring(text)
+    arms = ["left", "right"] if name == "ade_arms.xml" else [name[len("ade_"):-len(".xml")]]
+    want_range, want_ctrl = {}, {}
+    for arm in arms:
+        m = derive.load_model(arm, model_path)
+        for i, j in enumerate(JOINTS):
+            want_range[f"{arm}_{j}_joint"] = (m.q_min[i], m.q_max[i])
+            want_ctrl[f"{arm}_{j}"] = (-m.effort_max[i], m.effort_max[i])
+    joints = {j.get("name"): j for j in root.iter("joint") if j.get("name") is not None}
+    assert set(joints) == set(want_range), name
+    for jname, (lo, hi) in want_range.items():
+        have = tuple(float(x) for x in joints[jname].get("range").split())
+        assert have == pytest.approx((lo, hi), rel=1e-15, abs=0.0), (name, jname)
+    motors = {a.get("name"): a for a in root.find("actuator")}
+    assert set(motors) == set(want_ctrl), name
+    for aname, (lo, hi) in want_ctrl.items():
+        have = tuple(float(x) for x in motors[aname].get("ctrlrange").split())
+        assert have == pytest.approx((lo, hi), rel=1e-15, abs=0.0), (name, aname)
+
+
+@pytest.mark.parametrize("name", MJCF_FILES)
+def test_every_joint_limit_of_the_committed_files_is_the_models(name: str) -> None:
+    """generated/mujoco/<name> as committed (the URDF twin: tests/test_urdf.py's assert_limits_are_the_models)."""
+    assert_mjcf_limits_are_the_models((ROOT / "generated" / "mujoco" / name).read_text(encoding="utf-8"), name)
+
+
+def test_mjcf_limits_follow_a_model_file(tmp_path: Path) -> None:
+    """Another model file's limits and ratings reach every MJCF file: they come from the model, not the template."""
+    text = (Path(derive.__file__).parent / "model" / "data" / "model.toml").read_text(encoding="utf-8")
+    rated = text.replace("effort_nm = [30.0, 30.0, 30.0, 30.0]", "effort_nm = [11.0, 22.0, 8.5, 6.25]")
+    assert rated != text
+    path = tmp_path / "rated.toml"
+    path.write_text(rated, encoding="utf-8")
+    for name, mjcf in mjcf_texts(path).items():
+        assert_mjcf_limits_are_the_models(mjcf, name, path)
+    assert derive.load_model("left", path).effort_max == (11.0, 22.0, 8.5, 6.25)

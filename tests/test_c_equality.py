@@ -132,3 +132,24 @@ def test_check_limits(arm: str) -> None:
     assert np.array_equal(status == 0, inside) and set(np.unique(status)) <= {0, 3}
     edges = np.array([m.q_min, m.q_max])
     assert np.all(cbridge.load("double").check_limits(edges, arm) == 0)
+
+
+@pytest.mark.parametrize("precision", ["double", "float"])
+def test_check_limits_one_ulp_out(arm: str, precision: str) -> None:
+    """Each joint one ulp (of the precision) beyond either limit of the model is out, the limit itself
+    in: ade_check_limits is "within [q_min, q_max], bounds included" with no tolerance."""
+    m = derive.load_model(arm)
+    dt = np.float64 if precision == "double" else np.float32
+    lo, hi = np.array(m.q_min, dtype=dt), np.array(m.q_max, dtype=dt)
+    mid = ((lo.astype(float) + hi.astype(float)) / 2).astype(dt)
+    rows, want = [], []
+    for j in range(4):
+        for limit, outward in ((lo[j], dt(-np.inf)), (hi[j], dt(np.inf))):
+            for value, ok in ((limit, True), (np.nextafter(limit, outward), False)):
+                q = mid.copy()
+                q[j] = value
+                rows.append(q)
+                want.append(0 if ok else 3)
+    lib = cbridge.load(precision)
+    # the float build's limits are the model's rounded to float: compare with those (the C constants' type)
+    assert list(lib.check_limits(np.array(rows, dtype=float), arm)) == want

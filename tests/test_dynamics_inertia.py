@@ -3,6 +3,7 @@ under "frame origin, +integral(xy dm)" forearm + gripper block = forearm with gr
 the COM reading they miss by > 10 %; the URDF/dynamics tensors follow the declared reading."""
 
 import numpy as np
+import pytest
 
 import derive
 from derive.symbolic.inertia import com_tensor, origin_tensor
@@ -56,3 +57,24 @@ def test_tensors_follow_the_declared_reading(arm):
         np.testing.assert_allclose(origin_tensor(m, name), tensor, atol=1e-15)
         np.testing.assert_allclose(com_tensor(m, name), tensor - _steiner(body.mass, body.com), atol=1e-15)
         assert np.linalg.eigvalsh(com_tensor(m, name)).min() > 0
+
+
+def test_physical_reports_the_principal_moments_and_the_triangle_margin():
+    """derive.symbolic.inertia.physical on tensors built from known principal moments (a rotation R
+    applied: R diag(I) R^T): the smallest moment and min(Ia + Ib - Ic), which is negative exactly when
+    no rigid body has those moments."""
+    from derive.symbolic.inertia import physical
+
+    rng = np.random.default_rng(4)
+    for moments in ((1.0, 2.0, 2.5), (1.0, 1.0, 3.0), (0.5, 2.0, 2.0), (2.0, 3.0, 4.0)):
+        a, _ = np.linalg.qr(rng.normal(size=(3, 3)))
+        tensor = a @ np.diag(moments) @ a.T
+        i1, i2, i3 = sorted(moments)
+        smallest, margin = physical(tensor)
+        assert smallest == pytest.approx(i1, abs=1e-12)
+        assert margin == pytest.approx(i1 + i2 - i3, abs=1e-12)
+    # a real body: point masses' tensor about their COM meets the triangle inequality
+    pts, m = rng.normal(size=(6, 3)), rng.uniform(0.1, 1.0, 6)
+    pts -= (m[:, None] * pts).sum(0) / m.sum()
+    tensor = sum(mi * (p @ p * np.eye(3) - np.outer(p, p)) for mi, p in zip(m, pts))
+    assert physical(tensor)[0] > 0 and physical(tensor)[1] >= -1e-12

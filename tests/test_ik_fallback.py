@@ -80,3 +80,23 @@ def test_the_seeded_route_is_taken_when_it_succeeds(arm):
     """Without the planted failure the same target is answered by the one seeded solve."""
     r = derive.solve_ik(_target(arm), arm)
     assert r.success and r.start == "closed-form" and r.starts_tried == 1
+
+
+def test_total_iterations_is_the_sum_over_every_solver_run(arm, seed_misses, monkeypatch):
+    """IKResult.total_iterations counts every IPOPT run of the multistart (the seeded attempt before it
+    is not one of its starts), tallied here independently by wrapping the runner; the winning start's
+    own count is one of those runs'."""
+    runs = []
+    real_run = position.run
+
+    def counting_run(solver, *args, **kwargs):
+        out = real_run(solver, *args, **kwargs)
+        if not isinstance(solver, _StuckSolver):
+            runs.append(out[1])
+        return out
+
+    monkeypatch.setattr(position, "run", counting_run)
+    r = derive.solve_ik(_target(arm), arm)
+    assert r.success and len(runs) >= 2
+    assert r.total_iterations == sum(runs)
+    assert r.iterations in runs

@@ -135,3 +135,16 @@ def test_bad_options_raise():
         derive.gravity_torque(np.zeros(4), payload_kg=float("nan"))
     with pytest.raises(ValueError, match="station"):
         derive.where(np.zeros(4), station=np.eye(3))
+
+
+def test_symbolic_where_in_station_is_the_inverse_station_times_where(arm):
+    """derive.symbolic.kinematics.where_in_station (Craig's S_TT = (B_ST)^-1 0_TT) evaluated at the model's
+    numbers and a few q equals NumPy's inverse of the station times the plain DH product and tool frame."""
+    from derive.symbolic.symbols import Q, parameter_values
+
+    station = fk_plain(np.array([0.3, 0.1, -0.2, 0.4]), arm)  # a rotation and a translation, both generic
+    expr = kinematics.where_in_station(arm, sp.Matrix(station)).subs(parameter_values(load_model(arm)))
+    f = sp.lambdify(Q, expr, "numpy")
+    for q in random_q(arm, 3, seed=7):
+        expect = np.linalg.inv(station) @ fk_plain(q, arm) @ tool_numpy(arm)
+        np.testing.assert_allclose(np.array(f(*q), dtype=float), expect, atol=1e-12)

@@ -57,3 +57,33 @@ def test_base_parameters_are_stated_symbolically(arm_name):
     assert len(bp.names) == len(bp.expressions) == bp.regressor.shape[1]
     for e, p in zip(bp.expressions, bp.independent):
         assert e.coeff(p) == 1  # each reads "its leading parameter + what it absorbs"
+
+
+def test_normalized_condition_is_numpys_condition_of_the_unit_column_matrix():
+    """derive.calibrate.fit.normalized_condition (QR, then the SVD of R) against NumPy's 2-norm
+    condition number of the same matrix with its columns scaled to unit norm (an SVD of the whole)."""
+    from derive.calibrate.fit import normalized_condition
+
+    rng = np.random.default_rng(8)
+    for cond in (1.0, 10.0, 1e3, 1e6):
+        u, _ = np.linalg.qr(rng.normal(size=(40, 5)))
+        v, _ = np.linalg.qr(rng.normal(size=(5, 5)))
+        a = u @ np.diag(np.geomspace(1.0, 1.0 / cond, 5)) @ v.T * rng.uniform(0.1, 10.0, 5)  # columns of any scale
+        want = np.linalg.cond(a / np.linalg.norm(a, axis=0))
+        assert normalized_condition(a) == pytest.approx(want, rel=1e-9)
+    a = rng.normal(size=(40, 5))
+    a[:, 4] = a[:, 0] - 2 * a[:, 1]  # rank 4
+    assert normalized_condition(a) == float("inf")
+    assert normalized_condition(rng.normal(size=(3, 5))) == float("inf")  # fewer rows than columns
+
+
+def test_per_joint_rms_ignores_the_missing_cells():
+    """derive.calibrate.analysis._rms: per column, the root mean square of the readings that exist
+    (NaN = no reading), None for a column without any; against NumPy's nanmean."""
+    from derive.calibrate.analysis import _rms
+
+    r = np.array([[1.0, np.nan, 3.0, np.nan], [-2.0, 4.0, np.nan, np.nan], [2.0, -1.0, 0.5, np.nan]])
+    got = _rms(r)
+    want = np.sqrt(np.nanmean(r[:, :3] ** 2, axis=0))
+    assert got[3] is None
+    np.testing.assert_allclose(got[:3], want, rtol=1e-15)

@@ -101,3 +101,31 @@ def test_generated_constants_are_the_model_data(arm):
     lib = cbridge.CLib("double")
     out, _ = call(lib, "ade_sensor_to_torque", ARM_ID[arm], np.array(m.torque_offset_units) + 1.0)
     np.testing.assert_allclose(out[0], np.array(m.torque_sign) * np.array(m.torque_nm_per_unit), rtol=1e-12)
+
+
+def test_offsets_of_another_model_file_reach_the_c(tmp_path):
+    """The shipped offsets are all 0, so a sign error on an offset in the template would not show on
+    the shipped C: a model file with non-zero position and torque offsets, its C generated and compiled
+    (double), agrees with derive.numeric.sensors for that model on every conversion."""
+    import derive
+    from derive.emit.codegen import write_c
+
+    text = (Path(derive.__file__).parent / "model" / "data" / "model.toml").read_text(encoding="utf-8")
+    changed = text.replace("position_offset.left = [0.0, 0.0, 0.0, 0.0]", "position_offset.left = [0.01, -0.02, 0.03, -0.04]")
+    changed = changed.replace("position_offset.right = [0.0, 0.0, 0.0, 0.0]", "position_offset.right = [-0.05, 0.06, -0.07, 0.08]")
+    changed = changed.replace("torque_offset_units.left = [0.0, 0.0, 0.0, 0.0]", "torque_offset_units.left = [12.0, -7.0, 3.0, -5.0]")
+    changed = changed.replace("torque_offset_units.right = [0.0, 0.0, 0.0, 0.0]", "torque_offset_units.right = [-9.0, 4.0, 8.0, -2.0]")
+    assert changed.count("0.0, 0.0, 0.0, 0.0]") == text.count("0.0, 0.0, 0.0, 0.0]") - 4
+    path = tmp_path / "offsets.toml"
+    path.write_text(changed, encoding="utf-8")
+    write_c(tmp_path / "out", path)
+    lib = cbridge.CLib("double", source_dir=tmp_path / "out" / "c")
+    for arm in ("left", "right"):
+        model = load_model(arm, path)
+        assert any(model.position_offset) and any(model.torque_offset_units)
+        for name in FUNCS:
+            x = vectors(arm)[name]
+            out, st = call(lib, name, ARM_ID[arm], x)
+            assert np.all(st == 0)
+            expected = PY[name](x.astype(np.float64), model)
+            np.testing.assert_allclose(out, expected, rtol=_tol(lib), atol=_tol(lib) * np.max(np.abs(expected)))

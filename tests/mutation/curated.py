@@ -139,7 +139,13 @@ SAMPLE = ("ik-wrap-sign", "sc-quadrant-sign", "arm-jac-cross-sign", "dyn-cholesk
           "mjcf-axis-sign")
 
 #: Survivors shown equivalent (docs/testing.md, "Mutation testing", gives each one's reason): id -> reason.
-EQUIVALENT: dict[str, str] = {}
+EQUIVALENT: dict[str, str] = {
+    "sc-range-loosened": "the fast path up to 1e9 rad stays within the 1e-6 rad that docs/kernels.md states beyond "
+                         "2^19 rad (Cody-Waite error about k ulp(pi/2) <= 1.2e-7 there); the promise is unchanged",
+    "traj-sync-tol": "double: every synchronised profile the families build already ends within 1e-9 of the duration, "
+                     "and the root-search tolerance is min(ftol, TR_SYNC_TOL ...) = ftol; test_traj_c's unsynced "
+                     "share (tol 1e-8) stays 0",
+}
 
 
 def by_id(ids: list[str]) -> list[Mutant]:

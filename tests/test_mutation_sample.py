@@ -2,9 +2,9 @@
 
 Each mutant is applied in a temporary copy of the checkout, generated/ regenerated and the compiled
 modules rebuilt there, and its selected tests (tests/mutation/selection.toml, staleness tests
-deselected) run on it: one of them must fail. So a test weakened until it no longer sees a sign error
-in the IK search, the sine kernel, the Jacobian, the Cholesky factorisation, the URDF limits or the
-MJCF joint axes fails here at once. The checkout is never written. `make mutate` runs every curated
+deselected) run on it: one of them must fail. So a test weakened until it no longer sees a clamp to the
+wrong limit in the IK search, a sign in the sine kernel, a wrong homogeneous row, a dropped symmetry
+of the mass matrix, swapped URDF limits or a reversed MJCF motor fails here at once. The checkout is never written. `make mutate` runs every curated
 mutant and mutmut (docs/testing.md, "Mutation testing").
 """
 

@@ -223,3 +223,34 @@ def test_the_ros_package_urdfs_carry_the_models_limits():
     assert set(urdfs) == set(URDF_FILES)
     for name, text in urdfs.items():
         assert_limits_are_the_models(ET.fromstring(text), name)
+
+
+def test_rpy_recovers_any_rotation():
+    """derive.emit.urdf._rpy on random rotations (the shipped joint frames all have pitch 0, so they
+    cannot show a pitch error): Rz(yaw) Ry(pitch) Rx(roll) of its angles, built here with NumPy, is
+    the rotation it was given, gimbal lock included."""
+    from derive.emit.urdf import _rpy
+
+    def rot(axis: int, t: float) -> np.ndarray:
+        c, s = np.cos(t), np.sin(t)
+        i, j = [(1, 2), (2, 0), (0, 1)][axis]
+        r = np.eye(3)
+        r[i, i], r[i, j], r[j, i], r[j, j] = c, -s, s, c
+        return r
+
+    rng = np.random.default_rng(12)
+    cases = [np.linalg.qr(rng.normal(size=(3, 3)))[0] for _ in range(200)]
+    cases = [r if np.linalg.det(r) > 0 else -r for r in cases]
+    cases += [rot(2, 0.3) @ rot(1, np.pi / 2) @ rot(0, 0.2), rot(1, -np.pi / 2) @ rot(0, 1.1)]
+    for r in cases:
+        roll, pitch, yaw = _rpy(r)
+        np.testing.assert_allclose(rot(2, yaw) @ rot(1, pitch) @ rot(0, roll), r, atol=1e-9)
+
+
+def test_write_urdf_creates_a_nested_output_folder(tmp_path):
+    """derive all --out may name a folder that does not exist yet, several levels deep."""
+    from derive.emit.urdf import write_urdf
+
+    paths = write_urdf(tmp_path / "a" / "b")
+    assert sorted(p.name for p in paths) == sorted(URDF_FILES)
+    assert all(p.read_text(encoding="utf-8") == urdf_texts()[p.name] for p in paths)

@@ -135,8 +135,10 @@ MUTANTS: tuple[Mutant, ...] = (
 )
 
 #: The CI sample (tests/test_mutation_sample.py): one mutant per kind of source, each quick to judge.
-SAMPLE = ("ik-wrap-sign", "sc-quadrant-sign", "arm-jac-cross-sign", "dyn-cholesky-sign", "urdf-limit-effort-velocity",
-          "mjcf-axis-sign")
+#: (One of each of ik_search.c, ade_sincos.c, ade_arm.c.j2, ade_dynamics.c.j2, the URDF and the MJCF template,
+#: chosen among the quickest to kill in the full run: 11 to 40 s each on the loaded 2-core machine.)
+SAMPLE = ("ik-clamp-swap", "sc-quadrant-sign", "arm-last-row", "dyn-symmetry-dropped", "urdf-limit-effort-velocity",
+          "mjcf-gear")
 
 #: Survivors shown equivalent (docs/testing.md, "Mutation testing", gives each one's reason): id -> reason.
 EQUIVALENT: dict[str, str] = {

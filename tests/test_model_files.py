@@ -541,3 +541,16 @@ def test_a_file_without_actuators_gets_the_placeholders_marked_as_such(raw):
     acts = parse_model_data(bare)["actuators"]
     assert acts["placeholder"] is True
     assert {k: acts[k] for k in ACTUATOR_PLACEHOLDERS} == ACTUATOR_PLACEHOLDERS
+
+
+def test_load_model_file_loads_the_arm_it_is_asked_for(tmp_path):
+    """A good file: load_model_file gives the same arm as load_model of the same file (the right arm
+    is the mirror, so a swapped arm shows in its name and its mirrored DH table)."""
+    from derive.symbolic.arms import load_model_file
+
+    path = tmp_path / "copy.toml"
+    path.write_text(SHIPPED, encoding="utf-8")
+    for arm in ("left", "right"):
+        got, want = load_model_file(arm, path), derive.load_model(arm, path)
+        assert got.arm == arm and got == want
+    assert load_model_file("left", path) != load_model_file("right", path)

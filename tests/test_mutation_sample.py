@@ -13,7 +13,7 @@ from __future__ import annotations
 import pytest
 
 from tests.mutation.curated import SAMPLE, by_id
-from tests.mutation.sandbox import Sandbox, load_selection, tests_for
+from tests.mutation.sandbox import Sandbox, load_selection, selected_tests
 
 pytestmark = pytest.mark.slow
 
@@ -22,7 +22,7 @@ pytestmark = pytest.mark.slow
 def test_sampled_mutant_is_killed_by_behaviour(mutant) -> None:
     selection = load_selection()
     with Sandbox() as sb:
-        out = sb.judge(mutant.path, mutant.old, mutant.new, tests_for(mutant.path, selection),
+        out = sb.judge(mutant.path, mutant.old, mutant.new, selected_tests(mutant.path, selection),
                        list(selection["staleness"]["deselect"]))
         assert out.status == "killed", f"{mutant.id} in {mutant.path}: {out.status} ({out.detail})"
         # the copy is back to the checkout's state: the mutant left nothing behind

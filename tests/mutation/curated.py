@@ -30,7 +30,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 
-from tests.mutation.sandbox import Sandbox, load_selection, stop_on_sigterm, tests_for  # noqa: E402
+from tests.mutation.sandbox import Sandbox, load_selection, stop_on_sigterm, selected_tests  # noqa: E402
 
 
 @dataclass(frozen=True)
@@ -165,7 +165,7 @@ def judge_all(mutants: list[Mutant], log=print) -> dict[str, dict]:
     results: dict[str, dict] = {}
     with Sandbox() as sb:
         for m in mutants:
-            out = sb.judge(m.path, m.old, m.new, tests_for(m.path, selection), deselect)
+            out = sb.judge(m.path, m.old, m.new, selected_tests(m.path, selection), deselect)
             results[m.id] = {"status": out.status, "seconds": round(out.seconds, 1), "detail": out.detail,
                              "path": m.path, "kind": m.kind}
             log(f"{out.status:9s} {out.seconds:6.1f} s  {m.id:28s} {m.path}  {out.detail[:110]}")

@@ -35,7 +35,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 
-from tests.mutation.sandbox import Sandbox, load_selection, stop_on_sigterm, tests_for  # noqa: E402
+from tests.mutation.sandbox import Sandbox, load_selection, stop_on_sigterm, selected_tests  # noqa: E402
 
 LAYERS = {"symbolic": "derive/symbolic", "ik": "derive/ik", "calibrate": "derive/calibrate", "emit": "derive/emit",
           "model": "derive/model", "verify": "derive/verify", "numeric": "derive/numeric"}
@@ -61,7 +61,7 @@ def write_config(sb: Sandbox, layer: str) -> None:
     """The copy's pyproject.toml gets the layer's [tool.mutmut] section."""
     selection = load_selection()
     path = LAYERS[layer]
-    tests = tests_for(path + "/", selection)
+    tests = selected_tests(path + "/", selection)
     args = ["-p", "tests.mutation.fresh_routes", "-o", "addopts=", "-p", "no:cacheprovider", "-p", "no:xdist"]
     for d in selection["staleness"]["deselect"]:
         args += ["--deselect", d]

@@ -58,7 +58,7 @@ def load_selection() -> dict:
     return tomllib.loads(SELECTION.read_text(encoding="utf-8"))
 
 
-def tests_for(path: str, selection: dict | None = None) -> list[str]:
+def selected_tests(path: str, selection: dict | None = None) -> list[str]:
     """The tests selected for a source file (its own entry, else its folder's; longest prefix wins)."""
     sel = (selection or load_selection())["tests"]
     keys = [k for k in sel if path == k or (k.endswith("/") and path.startswith(k))]

@@ -110,3 +110,29 @@ def test_committed_reach_shell_is_the_computed_one(arm):
     assert reach.SHIPPED_MAX_M == pytest.approx(b["max"].distance, abs=1e-12)
     shell = reach.reach_shell(arm)
     assert (shell.min_m, shell.max_m) == (reach.SHIPPED_MIN_M, reach.SHIPPED_MAX_M)
+
+
+def test_save_plot_names_the_arm_and_the_bounds(tmp_path, monkeypatch):
+    """derive.ik.workspace.save_plot (derive workspace --plot): a PNG whose views are titled with the arm
+    asked for and whose histogram marks the exact bounds; the figure is read back before it is closed."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from matplotlib.figure import Figure
+
+    from derive.ik.workspace import optimize_bounds, save_plot
+
+    seen = {}
+    real_savefig = Figure.savefig
+
+    def capture(fig, *args, **kwargs):
+        seen["titles"] = [a.get_title() for a in fig.axes]
+        seen["lines"] = [line.get_xdata()[0] for line in fig.axes[2].get_lines()]
+        return real_savefig(fig, *args, **kwargs)
+
+    monkeypatch.setattr(Figure, "savefig", capture)
+    out = save_plot(tmp_path / "ws.png", "right", n=200)
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert seen["titles"][:2] == ["right arm, top view (x0, y0)", "right arm, side view (x0, z0)"]
+    want = sorted(e.distance for e in optimize_bounds("right").values())
+    assert sorted(seen["lines"]) == pytest.approx(want, rel=1e-12)

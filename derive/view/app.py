@@ -91,7 +91,9 @@ class ArmPanel:
     def _on_slider(self, _event: Any) -> None:
         if self._quiet:
             return
-        self.set_q(np.radians([s.value for s in self.sliders]))
+        # the slider ends are the limits rounded to its resolution: clip so a joint never passes its stop
+        q = np.radians([s.value for s in self.sliders])
+        self.set_q(np.clip(q, self.model.q_min, self.model.q_max))
 
     def _on_target(self, event: Any) -> None:
         start = time.perf_counter()

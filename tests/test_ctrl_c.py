@@ -489,3 +489,42 @@ def test_m4f_cycles_and_measured_stack(m4f) -> None:  # type: ignore[no-untyped-
     assert stack <= STACK_BUDGET
     for kind, budget in CYCLE_BUDGET.items():
         assert 100 < counts[kind][0] <= budget, (kind, counts[kind])
+
+
+# ---- the fuzzer's findings (tests/fuzz/fuzz_ctrl.inc, docs/testing.md) ----------------------------------
+
+def test_velocity_estimate_overflow_latches_a_fault(lib: nctrl.CtrlLib, arm: str) -> None:
+    """The smallest positive period_s (ade_ctrl_check_config accepts it): the backward difference of a pose
+    that moved overflows. The frame counts as invalid (ADE_E_NONFINITE, the open-loop hold), the state keeps
+    finite numbers and the fault latches; it used to store the Inf, and the next cycle refused the state
+    (ADE_E_ARG) instead of returning the latched fault."""
+    tiny = float(np.nextafter(lib.dtype(0), lib.dtype(1)))
+    run = Run(lib, arm, period_s=tiny)
+    assert lib.check_config(arm, run.cfg) == OK
+    q = np.array([0.1, 1.0, -0.2, 0.6])
+    assert run.step(frame(lib, arm, q), joint_ref(lib, q)) == OK
+    for k in range(3):
+        assert run.step(frame(lib, arm, q + 0.01 * (k + 1)), joint_ref(lib, q)) == E_NONFINITE
+        assert run.out.flags & nctrl.FLAGS["holding"] and run.out.flags & nctrl.FLAGS["open_loop"]
+        for name in ("tau", "q", "qd", "q_ref", "qd_ref", "tau_sensor", "integral"):
+            assert np.all(np.isfinite(arr(getattr(run.out, name)))), name
+        assert arr(run.out.q) == pytest.approx(q, abs=1e-6)  # the last valid pose
+    lib.init(arm, run.st)
+    assert run.step(frame(lib, arm, q + 0.05), joint_ref(lib, q)) == OK
+
+
+def test_stale_count_beyond_its_saturation_is_refused(lib: nctrl.CtrlLib) -> None:
+    """The invalid-frame count saturates at 0xFFFF; a state holding more was not written by the controller
+    (0xFFFFFFFF would wrap the velocity estimate's period to 0): ADE_E_ARG, nothing written. It was
+    accepted."""
+    q = np.array([0.1, 1.0, -0.2, 0.6])
+    f, r = frame(lib, "left", q), joint_ref(lib, q)
+    run = Run(lib, "left")
+    assert run.step(f, r) == OK
+    for stale, want in ((0x10000, E_ARG), (0xFFFFFFFF, E_ARG), (0xFFFF, OK)):
+        st = lib.types["State"].from_buffer_copy(bytes(run.st))
+        st.stale = stale
+        before = bytes(run.out)
+        assert lib.step(st, run.cfg, f, r, run.out) == want
+        if want == E_ARG:
+            assert bytes(run.out) == before

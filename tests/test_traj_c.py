@@ -202,3 +202,45 @@ def test_no_motion_and_zero_duration(libs) -> None:
         assert st == OK and traj_fields(tr)["duration"][0] == 0.0
         q, qd, qdd, s = lib.traj_sample(tr, np.array([[0.0, 1.0]]))
         assert np.all(s == OK) and np.all(q == 0.0) and np.all(qd == 0.0)
+
+
+# ---- the fuzzer's findings (tests/fuzz/fuzz_traj.inc, docs/testing.md) ----------------------------------
+
+@pytest.mark.parametrize("precision", ["double", "float"])
+@pytest.mark.parametrize("share", [0.9, 0.5, 0.99])
+def test_long_cruise_from_a_moving_start_ends_at_the_goal(libs, precision: str, share: float) -> None:
+    """Slow joints (1/1024 rad/s: a cruise of 1000 s) starting with an acceleration whose natural velocity
+    is `share` of the limit: the acceleration at the end of each ramp used to carry its rounding (one ulp)
+    into the cruise, where it integrated for the whole cruise (float: 0.06 rad off the goal, 12 % of the
+    velocity limit left at the end; double: 2e-10 rad). Each piece now starts from the acceleration it
+    is built to reach; the end is the goal at rest within rounding."""
+    lib = libs[precision]
+    V, A, J = 2.0**-10, 40.0, 1600.0
+    lim = lib.traj_limits_of("left").astype(float)
+    lim[2], lim[3], lim[4] = V, A, J
+    qdd0 = np.sqrt(share * 2 * V * J) * np.array([[1.0, -1.0, 1.0, -1.0]])
+    goal = np.array([[1.0, 0.5, -0.5, 0.25]])
+    tr, st = lib.traj_plan(lim, np.zeros((1, 4)), np.zeros((1, 4)), qdd0, goal)
+    assert st[0] == OK
+    T = traj_fields(tr)["duration"][0]
+    q, qd, qdd, s = lib.traj_sample(tr, np.array([[T]]))
+    assert s[0, 0] == OK
+    tol_q, tol_v = (1e-12, 1e-9) if precision == "double" else (1e-5, 1e-2)
+    assert np.abs(q[0, 0] - goal[0]).max() <= tol_q
+    assert np.abs(qd[0, 0]).max() <= tol_v * V
+
+
+@pytest.mark.parametrize("precision", ["double", "float"])
+def test_sample_of_a_plan_from_a_huge_start_is_finite(libs, precision: str) -> None:
+    """A plan from q0 near the largest finite value (allowed: q0 may lie outside the joint range) is finite
+    everywhere; its samples used to give ADE_E_NONFINITE (the sum of the 12 magnitudes that tests them
+    at once overflowed)."""
+    lib = libs[precision]
+    big = float(np.finfo(np.float64 if precision == "double" else np.float32).max)
+    lim = lib.traj_limits_of("left")
+    for q0 in ([63456.0, big, 0.0, -big / 2], [-big, big, -big, big]):
+        tr, st = lib.traj_plan(lim, np.array([q0]), np.zeros((1, 4)), np.zeros((1, 4)), np.array([[0.3, 0.4, 0.5, 0.6]]))
+        assert st[0] == OK
+        q, qd, qdd, s = lib.traj_sample(tr, np.array([[0.0, 1e-3, 0.5, 1e30]]))
+        assert np.all(s == OK) and np.all(np.isfinite(q)) and np.all(np.isfinite(qd)) and np.all(np.isfinite(qdd))
+        assert q[0, 0].tolist() == [float(lib.dtype(x)) for x in q0]  # t = 0: the start

@@ -351,7 +351,9 @@ ade_status ade_traj_sample(const ade_traj *traj, ade_real t, ade_real q[4], ade_
  *     state (nothing was computed).
  *   Every other status writes out with a finite, saturated command and advances the state:
  *   ADE_OK: tracking.
- *   ADE_E_NONFINITE: a NaN/Inf sensor value or reference (or a command that would overflow);
+ *   ADE_E_NONFINITE: a NaN/Inf sensor value or reference (or a command that would overflow; or a velocity
+ *     estimate that would: a reading that jumps farther than the type's range within the period, which
+ *     counts as an invalid frame);
  *   ADE_E_LIMITS: a position sensor reads beyond a joint limit by more than sensor_margin_rad;
  *   ADE_E_UNREACHABLE: ade_ik finds no in-limit solution for the Cartesian reference.
  *   These faults LATCH: every later cycle returns the first fault's status and commands the hold,

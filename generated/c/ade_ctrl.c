@@ -24,6 +24,7 @@
 #endif
 
 #define CTRL_MAGIC 0x41444543u /* "ADEC" */
+#define CTRL_STALE_MAX 0xFFFFu /* the invalid-frame count saturates here */
 /* keeps the helpers' locals out of ade_ctrl_step's frame while ade_ik runs (a stack-depth hint only) */
 #if defined(__GNUC__)
 #define CTRL_NOINLINE __attribute__((noinline))
@@ -309,14 +310,16 @@ static CTRL_NOINLINE ade_status law(const ade_ctrl_state *st, const ade_ctrl_con
 }
 
 /* A state ade_ctrl_init set up and nothing corrupted since: the magic, the arm, a documented fault,
- * flags 0 or 1, finite numbers. */
+ * flags 0 or 1, the invalid-frame count within its saturation (a larger one would make the velocity
+ * estimate's period wrap to 0), finite numbers. */
 static int state_ok(const ade_ctrl_state *st)
 {
     return st->magic == CTRL_MAGIC && arm_ok(st->arm)
            && (st->fault == (int)ADE_OK || st->fault == (int)ADE_E_NONFINITE || st->fault == (int)ADE_E_LIMITS
                || st->fault == (int)ADE_E_UNREACHABLE)
            && (st->primed == 0 || st->primed == 1) && (st->have_ref == 0 || st->have_ref == 1)
-           && (st->cart_prev == 0 || st->cart_prev == 1) && finite_n(st->q, 4) && finite_n(st->qd, 4)
+           && (st->cart_prev == 0 || st->cart_prev == 1) && st->stale <= CTRL_STALE_MAX
+           && finite_n(st->q, 4) && finite_n(st->qd, 4)
            && finite_n(st->q_ref, 4) && finite_n(st->qd_ref, 4) && finite_n(st->integ, 4);
 }
 
@@ -353,13 +356,23 @@ ade_status ade_ctrl_step(ade_ctrl_state *st, const ade_ctrl_config *cfg, const a
         for (i = 0; i < 4; ++i) {
             const ade_real raw = st->primed ? (q[i] - st->q[i]) / dt : ADE_R(0.0);
             qd[i] = st->primed ? cfg->qd_alpha * raw + (ADE_R(1.0) - cfg->qd_alpha) * st->qd[i] : ADE_R(0.0);
+        }
+        /* a reading that jumps farther than the type's range allows within the period (a tiny period_s): the
+         * estimate overflows; the frame counts as invalid, so the state keeps finite numbers */
+        if (!finite_n(qd, 4)) {
+            valid = 0;
+            s = ADE_E_NONFINITE;
+        }
+    }
+    if (valid) {
+        for (i = 0; i < 4; ++i) {
             st->q[i] = q[i];
             st->qd[i] = qd[i];
         }
         st->primed = 1;
         st->stale = 0u;
     } else {
-        st->stale = st->stale < 0xFFFFu ? st->stale + 1u : st->stale;
+        st->stale = st->stale < CTRL_STALE_MAX ? st->stale + 1u : st->stale;
         flags |= ADE_CTRL_F_OPEN_LOOP;
         if (st->fault == (int)ADE_OK) {
             st->fault = (int)s;

@@ -52,6 +52,9 @@
 /* Relative tolerance of the limit checks of an initial state (a state sampled from a previous plan
  * may sit on a limit up to rounding). */
 #define TR_STATE_TOL (ADE_R(64.0) * TR_EPS)
+/* 1/16, exact: ade_traj_sample's finiteness test scales its 12 magnitudes by it (12/16 of the largest
+ * finite value is finite) */
+#define TR_SIXTEENTH ADE_R(0.0625)
 
 typedef ade_real R;
 
@@ -59,6 +62,7 @@ typedef ade_real R;
 typedef struct {
     R j[ADE_TRAJ_SEGMENTS];
     R t[ADE_TRAJ_SEGMENTS];
+    R ae[ADE_TRAJ_SEGMENTS]; /* the acceleration at the piece's end, by construction (see prof_add) */
     int n;
 } tr_prof;
 
@@ -70,11 +74,16 @@ typedef struct {
 static R tr_max(R a, R b) { return a > b ? a : b; }
 static R tr_min(R a, R b) { return a < b ? a : b; }
 
-static void prof_add(tr_prof *p, R j, R t)
+/* Appends a piece of jerk j for time t ending at acceleration ae, the value the profile is built to reach
+ * there (a ramp's peak or target, a plateau's level, 0 for a cruise): a run of the profile starts each piece
+ * from it, so the rounding of a + j t is not carried on (held through a long cruise, a residual of one ulp
+ * of the acceleration would integrate into a velocity and position error growing with its duration). */
+static void prof_add(tr_prof *p, R j, R t, R ae)
 {
     if (p->n < ADE_TRAJ_SEGMENTS) {
         p->j[p->n] = j;
         p->t[p->n] = t > ADE_R(0.0) ? t : ADE_R(0.0);
+        p->ae[p->n] = ae;
         p->n += 1;
     }
 }
@@ -88,7 +97,7 @@ static R prof_run(const tr_prof *p, R v, R a, R *v_out, R *a_out, R *dur)
         const R t = p->t[k], j = p->j[k];
         x += t * (v + t * (a * ADE_R(0.5) + t * j * (ADE_R(1.0) / ADE_R(6.0))));
         v += t * (a + t * j * ADE_R(0.5));
-        a += t * j;
+        a = p->ae[k];
         T += t;
     }
     *v_out = v;
@@ -122,9 +131,9 @@ static R transfer(R v, R a, R vt, R at, const tr_lim *L, tr_prof *p)
         ap = A;
         tp = (dv - (ADE_R(2.0) * A * A - a1 * a1 - at1 * at1) / (ADE_R(2.0) * J)) / A;
     }
-    prof_add(p, s * J, (ap - a1) / J);
-    prof_add(p, ADE_R(0.0), tp);
-    prof_add(p, -s * J, (ap - at1) / J);
+    prof_add(p, s * J, (ap - a1) / J, s * ap);
+    prof_add(p, ADE_R(0.0), tp, s * ap);
+    prof_add(p, -s * J, (ap - at1) / J, at);
     return s * ap;
 }
 
@@ -181,8 +190,9 @@ typedef struct {
 static void push(const tr_joint *c, R u, tr_prof *p)
 {
     const R tr = (c->L.A - c->a0) / c->L.J;
-    prof_add(p, c->L.J, tr_min(u, tr));
-    prof_add(p, ADE_R(0.0), u - tr);
+    const R ae = u < tr ? c->a0 + c->L.J * u : c->L.A;
+    prof_add(p, c->L.J, tr_min(u, tr), ae);
+    prof_add(p, ADE_R(0.0), u - tr, ae);
 }
 
 /* Push u then stop: the time-optimal family. Returns the distance; *peak: the stop's peak deceleration. */
@@ -218,9 +228,9 @@ static R cruise_prof(const tr_joint *c, R vc, tr_prof *p, R *T12)
     x1 = prof_run(p, c->v0, c->a0, &v, &a, &T1);
     (void)transfer(vc, ADE_R(0.0), ADE_R(0.0), ADE_R(0.0), &c->L, &q);
     x2 = prof_run(&q, vc, ADE_R(0.0), &v, &a, &T2);
-    prof_add(p, ADE_R(0.0), ADE_R(0.0));
+    prof_add(p, ADE_R(0.0), ADE_R(0.0), ADE_R(0.0)); /* the cruise, at zero acceleration */
     for (k = 0; k < q.n; ++k) {
-        prof_add(p, q.j[k], q.t[k]);
+        prof_add(p, q.j[k], q.t[k], q.ae[k]);
     }
     *T12 = T1 + T2;
     return x1 + x2;
@@ -250,8 +260,8 @@ static R k_prof(const tr_joint *c, R w, tr_prof *p, R *T, R *vmax)
     if (ap > ADE_R(0.0)) { /* the velocity peaks where the acceleration passes zero on the way down */
         *vmax = tr_max(*vmax, vh + al * al / (ADE_R(2.0) * J));
     }
-    prof_add(p, ADE_R(0.0), w);
-    prof_add(p, J, al / J);
+    prof_add(p, ADE_R(0.0), w, -al);
+    prof_add(p, J, al / J, ADE_R(0.0));
     x = prof_run(p, c->v0, c->a0, &v, &a, T);
     return x;
 }
@@ -563,7 +573,7 @@ static void prof_range(const tr_prof *p, R x, R v, R a, R *lo, R *hi)
         }
         x += t * (v + t * (a * ADE_R(0.5) + t * j * (ADE_R(1.0) / ADE_R(6.0))));
         v += t * (a + t * j * ADE_R(0.5));
-        a += t * j;
+        a = p->ae[k];
         *lo = tr_min(*lo, x);
         *hi = tr_max(*hi, x);
     }
@@ -654,6 +664,7 @@ ade_status ade_traj_plan(const ade_traj_limits *lim, const ade_real q0[4], const
         int k;
         for (k = 0; k < prof[i].n; ++k) {
             prof[i].j[k] *= sign[i];
+            prof[i].ae[k] *= sign[i];
         }
         prof_range(&prof[i], q0[i], sign[i] * c[i].v0, sign[i] * c[i].a0, &lo, &hi);
         if (!ADE_ISFINITE(lo) || !ADE_ISFINITE(hi)) {
@@ -672,6 +683,7 @@ ade_status ade_traj_plan(const ade_traj_limits *lim, const ade_real q0[4], const
         int k;
         for (k = 0; k < ADE_TRAJ_SEGMENTS; ++k) {
             const R dt = k < prof[i].n ? prof[i].t[k] : ADE_R(0.0), j = k < prof[i].n ? prof[i].j[k] : ADE_R(0.0);
+            const R ae = k < prof[i].n ? prof[i].ae[k] : a;
             jt->t[k] = t;
             jt->j[k] = j;
             jt->p[k] = x;
@@ -679,7 +691,7 @@ ade_status ade_traj_plan(const ade_traj_limits *lim, const ade_real q0[4], const
             jt->a[k] = a;
             x += dt * (v + dt * (a * ADE_R(0.5) + dt * j * (ADE_R(1.0) / ADE_R(6.0))));
             v += dt * (a + dt * j * ADE_R(0.5));
-            a += dt * j;
+            a = ae; /* the value the piece is built to reach (prof_add) */
             t += dt;
         }
         jt->t[ADE_TRAJ_SEGMENTS] = t;
@@ -690,7 +702,7 @@ ade_status ade_traj_plan(const ade_traj_limits *lim, const ade_real q0[4], const
 
 ade_status ade_traj_sample(const ade_traj *traj, ade_real t, ade_real q[4], ade_real qd[4], ade_real qdd[4])
 {
-    R x[4], v[4], a[4];
+    R x[4], v[4], a[4], sum;
     int i;
     if (traj == NULL || q == NULL || qd == NULL || qdd == NULL) {
         return ADE_E_ARG;
@@ -717,11 +729,14 @@ ade_status ade_traj_sample(const ade_traj *traj, ade_real t, ade_real q[4], ade_
         v[i] = jt->v[k] + dt * (jt->a[k] + dt * j * ADE_R(0.5));
         a[i] = jt->a[k] + dt * j;
     }
-    /* one test for the 12 values: a NaN or Inf among them makes the sum of their magnitudes non-finite
-     * (so does a sum beyond the range, a state no plan writes) */
-    if (!ADE_ISFINITE(ADE_FABS(x[0]) + ADE_FABS(x[1]) + ADE_FABS(x[2]) + ADE_FABS(x[3]) + ADE_FABS(v[0])
-                      + ADE_FABS(v[1]) + ADE_FABS(v[2]) + ADE_FABS(v[3]) + ADE_FABS(a[0]) + ADE_FABS(a[1])
-                      + ADE_FABS(a[2]) + ADE_FABS(a[3]))) {
+    /* one test for the 12 values: a NaN or Inf among them makes the sum of their magnitudes non-finite;
+     * each is scaled by 1/16 (exact) first, so that 12 finite values, up to the largest, never sum past the
+     * range (a plan from q0 near the largest finite value is finite everywhere) */
+    sum = ADE_R(0.0);
+    for (i = 0; i < 4; ++i) {
+        sum += ADE_FABS(x[i]) * TR_SIXTEENTH + ADE_FABS(v[i]) * TR_SIXTEENTH + ADE_FABS(a[i]) * TR_SIXTEENTH;
+    }
+    if (!ADE_ISFINITE(sum)) {
         return ADE_E_NONFINITE;
     }
     for (i = 0; i < 4; ++i) {

@@ -37,14 +37,19 @@ HERE = Path(__file__).resolve().parent
 REPO = HERE.parent.parent
 LIB_DIR = REPO / "generated" / "c"
 HARNESS = HERE / "fuzz_ade.c"
+#: the harness's included parts (ade_traj, ade_ctrl)
+HARNESS_PARTS = (HERE / "fuzz_traj.inc", HERE / "fuzz_ctrl.inc")
 ENTRY = HERE / "entry.c"
 CORPUS = HERE / "corpus"
 BUILD = REPO / "build" / "fuzz"
 
-#: the public functions of generated/c/ade_arm.h, one harness each (the names after ade_)
+#: the public functions of generated/c/ade_arm.h, one harness each (the names after ade_): ade_arm.c,
+#: ade_sensors.c, ade_dynamics.c, ade_traj.c, ade_ctrl.c
 FUNCTIONS = ("fk", "where", "jacobian", "jacobian_tool", "gravity", "point", "ik", "check_limits",
              "sensor_to_q", "q_to_sensor", "sensor_to_torque", "torque_to_sensor",
-             "inverse_dynamics", "mass_matrix", "bias", "forward_dynamics")
+             "inverse_dynamics", "mass_matrix", "bias", "forward_dynamics",
+             "traj_limits_of", "traj_plan", "traj_sample",
+             "ctrl_default_config", "ctrl_check_config", "ctrl_init", "ctrl_step")
 #: build variants: name -> the library's and the harness's flags (after CFLAGS: -Os replaces -O2). The
 #: float variants also link a double build of the library under other names (fuzzref_*) as their
 #: reference. float-Os is the firmware's configuration: size-optimised builds take other code paths
@@ -134,6 +139,10 @@ def model_header() -> str:
     table("fz_position_sign", sign, real=False)
     lines.append("static const double fz_torque_gain[2][4] = {\n" + ",\n".join(
         "    {" + ", ".join(repr(float(v)) for v in r) + "}" for r in gain) + "\n};")
+    lines.append("/* actuator limits of the model file's [actuators]: rad/s, rad/s^2, rad/s^3, N*m */")
+    for name, attr in (("fz_vel", "velocity_max"), ("fz_acc", "acceleration_max"), ("fz_jerk", "jerk_max"),
+                       ("fz_effort", "effort_max")):
+        table(name, [list(getattr(derive.load_model(a), attr)) for a in ("left", "right")])
     lines.append("/* m: a bound on |p_T| (the link translations' and the tool offset's norms added) */")
     table("fz_reach", reach, real=False)
     lines.append("/* kg: the links' mass (gravity.links) */")
@@ -150,7 +159,7 @@ REF_NAMES = "".join(f"#define ade_{f} fuzzref_{f}\n" for f in FUNCTIONS)
 
 def _sources_key(cc: str) -> str:
     h = hashlib.sha256()
-    for p in [*sorted(LIB_DIR.glob("ade_*")), HARNESS, ENTRY, Path(__file__)]:
+    for p in [*sorted(LIB_DIR.glob("ade_*")), HARNESS, *HARNESS_PARTS, ENTRY, Path(__file__)]:
         h.update(p.name.encode() + p.read_bytes())
     h.update(" ".join([cc, *CFLAGS, *SANITIZE]).encode())
     return h.hexdigest()[:16]
@@ -256,7 +265,48 @@ def regression_inputs(variant: str) -> dict[str, dict[str, bytes]]:
     # ade_point at targets whose squares overflow: a wrong tilt (float) or ADE_E_UNREACHABLE
     for k, t in enumerate(((1e20, 0, 1e20), (1e30, 1e30, 1e30), (big, big, big), (1.0, 0.0, 1e35))):
         out["point"][f"far_{k}"] = _args(variant, 0, *t, head=b"\x00")  # solution byte 0: solution 1
+    out.update(_traj_ctrl_regressions(variant, big))
     return {f: d for f, d in out.items() if d}
+
+
+def _traj_ctrl_regressions(variant: str, big: float) -> dict[str, dict[str, bytes]]:
+    """The findings in ade_traj and ade_ctrl (docs/testing.md), in the harnesses' encodings
+    (tests/fuzz/fuzz_traj.inc, fuzz_ctrl.inc)."""
+    r = lambda *v: b"".join(_real(x, variant) for x in v)  # noqa: E731
+    out: dict[str, dict[str, bytes]] = {"traj_plan": {}, "traj_sample": {}, "ctrl_step": {}}
+    # ade_traj_plan from a moving start, slow joints (long cruises): the rounding of the acceleration at the
+    # end of a ramp, one ulp, was held through the cruise (float: 0.14 rad off the goal, not at rest).
+    # Mode 0x3b: every limit decoded, q0 and q_goal raw, qd0 and qdd0 decoded.
+    lim = ([-1.5707963267948966] * 4, [1.5707963267948966] * 4, [2.0 ** -10, 2.0 ** -11, 2.0 ** -10, 2.0 ** -11],
+           [40.0, 80.0, 20.0, 160.0], [1600.0, 12.5, 800.0, 3200.0])
+    q0 = [-0.22241449356079102, -1.5707963705062866, -1.5707963705062866, -0.75049155950546265]
+    qd0 = [1.0842021724855044e-19, 5.4210108624275222e-20, 1.0842021724855044e-19, 5.4210108624275222e-20]
+    qdd0 = [-1.7668828964233398, -0.11043018102645874, -1.2493748664855957, -1.7668828964233398]
+    for k, goal in enumerate(([0.0] * 4, [1.0, 0.5, -0.5, 0.2])):
+        case = bytes([0, 0x3B]) + r(*[x for row in lim for x in row], *q0, *goal, *qd0, *qdd0)
+        out["traj_plan"][f"cruise_drift_{k}"] = b"\x00" + case  # nulls byte first
+        out["traj_sample"][f"cruise_drift_{k}"] = b"\x00" + bytes([0x04]) + case + r(0.999)  # t = 1.1 duration
+    # ade_traj_sample of a plan from q0 at the largest finite value: the sum of the 12 magnitudes, the
+    # finiteness test, overflowed (ADE_E_NONFINITE for a finite state). Mode 0x1c: model limits, q0 raw,
+    # on the velocity limit.
+    for k, t in enumerate((0.0, 1e-3, 0.5)):
+        case = bytes([0, 0x1C]) + r(63456.0, big, 0.0, -big / 2, 0.3, 0.4, 0.5, 0.6) + bytes([0x0E])
+        out["traj_sample"][f"huge_q0_{k}"] = b"\x00" + bytes([0x00]) + case + r(t)
+    # ade_ctrl_step with the smallest positive period_s (check_config accepts it): the velocity estimate
+    # overflowed to Inf, was stored in the state, and the next cycle refused that state (ADE_E_ARG instead
+    # of the latched fault). Mode 0x18: payload, period, qd_alpha and margin decoded in their ranges;
+    # 1 + 1 cycles, each a consistent frame and a joint reference.
+    tiny = -1e-300 if variant == "double" else -1e-30  # its fractional part rounds to 1: period = 1 ulp of 0
+    cycle = lambda q: bytes([0]) + r(q, 0.5, 0.5, 0.5) + r(*[0.5] * 4, *[0.0] * 8)  # noqa: E731
+    for k, (alpha, steps) in enumerate(((0.0, 1), (tiny, 1), (0.0, 3))):
+        out["ctrl_step"][f"tiny_period_{k}"] = (bytes([0, 0, 0x18 + k % 2, steps]) + r(0.0, tiny, alpha, 0.1)
+                                                + b"".join(cycle(0.25 + 0.1 * i) for i in range(steps + 1)))
+    # ade_ctrl_step on a state whose invalid-frame count is beyond its saturation (0xFFFF; 0xFFFFFFFF
+    # wraps the velocity estimate's period to 0): accepted, not refused. Mode 0x60: corrupt the state
+    # before the last of 2 cycles, field 6 (the count).
+    for k, b in enumerate((6, 6 + 9 * 16, 6 + 9 * 27)):
+        out["ctrl_step"][f"stale_{k}"] = bytes([0, 0, 0x60, 1]) + cycle(0.3) + cycle(0.3) + bytes([b % 256]) + r(0.0)
+    return out
 
 
 def _write_regressions(variant: str, function: str, root: Path) -> Path | None:

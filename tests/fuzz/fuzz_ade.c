@@ -70,15 +70,16 @@ static void fz_note(const char *fmt, double v)
     }
 }
 
-static void fz_fail(int line, const char *check)
+static void fz_fail(const char *file, int line, const char *check)
 {
-    fprintf(stderr, "FUZZ CONTRACT ade_%s (%s), fuzz_ade.c:%d: %s\nargs: %s\n", fuzz_function, FUZZ_VARIANT,
+    const char *base = strrchr(file, '/') != NULL ? strrchr(file, '/') + 1 : file;
+    fprintf(stderr, "FUZZ CONTRACT ade_%s (%s), %s:%d: %s\nargs: %s\n", fuzz_function, FUZZ_VARIANT, base,
             line, check, fz_log);
     abort();
 }
 
 /* every check of the contract: a breach aborts with the decoded arguments */
-#define FZ_CHECK(cond) ((cond) ? (void)0 : fz_fail(__LINE__, #cond))
+#define FZ_CHECK(cond) ((cond) ? (void)0 : fz_fail(__FILE__, __LINE__, #cond))
 
 /* ==== Decoding the fuzzer's bytes ==== */
 
@@ -190,20 +191,38 @@ static unsigned fz_nulls(fz_in *in)
 /* ==== Buffers: exact sizes on the heap, outputs poisoned ==== */
 
 #define FZ_POISON 0xff /* all-ones: a NaN in both precisions, so an output left unwritten is not finite */
-#define FZ_MAX_BUFFERS 24
+#define FZ_MAX_BUFFERS 160
 
 static void *fz_buffers[FZ_MAX_BUFFERS];
 static int fz_nbuffers;
 
-static ade_real *fz_alloc(size_t n)
+/* n bytes on the heap, poisoned (structs: the controller's and the trajectory's) */
+static void *fz_alloc_bytes(size_t n)
 {
-    ade_real *p = (ade_real *)malloc(n * sizeof *p);
+    void *p = malloc(n);
     if (p == NULL || fz_nbuffers == FZ_MAX_BUFFERS) {
         abort();
     }
     fz_buffers[fz_nbuffers++] = p;
-    memset(p, FZ_POISON, n * sizeof *p);
+    memset(p, FZ_POISON, n);
     return p;
+}
+
+static ade_real *fz_alloc(size_t n)
+{
+    return (ade_real *)fz_alloc_bytes(n * sizeof(ade_real));
+}
+
+static int fz_poisoned_bytes(const void *p, size_t n) /* untouched since fz_alloc_bytes */
+{
+    const unsigned char *b = (const unsigned char *)p;
+    size_t i;
+    for (i = 0; i < n; ++i) {
+        if (b[i] != FZ_POISON) {
+            return 0;
+        }
+    }
+    return 1;
 }
 
 static void fz_free_all(void)
@@ -416,6 +435,13 @@ static void fuzz_inverse_dynamics(fz_in *in);
 static void fuzz_mass_matrix(fz_in *in);
 static void fuzz_bias(fz_in *in);
 static void fuzz_forward_dynamics(fz_in *in);
+static void fuzz_traj_limits_of(fz_in *in);
+static void fuzz_traj_plan(fz_in *in);
+static void fuzz_traj_sample(fz_in *in);
+static void fuzz_ctrl_default_config(fz_in *in);
+static void fuzz_ctrl_check_config(fz_in *in);
+static void fuzz_ctrl_init(fz_in *in);
+static void fuzz_ctrl_step(fz_in *in);
 
 
 /* Transforms: ADE_OK for any finite q; rigid; |p| within the reach bound (m); WHERE = FK 4_TT. */
@@ -1197,6 +1223,10 @@ static void fuzz_forward_dynamics(fz_in *in)
     }
 }
 
+/* the trajectory and controller harnesses: their own files, sharing the helpers above */
+#include "fuzz_traj.inc"
+#include "fuzz_ctrl.inc"
+
 /* ==== libFuzzer entry ==== */
 
 typedef struct {
@@ -1221,6 +1251,13 @@ static const fz_harness fz_harnesses[] = {
     {"mass_matrix", fuzz_mass_matrix},
     {"bias", fuzz_bias},
     {"forward_dynamics", fuzz_forward_dynamics},
+    {"traj_limits_of", fuzz_traj_limits_of},
+    {"traj_plan", fuzz_traj_plan},
+    {"traj_sample", fuzz_traj_sample},
+    {"ctrl_default_config", fuzz_ctrl_default_config},
+    {"ctrl_check_config", fuzz_ctrl_check_config},
+    {"ctrl_init", fuzz_ctrl_init},
+    {"ctrl_step", fuzz_ctrl_step},
 };
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);

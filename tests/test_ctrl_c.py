@@ -528,3 +528,20 @@ def test_stale_count_beyond_its_saturation_is_refused(lib: nctrl.CtrlLib) -> Non
         assert lib.step(st, run.cfg, f, r, run.out) == want
         if want == E_ARG:
             assert bytes(run.out) == before
+
+
+def test_law_overflow_reports_the_hold_pose(lib: nctrl.CtrlLib, arm: str) -> None:
+    """A valid frame whose law overflows (a huge measured pose inside a huge sensor margin, then a jump: the
+    velocity estimate squared passes the range): ADE_E_NONFINITE latches and the cycle reports the hold
+    pose, the reference accepted last, at rest, like every later cycle; it used to report the new,
+    rejected reference and its velocity."""
+    huge = 1e19 if lib.precision == "float" else 1e152
+    run = Run(lib, arm, sensor_margin_rad=huge * 10)
+    far = np.array([huge, 1.0, -0.2, 0.6])
+    ref0 = np.array([0.1, 1.0, -0.2, 0.6])
+    assert run.step(frame(lib, arm, far), joint_ref(lib, ref0)) == OK
+    accepted = arr(run.out.q_ref)
+    for k in range(3):
+        assert run.step(frame(lib, arm, ref0), joint_ref(lib, ref0 + 0.1 * (k + 1), qd=(0.5,) * 4)) == E_NONFINITE
+        assert run.out.flags & nctrl.FLAGS["holding"]
+        assert arr(run.out.q_ref).tolist() == accepted.tolist() and arr(run.out.qd_ref).tolist() == [0.0] * 4

@@ -1,8 +1,8 @@
 """The libFuzzer harnesses of every public C function (tests/fuzz/fuzz_ade.c, docs/testing.md), in double and
 in float, under AddressSanitizer and UBSan: each harness runs RUNS executions from the committed corpus
 and the regression inputs of past findings; a crash or a breach of the contract fails the test with
-the finding. One test per harness, so pytest-xdist spreads them (the ade_ik harnesses, the slowest by
-far, first); the executions and time of each are listed at the end of the run. FUZZ_VARIANTS (comma
+the finding. One test per harness, so pytest-xdist spreads them (the slowest first: ade_ik, then the trajectory
+planner's and the controller's); the executions and time of each are listed at the end of the run. FUZZ_VARIANTS (comma
 separated, default "double,float") adds the firmware's float -Os build ("float-Os"), which `make fuzz`
 always runs.
 
@@ -25,7 +25,11 @@ RUNS = 200_000
 #: the variants run here (CI's time budget: the three ade_ik harnesses alone take as long as all others)
 VARIANTS = os.environ.get("FUZZ_VARIANTS", "double,float").split(",")
 HARNESSES = fuzz.harnesses(VARIANTS)
-ORDER = sorted(HARNESSES, key=lambda h: (not h.startswith("ik/"), HARNESSES.index(h)))
+#: the slow harnesses first (ade_ik; then the planner's, 1-2 ms per execution under the sanitizers), so
+#: pytest-xdist does not leave one for last
+SLOW = ("ik/", "traj_plan/", "traj_sample/", "ctrl_step/")
+ORDER = sorted(HARNESSES, key=lambda h: (next((k for k, s in enumerate(SLOW) if h.startswith(s)), len(SLOW)),
+                                         HARNESSES.index(h)))
 
 
 @pytest.fixture(scope="session")

@@ -424,6 +424,20 @@ ade_status ade_ctrl_step(ade_ctrl_state *st, const ade_ctrl_config *cfg, const a
             flags |= ADE_CTRL_F_HOLDING;
             if (st->fault == (int)ADE_OK) {
                 st->fault = (int)ADE_E_NONFINITE;
+                /* the reference of this cycle is not accepted: out reports the hold pose, which later
+                 * cycles keep (the last accepted reference, else this valid pose) */
+                if (!st->have_ref) {
+                    for (i = 0; i < 4; ++i) {
+                        st->q_ref[i] = st->q[i];
+                    }
+                    st->have_ref = 1;
+                }
+                for (i = 0; i < 4; ++i) {
+                    q_ref[i] = clamp(st->q_ref[i], Q_LO[arm][i], Q_HI[arm][i]);
+                    qd_ref[i] = ADE_R(0.0);
+                    qdd_ref[i] = ADE_R(0.0);
+                }
+                err_m = ADE_R(0.0);
             }
         }
         if (open_loop(st, cfg, tau) != ADE_OK || !finite_n(tau, 4)) {

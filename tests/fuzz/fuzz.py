@@ -285,7 +285,7 @@ def _traj_ctrl_regressions(variant: str, big: float) -> dict[str, dict[str, byte
     for k, goal in enumerate(([0.0] * 4, [1.0, 0.5, -0.5, 0.2])):
         case = bytes([0, 0x3B]) + r(*[x for row in lim for x in row], *q0, *goal, *qd0, *qdd0)
         out["traj_plan"][f"cruise_drift_{k}"] = b"\x00" + case  # nulls byte first
-        out["traj_sample"][f"cruise_drift_{k}"] = b"\x00" + bytes([0x04]) + case + r(0.999)  # t = 1.1 duration
+        out["traj_sample"][f"cruise_drift_{k}"] = b"\x00" + bytes([0x34]) + case + r(0.999)  # t = 1.1 duration
     # ade_traj_sample of a plan from q0 at the largest finite value: the sum of the 12 magnitudes, the
     # finiteness test, overflowed (ADE_E_NONFINITE for a finite state). Mode 0x1c: model limits, q0 raw,
     # on the velocity limit.
@@ -306,6 +306,12 @@ def _traj_ctrl_regressions(variant: str, big: float) -> dict[str, dict[str, byte
     # before the last of 2 cycles, field 6 (the count).
     for k, b in enumerate((6, 6 + 9 * 16, 6 + 9 * 27)):
         out["ctrl_step"][f"stale_{k}"] = bytes([0, 0, 0x60, 1]) + cycle(0.3) + cycle(0.3) + bytes([b % 256]) + r(0.0)
+    # ade_ctrl_step where the law overflows on a valid frame (a huge measured pose inside a huge margin, then
+    # a jump): that cycle reported its rejected reference as q_ref, the later cycles the hold pose. The
+    # fuzzer's own inputs (build/fuzz/crashes), one per precision.
+    found = {"double": "c0a9fafa19196d6d6d6d6d6d6d6d6d6d6d6d6d6d6d6d6d6d0a",
+             "float": "04aa9ab903fd9aaaaa9ac0b9ba3e659aba19b9b919c419f79a"}
+    out["ctrl_step"]["law_overflow_hold"] = bytes.fromhex(found["double" if variant == "double" else "float"])
     return out
 
 

@@ -708,8 +708,7 @@ static void fuzz_ctrl_step(fz_in *in)
                      || (s == ADE_E_NONFINITE && !(fz_absmax(r->pd, 3) <= 10 && cfg->period_s >= FZ_R(1e-4))));
         } else if (s != ADE_OK) {
             const double dt = (double)cfg->period_s * (double)(tk.stale + 1u);
-            FZ_CHECK(s == ADE_E_NONFINITE && tk.primed
-                     && fz_ctrl_may_overflow(cfg, qm, tk.q, dt, r->q, r->qd, r->qdd));
+            FZ_CHECK(s == ADE_E_NONFINITE && fz_ctrl_may_overflow(cfg, qm, tk.primed ? tk.q : qm, dt, r->q, r->qd, r->qdd));
         }
         if (valid) {
             FZ_CHECK(fz_same(out->q, qm, 4) && fz_same(out->tau_sensor, taum, 4));

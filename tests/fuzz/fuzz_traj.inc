@@ -468,7 +468,8 @@ static void fuzz_traj_plan(fz_in *in)
 
 /* Sample. The mode byte: bits 0-1 == 3, one real of the planned struct replaced by a decoded value (a
  * struct ade_traj_plan did not write); bits 2-3, t: decoded (0), u * 1.2 duration - 0.1 duration (1),
- * a segment boundary or the ulp before it (2), the duration and its neighbours (3).
+ * a segment boundary or the ulp before it (2), the duration and its neighbours (3); bits 4-5 == 3, the
+ * case's start state (else at rest: the plan is the harness's cost, 5x more from a moving start).
  * Checks: NULL -> ADE_E_ARG; t or duration NaN/Inf -> ADE_E_NONFINITE; duration < 0 -> ADE_E_ARG; a
  * planned struct -> ADE_OK, a replaced field ADE_OK or ADE_E_NONFINITE; outputs untouched on error,
  * finite on ADE_OK; traj const; for a planned struct in the sane domain: within the limits, t <= 0
@@ -486,6 +487,10 @@ static void fuzz_traj_sample(fz_in *in)
     int planned, sane;
     ade_status want, st;
     fz_traj_decode(in, &c);
+    if (((mode >> 4) & 3u) != 3u) { /* at rest on three inputs in four: a moving start's plan costs 5x more */
+        memset(c.qd0, 0, 4 * sizeof *c.qd0);
+        memset(c.qdd0, 0, 4 * sizeof *c.qdd0);
+    }
     planned = ade_traj_plan(c.lim, c.q0, c.qd0, c.qdd0, c.goal, tr) == ADE_OK;
     if (!planned) { /* the default move of docs/trajectories.md, from the model's limits */
         static const ade_real a[4] = {FZ_R(0.0), -FZ_R(0.3), FZ_R(0.2), FZ_R(0.4)}, b[4] = {FZ_R(0.9), FZ_R(0.5), -FZ_R(0.6), FZ_R(1.1)};

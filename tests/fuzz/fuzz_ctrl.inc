@@ -703,9 +703,11 @@ static void fuzz_ctrl_step(fz_in *in)
             FZ_CHECK(s == ADE_E_NONFINITE);
         } else if (r->kind == ADE_CTRL_REF_CARTESIAN && !(fz_finite(r->p, 3) && fz_finite(r->pd, 3))) {
             FZ_CHECK(s == ADE_E_NONFINITE);
-        } else if (r->kind == ADE_CTRL_REF_CARTESIAN) {
+        } else if (r->kind == ADE_CTRL_REF_CARTESIAN) { /* NONFINITE: the velocity map, or the law (the estimate) */
+            const double dt = (double)cfg->period_s * (double)(tk.stale + 1u);
             FZ_CHECK(s == ADE_OK || s == ADE_E_UNREACHABLE
-                     || (s == ADE_E_NONFINITE && !(fz_absmax(r->pd, 3) <= 10 && cfg->period_s >= FZ_R(1e-4))));
+                     || (s == ADE_E_NONFINITE && (!(fz_absmax(r->pd, 3) <= 10 && cfg->period_s >= FZ_R(1e-4))
+                                                  || fz_ctrl_may_overflow(cfg, qm, tk.primed ? tk.q : qm, dt, qm, r->pd, r->pd))));
         } else if (s != ADE_OK) {
             const double dt = (double)cfg->period_s * (double)(tk.stale + 1u);
             FZ_CHECK(s == ADE_E_NONFINITE && fz_ctrl_may_overflow(cfg, qm, tk.primed ? tk.q : qm, dt, r->q, r->qd, r->qdd));

@@ -566,7 +566,7 @@ static void fuzz_traj_sample(fz_in *in)
     {
         ref_traj rt;
         double rq[4], rqd[4], rqdd[4];
-        int i, k;
+        int i;
         rt.duration = (double)tr->duration;
         for (i = 0; i < 4; ++i) {
             fz_widen(tr->joint[i].t, rt.joint[i].t, ADE_TRAJ_SEGMENTS + 1);
@@ -581,10 +581,11 @@ static void fuzz_traj_sample(fz_in *in)
             fz_traj_seg_scale(&tr->joint[i], &sq, &sv, &sa);
             /* the float time within the segment carries eps |t|: times the velocity, acceleration, jerk */
             tk = fabs(tk) < (double)tr->duration ? fabs(tk) : (double)tr->duration;
-            (void)k;
-            FZ_CHECK(fabs((double)q[i] - rq[i]) <= 64 * FZ_EPS * sq + 4 * FZ_EPS * tk * sv);
-            FZ_CHECK(fabs((double)qd[i] - rqd[i]) <= 64 * FZ_EPS * sv + 4 * FZ_EPS * tk * sa);
-            FZ_CHECK(fabs((double)qdd[i] - rqdd[i]) <= 64 * FZ_EPS * sa + 4 * FZ_EPS * tk * fabs((double)c.lim->jerk[i]));
+            /* plus the subnormal spacing of float, carried through up to three factors of the time */
+            const double sub = 4 * (double)(FZ_MIN * (ade_real)FZ_EPS) * (1 + tk) * (1 + tk) * (1 + tk);
+            FZ_CHECK(fabs((double)q[i] - rq[i]) <= 64 * FZ_EPS * sq + 4 * FZ_EPS * tk * sv + sub);
+            FZ_CHECK(fabs((double)qd[i] - rqd[i]) <= 64 * FZ_EPS * sv + 4 * FZ_EPS * tk * sa + sub);
+            FZ_CHECK(fabs((double)qdd[i] - rqdd[i]) <= 64 * FZ_EPS * sa + 4 * FZ_EPS * tk * fabs((double)c.lim->jerk[i]) + sub);
         }
     }
 #endif

@@ -594,7 +594,7 @@ static void fuzz_ctrl_step(fz_in *in)
     ade_ctrl_output *out = (ade_ctrl_output *)fz_alloc_bytes(sizeof *out);
     ade_ctrl_config *cfg0 = (ade_ctrl_config *)fz_alloc_bytes(sizeof *cfg);
     ade_real *qm = fz_alloc(4), *taum = fz_alloc(4), *qr = fz_alloc(4), *qdr = fz_alloc(4), *qddr = fz_alloc(4);
-    ade_real *tau_law = fz_alloc(4), *qd_est = fz_alloc(4);
+    ade_real *tau_law = fz_alloc(4), *qd_est = fz_alloc(4), *zero4 = fz_alloc(4);
     fz_ctrl_track tk;
     int cfg_either, cfg_bad, i;
     unsigned cyc;
@@ -607,6 +607,7 @@ static void fuzz_ctrl_step(fz_in *in)
     int ref_ok = 1; /* the double build's sequence agrees so far (same statuses): compare the torques */
 #endif
     memset(&tk, 0, sizeof tk);
+    memset(zero4, 0, 4 * sizeof *zero4);
     FZ_CHECK(ade_ctrl_default_config(FZ_ARM(a), (int)(mode & 1u), cfg) == ADE_OK);
     cfg->feedforward = ((mode >> 1) & 3u) == 3u ? 0 : 1;
     switch ((mode >> 3) & 3u) {
@@ -707,7 +708,7 @@ static void fuzz_ctrl_step(fz_in *in)
             const double dt = (double)cfg->period_s * (double)(tk.stale + 1u);
             FZ_CHECK(s == ADE_OK || s == ADE_E_UNREACHABLE
                      || (s == ADE_E_NONFINITE && (!(fz_absmax(r->pd, 3) <= 10 && cfg->period_s >= FZ_R(1e-4))
-                                                  || fz_ctrl_may_overflow(cfg, qm, tk.primed ? tk.q : qm, dt, qm, r->pd, r->pd))));
+                                                  || fz_ctrl_may_overflow(cfg, qm, tk.primed ? tk.q : qm, dt, qm, zero4, zero4))));
         } else if (s != ADE_OK) {
             const double dt = (double)cfg->period_s * (double)(tk.stale + 1u);
             FZ_CHECK(s == ADE_E_NONFINITE && fz_ctrl_may_overflow(cfg, qm, tk.primed ? tk.q : qm, dt, r->q, r->qd, r->qdd));

@@ -230,7 +230,9 @@ static int fz_traj_must_refuse(const fz_traj_case *c)
     for (i = 0; i < 4; ++i) {
         const ade_traj_limits *l = c->lim;
         if (c->goal[i] < l->q_min[i] || c->goal[i] > l->q_max[i] || fabs((double)c->qd0[i]) > l->vel[i] * m
-            || fabs((double)c->qdd0[i]) > l->acc[i] * m || fabs(fz_vnat(c, i)) > l->vel[i] * m) {
+            || fabs((double)c->qdd0[i]) > l->acc[i] * m
+            /* the natural velocity, where the planner's qdd0^2 does not underflow (subnormal limits) */
+            || ((double)c->qdd0[i] * (double)c->qdd0[i] >= 1e6 * (double)FZ_MIN && fabs(fz_vnat(c, i)) > l->vel[i] * m)) {
             return 1;
         }
     }

@@ -244,3 +244,30 @@ def test_sample_of_a_plan_from_a_huge_start_is_finite(libs, precision: str) -> N
         q, qd, qdd, s = lib.traj_sample(tr, np.array([[0.0, 1e-3, 0.5, 1e30]]))
         assert np.all(s == OK) and np.all(np.isfinite(q)) and np.all(np.isfinite(qd)) and np.all(np.isfinite(qdd))
         assert q[0, 0].tolist() == [float(lib.dtype(x)) for x in q0]  # t = 0: the start
+
+
+@pytest.mark.parametrize("v1", [1e-117, 1e-3])
+@pytest.mark.parametrize("precision", ["double", "float"])
+def test_a_slow_jerk_with_high_limits_ends_at_the_goal(libs, precision: str, v1: float) -> None:
+    """A joint whose jerk is slow (J = 100 / 4096) and whose velocity and acceleration limits are far out
+    of reach (V = 8192, A = 5), starting all but at rest: the push's bracket spanned decades (uV ~ V / A)
+    and the root search stopped 2e-3 rad short of the goal (double, v0 = 1e-117); the root searches'
+    tolerance, scaled from the limits, was larger than the move (float, v0 = 1e-3: 0.67 rad off, ADE_OK).
+    The end is the goal at rest within rounding, and the duration that of the same move from rest
+    (the start's velocity is negligible)."""
+    lib = libs[precision]
+    lim = lib.traj_limits_of("left").astype(float)
+    lim[2], lim[3], lim[4] = 8192.0, [40960.0, 5.0, 40960.0, 40960.0], [409600.0, 100 / 4096, 409600.0, 409600.0]
+    q0 = np.array([[-1.1259698864749166, -np.pi / 2, -np.pi / 2, -0.44652684413890875]])
+    goal = np.array([[-1.1259698864749166, -0.9035566663149267, -1.1259698864749166, -0.44652684413890875]])
+    qd0 = np.array([[np.pi, v1, 0.0, 0.0]])
+    tr, st = lib.traj_plan(lim, q0, qd0, np.zeros((1, 4)), goal)
+    rest, st_rest = lib.traj_plan(lim, q0, np.zeros((1, 4)), np.zeros((1, 4)), goal)
+    assert st[0] == OK and st_rest[0] == OK
+    T, T_rest = traj_fields(tr)["duration"][0], traj_fields(rest)["duration"][0]
+    q, qd, qdd, s = lib.traj_sample(tr, np.array([[T]]))
+    assert s[0, 0] == OK
+    tol_q = 1e-12 if precision == "double" else 1e-5
+    assert np.abs(q[0, 0] - goal[0]).max() <= tol_q
+    # the start's 1e-3 rad/s shortens the move by about v1 * T / (2 d) of T (the rest move's mean speed)
+    assert abs(T - T_rest) <= (0.01 if v1 > 1e-6 else 1e-9 if precision == "double" else 1e-5) * T_rest

@@ -316,12 +316,6 @@ static R f_k_time(const tr_joint *ctx, R alpha)
 
 TR_ROOT(root_ktime, f_k_time, tr_joint)
 
-/* Scale of the distance errors of a joint (for the root-search tolerances). */
-static R dist_scale(const tr_joint *c)
-{
-    const R tau = c->L.A / c->L.J + c->L.V / c->L.A;
-    return ADE_FABS(c->d) + (ADE_FABS(c->v0) + c->L.V) * tau + c->L.A * tau * tau;
-}
 
 /* Rest to rest (v0 = a0 = 0), Ta(v): the time to reach v from rest (and to stop from v), ramps of
  * jerk J, a plateau at A if reached (v J >= A^2): v / A + A / J, else 2 sqrt(v / J).
@@ -337,6 +331,22 @@ static R rest_peak(R d, const tr_lim *L)
         const R c = ADE_R(0.5) * d * ADE_SQRT(J);
         return ADE_CBRT(c * c);
     }
+}
+
+/* Scale of the distance errors of a joint (for the root-search tolerances): the size of the terms
+ * v t, a t^2 of its profile. It is built from the velocity the move can reach (vr: the start's, plus the
+ * peak of a rest-to-rest move over d), not from V: where V or A is far out of reach (slow jerk, high
+ * limits), a scale from the limits exceeded the move itself, and so did the tolerances (float: a joint
+ * ended 0.67 rad off its goal with ADE_OK). */
+static R dist_scale(const tr_joint *c)
+{
+    const R J = c->L.J, A = c->L.A;
+    const R vr = tr_min(c->L.V, ADE_FABS(c->v0) + c->a0 * c->a0 / (ADE_R(2.0) * J) + rest_peak(ADE_FABS(c->d), &c->L));
+    const R tau = vr * J >= A * A ? vr / A + A / J : ADE_R(2.0) * ADE_SQRT(vr / J); /* Ta(vr) */
+    const R ar = tr_max(ADE_FABS(c->a0), tr_min(A, ADE_SQRT(vr * J)));
+    const R tau_l = A / J + c->L.V / A; /* the bound from the limits alone: where vr overflows (NaN) */
+    const R from_limits = ADE_FABS(c->d) + (ADE_FABS(c->v0) + c->L.V) * tau_l + A * tau_l * tau_l;
+    return tr_min(ADE_FABS(c->d) + (ADE_FABS(c->v0) + vr) * tau + ar * tau * tau, from_limits);
 }
 
 /* Rest to rest, duration T: the cruise velocity vc <= vtop with vc (T - Ta(vc)) = d (< 0: none). */
@@ -413,6 +423,28 @@ static void optimal(const tr_joint *c, tr_prof *p, R *peak, R *vtop)
         return;
     }
     flo = f_push(c, umin);
+    if (flo < ADE_R(0.0)) {
+        /* Narrow [umin, uV] to a bracket whose ends are within a factor 2 of the root's distance from
+         * umin: where V is far out of reach (uV ~ V/A), the bracket spans decades, the distance grows
+         * like u^3 across it, and the search's secant steps crawl from the far end (a joint with slow
+         * jerk and a high velocity limit ended 2e-3 rad off its goal). Start at the pure-jerk push of d. */
+        R lo = umin, h = ADE_CBRT(ADE_FABS(c->d) / (ADE_R(2.0) * J));
+        int k;
+        for (k = 0; k < TR_MAXIT && h > ADE_R(0.0) && lo + h < uV; ++k) {
+            const R f = f_push(c, lo + h);
+            if (!(f < ADE_R(0.0))) { /* the root is passed (or f overflowed: keep the bracket) */
+                if (f >= ADE_R(0.0)) {
+                    uV = lo + h;
+                    fhi = f;
+                }
+                break;
+            }
+            lo += h;
+            flo = f;
+            h *= ADE_R(2.0);
+        }
+        umin = lo;
+    }
     u = flo >= ADE_R(0.0) ? umin : root_push(c, umin, flo, uV, fhi, ftol);
     (void)push_stop(c, u, p, peak);
     q.n = 0;
@@ -621,7 +653,8 @@ ade_status ade_traj_plan(const ade_traj_limits *lim, const ade_real q0[4], const
         }
         a0 = tr_max(-A, tr_min(A, a0));
         v0 = tr_max(-V, tr_min(V, v0));
-        vnat = v0 + a0 * ADE_FABS(a0) / (ADE_R(2.0) * J);
+        /* |a0| / J first: 2 J or a0^2 may overflow where the natural velocity itself does not (NaN: no refusal) */
+        vnat = v0 + a0 * (ADE_FABS(a0) / J) * ADE_R(0.5);
         if (ADE_FABS(vnat) > V * (ADE_R(1.0) + TR_STATE_TOL)) {
             return ADE_E_LIMITS;
         }

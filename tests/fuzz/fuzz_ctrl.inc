@@ -708,6 +708,8 @@ static void fuzz_ctrl_step(fz_in *in)
             const double dt = (double)cfg->period_s * (double)(tk.stale + 1u);
             FZ_CHECK(s == ADE_OK || s == ADE_E_UNREACHABLE
                      || (s == ADE_E_NONFINITE && (!(fz_absmax(r->pd, 3) <= 10 && cfg->period_s >= FZ_R(1e-4))
+                                                  /* qdd_ref: the backward difference from the previous cycle's qd_ref */
+                                                  || (double)fz_absmax(st0->qd_ref, 4) / (double)cfg->period_s > (double)FZ_MAX / 4
                                                   || fz_ctrl_may_overflow(cfg, qm, tk.primed ? tk.q : qm, dt, qm, zero4, zero4))));
         } else if (s != ADE_OK) {
             const double dt = (double)cfg->period_s * (double)(tk.stale + 1u);

@@ -436,8 +436,8 @@ static void fuzz_traj_plan(fz_in *in)
     FZ_CHECK(fz_same(c0, c.q0, 4) && fz_same(c1, c.qd0, 4) && fz_same(c2, c.qdd0, 4) && fz_same(c3, c.goal, 4));
     if (want != ADE_OK) {
         FZ_CHECK(st == want);
-    } else if (fz_traj_must_refuse(&c)) {
-        FZ_CHECK(st == ADE_E_LIMITS);
+    } else if (fz_traj_must_refuse(&c)) { /* beyond the sane domain the planner's arithmetic may overflow first */
+        FZ_CHECK(st == ADE_E_LIMITS || (!sane && st == ADE_E_NONFINITE));
     } else if (fz_traj_at_rest(&c) && sane) { /* rest to rest never overshoots: it must plan */
         FZ_CHECK(st == ADE_OK);
     } else { /* a moving start may overshoot the range; beyond the sane domain, overflow */

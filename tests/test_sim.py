@@ -224,3 +224,28 @@ def test_model_file(tmp_path: Path) -> None:
     r = simulate("hold", "left", Settings(model_path=str(path)))
     assert r.figures["left"]["steady_state_joint_error_rad"] <= 1e-6
     assert r.plans["left"].n == 2000 and r.figures["left"]["max_torque_nm"][1] > simulate("hold").figures["left"]["max_torque_nm"][1]
+
+
+def test_c_loop_holds_the_last_reference_past_the_table() -> None:
+    """More cycles than references (run_native's n is the caller's): the C callback holds the table's last
+    reference, as the Python loop and the controller do (min(cycle, last)), so both traces stay
+    bit-identical; the line's first 200 references end while the tool still moves."""
+    from derive.native import ctrl as nctrl
+    from derive.sim import run as sr
+    from derive.sim.loop import run, run_native
+    from derive.sim.plant import Plant
+
+    lib = sr._library("double", None)
+    traces = []
+    for loop in (run_native, run):
+        plant = Plant(("left",), None)
+        plan = sc.resized(sc.plan("line", 0.0, plant.dt, lambda q: sr._where(lib, "left", q)), 200)
+        cfg = sr.configure(lib, "left", sr.Settings(), plan)
+        c = nctrl.Controller(lib, "left", cfg)
+        c.set_references(sr._references(lib, plan))
+        plant.reset({"left": plan.q0})
+        traces.append(loop(plant, {"left": c}, 400, []).arms["left"])
+    ta, tb = traces
+    assert np.abs(np.diff(ta.q[150:200], axis=0)).max() > 0  # still moving when the table ends
+    for name in ("q", "qd", "tau", "status"):
+        assert np.array_equal(getattr(ta, name), getattr(tb, name)), name

@@ -52,9 +52,6 @@
 /* Relative tolerance of the limit checks of an initial state (a state sampled from a previous plan
  * may sit on a limit up to rounding). */
 #define TR_STATE_TOL (ADE_R(64.0) * TR_EPS)
-/* 1/16, exact: ade_traj_sample's finiteness test scales its 12 magnitudes by it (12/16 of the largest
- * finite value is finite) */
-#define TR_SIXTEENTH ADE_R(0.0625)
 
 typedef ade_real R;
 
@@ -762,14 +759,14 @@ ade_status ade_traj_sample(const ade_traj *traj, ade_real t, ade_real q[4], ade_
         v[i] = jt->v[k] + dt * (jt->a[k] + dt * j * ADE_R(0.5));
         a[i] = jt->a[k] + dt * j;
     }
-    /* one test for the 12 values: a NaN or Inf among them makes the sum of their magnitudes non-finite;
-     * each is scaled by 1/16 (exact) first, so that 12 finite values, up to the largest, never sum past the
-     * range (a plan from q0 near the largest finite value is finite everywhere) */
+    /* one test for the 12 values in the common case: a NaN or Inf among them makes their sum non-finite
+     * (Inf - Inf is NaN); only when it is (a NaN, or finite values near the largest that sum past the
+     * range, as from a q0 near it) are they tested one by one */
     sum = ADE_R(0.0);
     for (i = 0; i < 4; ++i) {
-        sum += ADE_FABS(x[i]) * TR_SIXTEENTH + ADE_FABS(v[i]) * TR_SIXTEENTH + ADE_FABS(a[i]) * TR_SIXTEENTH;
+        sum += x[i] + v[i] + a[i];
     }
-    if (!ADE_ISFINITE(sum)) {
+    if (!ADE_ISFINITE(sum) && !(finite_n(x, 4) && finite_n(v, 4) && finite_n(a, 4))) {
         return ADE_E_NONFINITE;
     }
     for (i = 0; i < 4; ++i) {

@@ -93,13 +93,21 @@ def run(plant: Plant, controllers: dict[str, Controller], n: int, events: list[E
         step(m, d)
         sens[k] = sensordata  # computed by this step's forward pass: the state at t_k
     wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+    return _trace(plant, arms, sens, taus, status, outs, events, wall, cpu)
+
+
+def _trace(plant: Plant, arms: list[str], sens: np.ndarray, taus, status, outs, events, wall: float, cpu: float) -> Trace:  # type: ignore[no-untyped-def]
+    """The run's Trace from the per-cycle sensor record (joint position, velocity, tool site per arm, in the
+    MJCF's sensor order; the tool relative to the arm's base), torques, statuses and controller outputs:
+    one construction for both loops, whose traces tests/test_sim.py compares bit for bit."""
+    m = plant.m
     traces = {}
     for i, a in enumerate(arms):
         base = _sensor_base(m, a)
         traces[a] = ArmTrace(q=sens[:, base:base + 4].copy(), qd=sens[:, base + 4:base + 8].copy(),
                              tool=sens[:, base + 8:base + 11] - plant.io[a].base, tau=taus[i], status=status[i],
                              out=outs[i])
-    return Trace(t=np.arange(n) * plant.dt, arms=traces, wall_s=wall, events=list(events), cpu_s=cpu)
+    return Trace(t=np.arange(len(sens)) * plant.dt, arms=traces, wall_s=wall, events=list(events), cpu_s=cpu)
 
 
 def _sensor_base(m, arm: str) -> int:  # type: ignore[no-untyped-def]
@@ -203,11 +211,6 @@ def run_native(plant: Plant, controllers: dict, n: int, events: list[Event] = ()
         c.cycle += n
         c.status = int(status[i][-1])
         ctypes.memmove(ctypes.addressof(c.output), ctypes.addressof(ctx.arm[i].out), ctypes.sizeof(c.output))
-    traces = {}
-    for i, a in enumerate(arms):
-        base = _sensor_base(m, a)
-        traces[a] = ArmTrace(q=sens[:, base:base + 4].copy(), qd=sens[:, base + 4:base + 8].copy(),
-                             tool=sens[:, base + 8:base + 11] - plant.io[a].base, tau=taus[i], status=status[i],
-                             out=outs[i])
+    trace = _trace(plant, arms, sens, taus, status, outs, events, wall, cpu)
     del keep
-    return Trace(t=np.arange(n) * plant.dt, arms=traces, wall_s=wall, events=list(events), cpu_s=cpu)
+    return trace

@@ -40,6 +40,7 @@ bench: $(STAMP)
 	$(PY) bench/bench_c.py
 	$(PY) bench/bench_ik_boundary.py
 	$(PY) bench/bench_traj.py
+	$(PY) bench/bench_pil.py
 
 # Firmware in the loop (docs/pil.md): a scenario of `derive sim` with the controller's firmware image on an
 # emulated Cortex-M4F; `make pil SCENARIO=payload-step FW_OPT=O2`. Needs the ARM toolchain and QEMU.

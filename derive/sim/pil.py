@@ -21,6 +21,7 @@ import socket
 import struct
 import subprocess
 import tempfile
+import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -33,7 +34,9 @@ CC, SIZE, QEMU = "arm-none-eabi-gcc", "arm-none-eabi-size", "qemu-system-arm"
 APT_PACKAGES = "gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm"
 CPU = ["-mcpu=cortex-m4", "-mthumb", "-mfloat-abi=hard", "-mfpu=fpv4-sp-d16"]
 WARN = ["-std=c99", "-Wall", "-Wextra", "-Wpedantic", "-Wconversion", "-Wdouble-promotion", "-Wshadow", "-Werror"]
-SOURCES = ("pil_fw.c", "startup.c")
+SOURCES = ("pil_fw.c",)
+#: the startup code every firmware image of the project shares, here without stdio
+STARTUP = ROOT / "tests" / "firmware" / "startup.c"
 LIB_UNITS = ("ade_arm.c", "ade_sensors.c", "ade_dynamics.c", "ade_ctrl.c")
 OPTS = ("-Os", "-O2")
 ICOUNT_SHIFT = 5
@@ -45,6 +48,13 @@ LINK_TIMEOUT_MS, LINK_DECAY_MS = 50, 100
 STATUS_NOT_RUN = 0xFF
 SEQ_NONE = 0xFFFFFFFF
 SLIP_END, SLIP_ESC, SLIP_ESC_END, SLIP_ESC_ESC = 0xC0, 0xDB, 0xDC, 0xDD
+#: the links (pil_fw.c): the board's Ethernet controller (a packet per frame, the default) or its UART0
+#: (a byte per pass of QEMU's main loop: 5x the wall time, docs/pil.md "Speed")
+LINKS = ("eth", "uart")
+ETH_TYPE = 0x88B5  # IEEE 802 local experimental EtherType 1
+ETH_HOST, ETH_BOARD = bytes.fromhex("02ade0000001"), bytes.fromhex("02ade0000002")
+#: stream bytes per packet the host sends at most (the board keeps packets of up to 512 bytes)
+ETH_CHUNK = 256
 #: wall-clock limit on one answer of the board (a stuck emulator is an error, never a hang)
 ANSWER_TIMEOUT_S = 30.0
 #: a free-running board sends a command per millisecond with the link lost: at most this many before 'R'
@@ -63,7 +73,7 @@ def missing_tools() -> list[str]:
 
 def require() -> None:
     """ValueError naming what to install (or the checkout) when the firmware cannot be built and run."""
-    if not (FIRMWARE_DIR / SOURCES[0]).is_file() or not (C_DIR / "ade_arm.h").is_file():
+    if not (FIRMWARE_DIR / SOURCES[0]).is_file() or not STARTUP.is_file() or not (C_DIR / "ade_arm.h").is_file():
         raise ValueError(f"--pil builds the firmware from a checkout of the project ({FIRMWARE_DIR} and "
                          f"{C_DIR} not found)")
     missing = missing_tools()
@@ -85,7 +95,7 @@ class Image:
 
 def _digest(opt: str, c_dir: Path) -> str:
     h = hashlib.sha256(opt.encode())
-    for p in [FIRMWARE_DIR / s for s in (*SOURCES, "mps2_an386.ld")] + [c_dir / s for s in (*LIB_UNITS, "ade_arm.h")]:
+    for p in [FIRMWARE_DIR / s for s in (*SOURCES, "mps2_an386.ld")] + [STARTUP] + [c_dir / s for s in (*LIB_UNITS, "ade_arm.h")]:
         h.update(p.name.encode() + p.read_bytes())
     return h.hexdigest()[:16]
 
@@ -111,7 +121,7 @@ def build(opt: str = "-Os", out: Path | None = None, c_dir: Path = C_DIR) -> Ima
     tmp = Path(tempfile.mkdtemp(prefix="ade-pil-build-", dir=d))
     part = tmp / elf.name
     cmd = [CC, *CPU, *WARN, "-DADE_SINGLE_PRECISION", opt, "-ffunction-sections", "-fdata-sections", "-I", str(c_dir),
-           *[str(FIRMWARE_DIR / s) for s in SOURCES], *[str(c_dir / s) for s in LIB_UNITS],
+           *[str(FIRMWARE_DIR / s) for s in SOURCES], "-DSTARTUP_NO_STDIO", str(STARTUP), *[str(c_dir / s) for s in LIB_UNITS],
            "-nostartfiles", "--specs=nano.specs", "--specs=nosys.specs", "-T", str(FIRMWARE_DIR / "mps2_an386.ld"),
            "-Wl,--gc-sections", "-lm", "-o", str(part)]
     try:
@@ -221,31 +231,71 @@ def command_of(payload: bytes) -> Command:
 # ---- the emulated board -----------------------------------------------------------------------------
 
 class Board:
-    """One QEMU mps2-an386 running ``image``, its UART0 on a Unix socket this process listens on.
-    ``log`` keeps every byte sent and received, in order, each chunk tagged with its direction."""
+    """One QEMU mps2-an386 running ``image``, the link on a Unix socket this process listens on: ``link``
+    'eth' (the board's LAN9118 on a QEMU stream netdev: packets, each a 4-byte big-endian length, then an
+    Ethernet frame carrying a piece of the byte stream) or 'uart' (UART0 on a QEMU socket chardev: the bytes
+    themselves). ``log`` keeps every byte of the stream sent and received, in order, each chunk tagged with
+    its direction: the same bytes over either link."""
 
-    def __init__(self, image: Image, shift: int = ICOUNT_SHIFT, lockstep: bool = True) -> None:
-        self.image, self.shift, self.lockstep = image, shift, lockstep
-        self._dir = tempfile.mkdtemp(prefix="ade-pil-uart-")
-        path = os.path.join(self._dir, "uart0")
+    def __init__(self, image: Image, shift: int = ICOUNT_SHIFT, lockstep: bool = True, link: str = "eth") -> None:
+        if link not in LINKS:
+            raise ValueError(f"the board's link must be one of {', '.join(LINKS)}, got {link!r}")
+        self.image, self.shift, self.lockstep, self.link = image, shift, lockstep, link
+        self._dir = tempfile.mkdtemp(prefix="ade-pil-link-")
+        path = os.path.join(self._dir, link)
         self._srv = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
         self._srv.bind(path)
         self._srv.listen(1)
         self._srv.settimeout(ANSWER_TIMEOUT_S)
+        if link == "eth":
+            io = ["-serial", "null", "-netdev", f"stream,id=eth0,server=off,addr.type=unix,addr.path={path}",
+                  "-net", "nic,model=lan9118,netdev=eth0"]
+        else:
+            io = ["-chardev", f"socket,id=uart0,path={path}", "-serial", "chardev:uart0", "-nic", "none"]
         cmd = [QEMU, "-M", "mps2-an386", "-display", "none", "-monitor", "none", "-semihosting",
-               "-icount", f"shift={shift},sleep={'off' if lockstep else 'on'}", "-chardev", f"socket,id=uart0,path={path}",
-               "-serial", "chardev:uart0", "-kernel", str(image.elf)]
+               "-icount", f"shift={shift},sleep={'off' if lockstep else 'on'}", *io, "-kernel", str(image.elf)]
         self.proc = subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                                      preexec_fn=_die_with_parent)
         try:
             self.sock, _ = self._srv.accept()
         except OSError as exc:
             self.close()
-            raise RuntimeError(f"QEMU did not connect its UART: {exc}") from exc
-        self.sock.settimeout(ANSWER_TIMEOUT_S)
+            raise RuntimeError(f"QEMU did not connect its {'Ethernet' if link == 'eth' else 'UART'}: {exc}") from exc
+        self._buf = bytearray()  # stream bytes received, not yet a frame
+        self._packets = bytearray()  # Ethernet: what the socket gave, not yet a whole packet
         self.log = bytearray()
-        self._buf = bytearray()
         self.report: dict | None = None
+        try:
+            self._handshake()
+        except BaseException:
+            self.close()
+            raise
+        self.sock.settimeout(ANSWER_TIMEOUT_S)
+        self.log = bytearray()  # the session's bytes: from the configuration on
+
+    def _handshake(self) -> None:
+        """Probe ('P', an attempt number) until the board answers it ('H', the same number): a packet that
+        reaches the Ethernet controller before the firmware has enabled its receiver is dropped. A late
+        answer to an earlier attempt is skipped; once the current one is answered none can follow (the board
+        answers in order). Not in ``log``: the number of attempts depends on the host's timing."""
+        wait, t_end = 0.02, time.monotonic() + ANSWER_TIMEOUT_S
+        for attempt in range(256):
+            self.send(b"P", bytes([attempt]))
+            deadline = min(time.monotonic() + wait, t_end)
+            while (left := deadline - time.monotonic()) > 0:
+                self.sock.settimeout(left)
+                try:
+                    kind, payload = self.receive()
+                except RuntimeError:
+                    if self.proc.poll() is not None:
+                        raise
+                    break
+                if kind == b"H" and payload == bytes([attempt]):
+                    return
+            if time.monotonic() >= t_end:
+                break
+            wait = min(2 * wait, 1.0)
+        raise RuntimeError(f"the board did not answer its probe (QEMU {self._status()})")
 
     def __enter__(self) -> "Board":
         return self
@@ -256,7 +306,15 @@ class Board:
     def send_raw(self, data: bytes) -> None:
         """Bytes as they are (fault injection may send anything)."""
         self.log += b">" + struct.pack("<H", len(data)) + data
-        self.sock.sendall(data)
+        if self.link == "uart":
+            self.sock.sendall(data)
+            return
+        out = bytearray()
+        for k in range(0, max(len(data), 1), ETH_CHUNK):  # an empty send is an empty packet
+            piece = data[k:k + ETH_CHUNK]
+            packet = ETH_BOARD + ETH_HOST + struct.pack(">HH", ETH_TYPE, len(piece)) + piece
+            out += struct.pack(">I", len(packet)) + packet
+        self.sock.sendall(out)
 
     def send(self, kind: bytes, payload: bytes) -> None:
         self.send_raw(slip(frame(kind, payload)))
@@ -273,12 +331,29 @@ class Board:
                 self.log += b"<" + struct.pack("<H", len(chunk)) + chunk
                 return parse(_unslip(chunk[:-1]))
             try:
-                data = self.sock.recv(4096)
+                data = self.sock.recv(65536)
             except socket.timeout:
                 data = b""
             if not data:
                 raise RuntimeError(f"the board did not answer (QEMU {self._status()})")
-            self._buf += data
+            if self.link == "uart":
+                self._buf += data
+            else:
+                self._packets += data
+                self._unpack()
+
+    def _unpack(self) -> None:
+        """The stream bytes of the whole packets received (the board's: its addresses and EtherType,
+        a length within the packet; anything else is an error of the board)."""
+        while len(self._packets) >= 4:
+            n = struct.unpack_from(">I", self._packets)[0]
+            if len(self._packets) < 4 + n:
+                return
+            packet, self._packets = bytes(self._packets[4:4 + n]), self._packets[4 + n:]
+            head = ETH_HOST + ETH_BOARD + struct.pack(">H", ETH_TYPE)
+            if n < 16 or packet[:14] != head or struct.unpack_from(">H", packet, 14)[0] > n - 16:
+                raise RuntimeError(f"a packet from the board that is not the link's: {packet[:32].hex()}")
+            self._buf += packet[16:16 + struct.unpack_from(">H", packet, 14)[0]]
 
     def command(self) -> Command:
         kind, payload = self.receive()

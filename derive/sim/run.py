@@ -49,6 +49,7 @@ class Settings:
     loop: str = "c"  # "c": the cycle in MuJoCo's control callback (derive.sim.loop.run_native); "python": loop.run
     pil: str | None = None  # "-Os" / "-O2": the firmware image on the emulated M4F (derive.sim.pil), float
     cycles: int | None = None  # run this many cycles (the plan cut, or held at its last reference); None: the plan's
+    pil_link: str = "eth"  # the board's device for the frames: "eth" (LAN9118, a packet per frame) or "uart" (UART0)
 
 
 @dataclass
@@ -106,6 +107,8 @@ def simulate(scenario: str, arm: str = "left", settings: Settings | None = None)
             raise ValueError("--pil runs the firmware of the shipped model (generated/c): --model does not apply")
         from derive.sim import pil
 
+        if settings.pil_link not in pil.LINKS:
+            raise ValueError(f"the board's link must be one of {', '.join(pil.LINKS)}, got {settings.pil_link!r}")
         pil.require()
     lib = _library(settings.precision, settings.model_path)
     plant = Plant(arms, settings.model_path)
@@ -119,7 +122,7 @@ def simulate(scenario: str, arm: str = "left", settings: Settings | None = None)
     if settings.loop not in ("c", "python"):
         raise ValueError(f"loop must be 'c' or 'python', got {settings.loop!r}")
     if settings.pil is not None:
-        result, info = _run_pil(lib, plant, models, plans, configs, settings.pil)
+        result, info = _run_pil(lib, plant, models, plans, configs, settings.pil, settings.pil_link)
     else:
         result, info = _run(lib, plant, models, plans, configs, run_native if settings.loop == "c" else run), None
     out = Result(scenario, arms, settings, payload, plans, configs, result[0], result[1], result[2], pil=info)
@@ -149,9 +152,10 @@ def _references(lib: nctrl.CtrlLib, pl: sc.Plan):  # type: ignore[no-untyped-def
     return refs
 
 
-def _run_pil(lib: nctrl.CtrlLib, plant: Plant, models, plans, configs, opt: str):  # type: ignore[no-untyped-def]
+def _run_pil(lib: nctrl.CtrlLib, plant: Plant, models, plans, configs, opt: str,  # type: ignore[no-untyped-def]
+             link: str = "eth"):
     """:func:`_run` with each arm's controller on its own emulated board (derive.sim.pil), the Python loop
-    in lockstep; returns (the _run tuple, the PilInfo)."""
+    in lockstep, the frames over the board's ``link``; returns (the _run tuple, the PilInfo)."""
     from contextlib import ExitStack
 
     from derive.sim import pil
@@ -159,7 +163,7 @@ def _run_pil(lib: nctrl.CtrlLib, plant: Plant, models, plans, configs, opt: str)
     image = pil.build(opt)
     info = pil.PilInfo(image)
     with ExitStack() as stack:
-        boards = {a: stack.enter_context(pil.Board(image)) for a in plans}
+        boards = {a: stack.enter_context(pil.Board(image, link=link)) for a in plans}
         make = lambda a: pil.FirmwareController(boards[a], lib, a, configs[a])  # noqa: E731
         result = _run(lib, plant, models, plans, configs, run, make)
         for a, b in boards.items():

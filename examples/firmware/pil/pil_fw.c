@@ -2,8 +2,14 @@
  * mps2-an386 (Cortex-M4F), one sensor frame in and one torque command out per 1 ms control cycle over
  * UART0, in lockstep with the MuJoCo simulation on the host (derive sim SCENARIO --pil, docs/pil.md).
  *
- * Link: CMSDK APB UART0 (0x40004000), a byte per RX interrupt (the core sleeps in WFI with PRIMASK set:
- * interrupts wake it, no handler runs). Frames are SLIP-delimited (END 0xC0, ESC 0xDB): a frame is
+ * Link: a byte stream, carried by either of two of the board's devices, and the answers go back by the
+ * one the frame came in by (the core sleeps in WFI with PRIMASK set: interrupts wake it, no handler runs):
+ *   - the Ethernet controller (LAN9118 at 0x40200000, IRQ 13): each packet carries a piece of the
+ *     stream, [destination MAC][source MAC][EtherType 0x88B5][stream length u16, big-endian][the bytes];
+ *     the board sends one packet per frame. The default of the host (derive.sim.pil): QEMU's UART moves
+ *     one byte per pass of its main loop, the controller a packet (docs/pil.md, "Speed");
+ *   - CMSDK APB UART0 (0x40004000), a byte per RX interrupt (a one-byte receive buffer).
+ * Frames are SLIP-delimited (END 0xC0, ESC 0xDB): a frame is
  * [type u8][len u8][payload: len bytes][CRC-16/CCITT-FALSE of type..payload, MSB first], little-endian
  * payloads, floats IEEE-754 binary32. The delimiter makes a truncated frame detectable without a timer
  * (its byte count does not match len) and the receiver resynchronises on the next END.
@@ -15,6 +21,9 @@
  *                      the reference: joint q/qd/qdd f32[12], Cartesian p/pd f32[6] (m, m/s, base frame)
  *                      or, at rest, q f32[4]
  *                  'E' end of the session: answered 'R' (stack bytes, frames per link code, counts)
+ *                  'P' probe: attempt u8, answered 'H' with the same byte (not counted): the host's
+ *                      handshake, repeated until answered (a packet that reaches the Ethernet
+ *                      controller before main() has enabled its receiver is dropped)
  *   board -> host  'C' command: seq u32, status u8 (ade_status, 0xFF: the controller did not run),
  *                      link u8 (LINK_*), flags u16 (ADE_CTRL_F_*), SysTick ticks of the previous cycle
  *                      (u32) and of this cycle's ade_ctrl_step (u32), tau f32[4] (N*m), q_ref f32[4]
@@ -34,8 +43,9 @@
  * when a frame is complete. Under QEMU -icount shift=5 it ticks 0.8 times per instruction
  * (tests/firmware/icount.c), so ticks / 0.8 = instructions, a lower bound on cycles. A cycle is counted
  * from the frame's END byte to the command ready to send: decode, length and sequence checks,
- * ade_ctrl_step, encode. The byte driver (UART register accesses, SLIP, the CRC computed as the bytes
- * arrive and leave) is not: on a board it is a DMA channel, a CRC unit and an idle-line interrupt.
+ * ade_ctrl_step, encode. The byte driver (UART and Ethernet register accesses, SLIP, the CRC computed as
+ * the bytes arrive and leave) is not: on a board it is a DMA channel, a CRC unit and an idle-line
+ * interrupt.
  * Stack: painted at boot, the deepest word written reported in 'R' (libm included).
  */
 #include <math.h>
@@ -44,7 +54,6 @@
 
 #include "ade_arm.h"
 
-void pil_exit(int code);
 
 /* ---- board: CMSDK APB UART0 and SysTick (ARMv7-M) ---- */
 #define UART0_DATA (*(volatile uint32_t *)0x40004000u)
@@ -67,6 +76,35 @@ void pil_exit(int code);
 #define TIMER0_IRQ 8u
 #define NVIC_ISER0 (*(volatile uint32_t *)0xE000E100u)
 #define NVIC_ICPR0 (*(volatile uint32_t *)0xE000E280u)
+#define ETH_BASE 0x40200000u /* LAN9118 (a LAN9220 on the board), 32-bit register access */
+#define ETH_REG(off) (*(volatile uint32_t *)(ETH_BASE + (off)))
+#define ETH_RX_DATA ETH_REG(0x00u)
+#define ETH_TX_DATA ETH_REG(0x20u)
+#define ETH_RX_STATUS ETH_REG(0x40u)
+#define ETH_TX_STATUS ETH_REG(0x48u)
+#define ETH_IRQ_CFG ETH_REG(0x54u)
+#define ETH_INT_STS ETH_REG(0x58u)
+#define ETH_INT_EN ETH_REG(0x5Cu)
+#define ETH_TX_CFG ETH_REG(0x70u)
+#define ETH_RX_FIFO_INF ETH_REG(0x7Cu)
+#define ETH_TX_FIFO_INF ETH_REG(0x80u)
+#define ETH_MAC_CSR_CMD ETH_REG(0xA4u)
+#define ETH_MAC_CSR_DATA ETH_REG(0xA8u)
+#define ETH_IRQ_ACTIVE_HIGH 0x111u /* IRQ_EN | IRQ_POL | IRQ_TYPE (push-pull) */
+#define ETH_INT_RSFL 0x8u          /* a packet's status in the RX status FIFO */
+#define ETH_TX_ON 0x2u
+#define ETH_MAC_CSR_BUSY 0x80000000u
+#define ETH_MAC_CR 1u
+#define ETH_MAC_CR_ON 0x0014000Cu /* full duplex, promiscuous (the host's address is not configured), TX, RX */
+#define ETH_TX_FIRST_LAST 0x3000u /* TX command A: the first and the last segment of a packet */
+#define ETH_STATUS_LEN(s) (((s) >> 16) & 0x3FFFu) /* bytes, the frame check sequence included */
+#define ETH_COUNT(inf) (((inf) >> 16) & 0xFFu)     /* entries in a status FIFO */
+#define ETH_FCS_LEN 4u
+#define ETH_HEAD_LEN 16u /* two MAC addresses, EtherType, the stream length */
+#define ETH_TYPE 0x88B5u /* IEEE 802 local experimental EtherType 1 */
+#define ETH_RX_MAX 512u /* a packet of the host: at most 256 stream bytes (derive.sim.pil.ETH_CHUNK) */
+#define ETH_TX_MAX 320u /* an answer: at most 2 x (header, the longest payload, CRC) + END, escaped */
+#define ETH0_IRQ 13u
 #define UART_BAUDDIV_MIN 16u /* 25 MHz / 16 = 1.5625 Mbaud: QEMU does not model line timing */
 #define SYST_CSR (*(volatile uint32_t *)0xE000E010u)
 #define SYST_RVR (*(volatile uint32_t *)0xE000E014u)
@@ -98,6 +136,7 @@ void pil_exit(int code);
 #define REF_JOINT_AT_REST 2u /* a joint reference with qd = qdd = 0: only q is sent */
 #define COMMAND_LEN 64u
 #define REPORT_LEN 44u
+#define PROBE_LEN 1u
 #define STACK_PAINT 0xC5A5C5A5u
 
 
@@ -200,8 +239,132 @@ static void put_reals(uint8_t *p, const ade_real *src, unsigned n)
 }
 
 /* ---- byte I/O (not counted) ---- */
+/* The device the frame being answered came by: the answer goes back by it. */
+static int via_eth;
+/* The stream bytes of the last Ethernet packet received, [eth_in_pos, eth_in_n) still to read; a packet
+ * being sent (words: the controller's FIFOs take 32-bit words, little-endian). */
+static uint32_t eth_in[ETH_RX_MAX / 4u], eth_out[ETH_TX_MAX / 4u];
+static uint32_t eth_in_pos, eth_in_n, eth_out_n;
+
+static uint8_t eth_byte(const uint32_t *words, uint32_t i)
+{
+    return (uint8_t)(words[i / 4u] >> (8u * (i % 4u)));
+}
+
+static void eth_put(uint32_t i, uint8_t b)
+{
+    const uint32_t shift = 8u * (i % 4u);
+    eth_out[i / 4u] = (eth_out[i / 4u] & ~(0xFFu << shift)) | ((uint32_t)b << shift);
+}
+
+static void eth_mac_write(uint32_t reg, uint32_t value)
+{
+    while ((ETH_MAC_CSR_CMD & ETH_MAC_CSR_BUSY) != 0u) {
+    }
+    ETH_MAC_CSR_DATA = value;
+    ETH_MAC_CSR_CMD = ETH_MAC_CSR_BUSY | reg;
+    while ((ETH_MAC_CSR_CMD & ETH_MAC_CSR_BUSY) != 0u) {
+    }
+}
+
+/* Receiver and transmitter on, an interrupt (active high) per packet received. */
+static void eth_init(void)
+{
+    ETH_IRQ_CFG = ETH_IRQ_ACTIVE_HIGH;
+    ETH_INT_EN = ETH_INT_RSFL;
+    ETH_TX_CFG = ETH_TX_ON;
+    eth_mac_write(ETH_MAC_CR, ETH_MAC_CR_ON);
+}
+
+/* The next packet out of the RX FIFOs into eth_in; its stream bytes made the next to read, or none if
+ * it is not one of the link's (another EtherType, a length beyond the packet). The interrupt is
+ * acknowledged first: a packet arriving from here on raises it again. */
+static void eth_receive(void)
+{
+    const uint32_t len = ETH_STATUS_LEN(ETH_RX_STATUS);
+    const uint32_t words = (len + 3u) / 4u;
+    uint32_t i, n;
+    ETH_INT_STS = ETH_INT_RSFL;
+    NVIC_ICPR0 = 1u << ETH0_IRQ;
+    for (i = 0; i < words; ++i) { /* the whole packet leaves the FIFO, whatever is kept of it */
+        const uint32_t w = ETH_RX_DATA;
+        if (i < ETH_RX_MAX / 4u) {
+            eth_in[i] = w;
+        }
+    }
+    eth_in_pos = eth_in_n = 0u;
+    if (len < ETH_HEAD_LEN + ETH_FCS_LEN || len > ETH_RX_MAX) {
+        return;
+    }
+    n = ((uint32_t)eth_byte(eth_in, 14u) << 8) | eth_byte(eth_in, 15u);
+    if ((((uint32_t)eth_byte(eth_in, 12u) << 8) | eth_byte(eth_in, 13u)) != ETH_TYPE ||
+        n > len - ETH_HEAD_LEN - ETH_FCS_LEN) {
+        return;
+    }
+    eth_in_pos = ETH_HEAD_LEN;
+    eth_in_n = ETH_HEAD_LEN + n;
+}
+
+/* A byte of the stream if one has arrived (1), by either device. */
+static int next_byte(uint8_t *b)
+{
+    for (;;) {
+        if (eth_in_pos < eth_in_n) {
+            *b = eth_byte(eth_in, eth_in_pos++);
+            via_eth = 1;
+            return 1;
+        }
+        if ((UART0_STATE & UART_STATE_RXFULL) != 0u) {
+            *b = (uint8_t)UART0_DATA;
+            UART0_INTCLEAR = UART_INT_RX; /* then the NVIC: a byte arriving now is seen by the RXFULL test */
+            NVIC_ICPR0 = 1u << UART0_RX_IRQ;
+            via_eth = 0;
+            return 1;
+        }
+        if (ETH_COUNT(ETH_RX_FIFO_INF) == 0u) {
+            return 0;
+        }
+        eth_receive();
+    }
+}
+
+/* The answer's packet: the addresses (locally administered: host ...01, board ...02), the EtherType. */
+static void eth_begin(void)
+{
+    static const uint8_t head[14] = {0x02u, 0xADu, 0xE0u, 0u, 0u, 1u, 0x02u, 0xADu, 0xE0u, 0u, 0u, 2u,
+                                     (uint8_t)(ETH_TYPE >> 8), (uint8_t)ETH_TYPE};
+    uint32_t i;
+    for (i = 0; i < sizeof head; ++i) {
+        eth_put(i, head[i]);
+    }
+    eth_out_n = ETH_HEAD_LEN;
+}
+
+/* The packet out: TX command A and B (one segment), the words; its TX status popped (unused). */
+static void eth_send(void)
+{
+    const uint32_t n = eth_out_n - ETH_HEAD_LEN;
+    uint32_t i;
+    eth_put(14u, (uint8_t)(n >> 8));
+    eth_put(15u, (uint8_t)n);
+    ETH_TX_DATA = ETH_TX_FIRST_LAST | eth_out_n;
+    ETH_TX_DATA = eth_out_n;
+    for (i = 0; i < (eth_out_n + 3u) / 4u; ++i) {
+        ETH_TX_DATA = eth_out[i];
+    }
+    while (ETH_COUNT(ETH_TX_FIFO_INF) != 0u) {
+        (void)ETH_TX_STATUS;
+    }
+}
+
 static void send_byte(uint8_t b)
 {
+    if (via_eth) {
+        if (eth_out_n < ETH_TX_MAX) {
+            eth_put(eth_out_n++, b);
+        }
+        return;
+    }
     while ((UART0_STATE & UART_STATE_TXFULL) != 0u) {
     }
     UART0_DATA = b;
@@ -217,10 +380,14 @@ static void send_escaped(uint8_t b)
     }
 }
 
-/* tx[0..n): type, length, payload; the CRC is computed as the bytes leave, appended MSB first. */
+/* tx[0..n): type, length, payload; the CRC is computed as the bytes leave, appended MSB first. Over
+ * Ethernet the frame is one packet. */
 static void send_frame(uint32_t n)
 {
     uint32_t i, crc = CRC_INIT;
+    if (via_eth) {
+        eth_begin();
+    }
     for (i = 0; i < n; ++i) {
         crc = crc_byte(crc, tx[i]);
         send_escaped(tx[i]);
@@ -228,6 +395,9 @@ static void send_frame(uint32_t n)
     send_escaped((uint8_t)(crc >> 8));
     send_escaped((uint8_t)crc);
     send_byte(SLIP_END);
+    if (via_eth) {
+        eth_send();
+    }
 }
 
 /* Sleep until an interrupt is pending (PRIMASK is set: interrupts wake the core but are not taken).
@@ -236,11 +406,6 @@ static void send_frame(uint32_t n)
  * bytes arrive (lockstep under QEMU -icount sleep=off). */
 static void sleep_until_event(void)
 {
-#ifdef PIL_BUSY_POLL
-    for (volatile unsigned spin = 0; spin < PIL_BUSY_POLL; ++spin) {
-    }
-    return;
-#endif
     SYST_CSR = 0u;
     __asm volatile("dsb\n\twfi" ::: "memory");
     SYST_CSR = SYST_ENABLE_CPU_CLOCK;
@@ -270,17 +435,16 @@ static void rx_reset(void)
 static int receive_frame(void)
 {
     for (;;) {
-        while ((UART0_STATE & UART_STATE_RXFULL) == 0u) {
+        uint8_t b;
+        while (!next_byte(&b)) {
             if (watchdog_tick() && have_cmd && since_accept_ms >= LINK_TIMEOUT_MS) {
                 return 0;
             }
-            if ((UART0_STATE & UART_STATE_RXFULL) == 0u && !(watchdog && (TIMER0_INTSTATUS & 1u))) {
+            /* an interrupt pending since the test wakes the core at once */
+            if (!(watchdog && (TIMER0_INTSTATUS & 1u))) {
                 sleep_until_event();
             }
         }
-        uint8_t b = (uint8_t)UART0_DATA;
-        UART0_INTCLEAR = UART_INT_RX; /* then the NVIC: a byte arriving now is seen by the RXFULL test */
-        NVIC_ICPR0 = 1u << UART0_RX_IRQ;
         if (b == SLIP_END) {
             if (rx.n != 0u || rx.overflow) {
                 return 1; /* main() resets rx once the frame is handled */
@@ -503,6 +667,12 @@ static uint32_t handle(int *end)
     case 'E':
         *end = 1;
         return report();
+    case 'P':
+        if (len != PROBE_LEN) {
+            return command(SEQ_NONE, STATUS_NOT_RUN, LINK_TRUNCATED);
+        }
+        tx[2] = f[2];
+        return finish('H', PROBE_LEN);
     default:
         return command(SEQ_NONE, STATUS_NOT_RUN, LINK_BAD_FRAME);
     }
@@ -525,7 +695,8 @@ int main(void)
     __asm volatile("cpsid i" ::: "memory"); /* interrupts wake the core (WFI), never run a handler */
     UART0_BAUDDIV = UART_BAUDDIV_MIN;
     UART0_CTRL = UART_CTRL_TX_RX_EN | UART_CTRL_RX_INTEN;
-    NVIC_ISER0 = (1u << UART0_RX_IRQ) | (1u << TIMER0_IRQ);
+    eth_init();
+    NVIC_ISER0 = (1u << UART0_RX_IRQ) | (1u << ETH0_IRQ) | (1u << TIMER0_IRQ);
     SYST_RVR = SYST_MASK;
     SYST_CVR = 0u;
     SYST_CSR = SYST_ENABLE_CPU_CLOCK;

@@ -34,6 +34,8 @@ from derive.sim.run import Settings, simulate  # noqa: E402
 def scenario_rows(scenarios: list[str], opts: list[str]) -> list[str]:
     rows = ["| scenario | image | vs host float (rad) | vs host double (rad) | figure | instructions per cycle, "
             "mean (max) | ade_ctrl_step alone | wall |", "| --- | --- | ---: | ---: | --- | ---: | ---: | ---: |"]
+    stacks: dict[str, int] = {}
+    images: dict = {}
     hosts = {s: (simulate(s, "left", Settings(precision="float")), simulate(s, "left", Settings(precision="double")))
              for s in scenarios}
     for s in scenarios:
@@ -55,11 +57,12 @@ def scenario_rows(scenarios: list[str], opts: list[str]) -> list[str]:
             faults = sum(x["faults"] + x["limit_violations"] for x in r.figures.values())
             rows.append(f"| {s} | -{opt} | {d_f:.1e} | {d_d:.1e} | {fig}{'' if not faults else f', {faults} faults'} | "
                         f"{cyc.mean():,.0f} ({cyc.max():,.0f}) | {stp.mean():,.0f} ({stp.max():,.0f}) | {wall:.0f} s |")
-            if s == scenarios[0]:
-                a = r.pil.reports["left"]
-                print(f"image -{opt}: .text {r.pil.image.text} B, .data {r.pil.image.data} B, .bss {r.pil.image.bss} B, "
-                      f"stack measured {a['stack_bytes']} B", flush=True)
+            stacks[opt] = max([stacks.get(opt, 0)] + [x["stack_bytes"] for x in r.pil.reports.values()])
+            images[opt] = r.pil.image
             print(rows[-1], flush=True)
+    for opt, im in images.items():
+        print(f"image -{opt}: .text {im.text} B, .data {im.data} B, .bss {im.bss} B, stack measured {stacks[opt]} B "
+              f"(the deepest over the scenarios)", flush=True)
     return rows
 
 

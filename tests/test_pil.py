@@ -1,5 +1,6 @@
 """Firmware in the loop (derive.sim.pil, `derive sim --pil`): the controller's firmware image on the emulated
-Cortex-M4F (QEMU mps2-an386, -icount shift=5,sleep=off) in lockstep with MuJoCo over the board's UART.
+Cortex-M4F (QEMU mps2-an386, -icount shift=5,sleep=off) in lockstep with MuJoCo over the board's Ethernet
+controller (a packet per frame; its UART0 carries the same bytes, test_links_give_the_same_bytes).
 
 The done-when figures, on shortened scenarios (CI cost; the full ones run in bench/bench_pil.py):
 hold 300 cycles (0.3 s), line 600 (0.6 s, the fastest part of the move), payload-step 1400 (the step at
@@ -123,6 +124,36 @@ def test_three_runs_same_bytes(image) -> None:  # type: ignore[no-untyped-def]
     logs = [r.pil.logs["left"] for r in runs]
     assert len(logs[0]) > 100 * 60 and logs[0] == logs[1] == logs[2]
     assert all(np.array_equal(runs[0].trace.arms["left"].q, r.trace.arms["left"].q) for r in runs[1:])
+
+
+def test_links_give_the_same_bytes(image) -> None:  # type: ignore[no-untyped-def]
+    """The board's two devices carry the same stream: the run over UART0 (a byte at a time) gives the bytes
+    of the run over the Ethernet controller (a packet per frame), and the same trajectory (line, 60 cycles)."""
+    runs = {link: simulate("line", "left", Settings(precision="float", pil="-Os", cycles=60, pil_link=link))
+            for link in pil.LINKS}
+    assert runs["eth"].pil.logs["left"] == runs["uart"].pil.logs["left"]
+    assert np.array_equal(runs["eth"].trace.arms["left"].q, runs["uart"].trace.arms["left"].q)
+
+
+def test_foreign_packets_are_dropped(image) -> None:  # type: ignore[no-untyped-def]
+    """A packet of another EtherType, or whose stream length runs past its end, carries nothing to the
+    firmware (even a well-formed frame inside is not answered); the next packet of the link is answered."""
+    lib = _library("float", None)
+    with pil.Board(image) as board:
+        assert board.configure("left", lib.default_config("left")) == 0
+        frame = pil.slip(pil.frame(b"S", struct.pack("<IB8f", 0, 2, *[0.0] * 8) + bytes(16)))
+        other = pil.ETH_BOARD + pil.ETH_HOST + struct.pack(">HH", 0x0800, len(frame)) + frame
+        past = pil.ETH_BOARD + pil.ETH_HOST + struct.pack(">HH", pil.ETH_TYPE, len(frame) + 1) + frame
+        board.sock.sendall(b"".join(struct.pack(">I", len(x)) + x for x in (other, past)))
+        board.send_raw(pil.slip(pil.frame(b"S", struct.pack("<IB8f", 7, 2, *[0.0] * 8) + bytes(16))))
+        c = board.command()
+        assert c.seq == 7 and pil.LINK[c.link] == "ok"
+        assert board.end()["frames"]["ok"] == 1 and sum(board.report["frames"].values()) == 1
+
+
+def test_bad_link_names() -> None:
+    with pytest.raises(ValueError, match="link must be one of eth, uart"):
+        simulate("hold", "left", Settings(precision="float", pil="-Os", cycles=10, pil_link="can"))
 
 
 # ---- faults ---------------------------------------------------------------------------------------

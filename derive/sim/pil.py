@@ -1,10 +1,12 @@
 """Firmware in the loop: the controller's firmware image (examples/firmware/pil, the generated C in float)
 built for the Cortex-M4F and run under QEMU (mps2-an386), one frame each way per 1 ms cycle over the
-board's UART, in lockstep with the MuJoCo loop (derive.sim.loop.run): the simulation steps only when the
-command of that cycle has arrived. docs/pil.md states the protocol, the timing and the faults.
+board's Ethernet controller (a packet per frame) or its UART0 (the same bytes, five to ten times slower: QEMU
+passes its main loop once per byte), in lockstep with the MuJoCo loop (derive.sim.loop.run): the simulation
+steps only when the command of that cycle has arrived. docs/pil.md states the protocol, the timing and the
+faults.
 
     image = build("-Os")                              # arm-none-eabi-gcc, cached per options and sources
-    with Board(image) as board:                       # qemu-system-arm -icount shift=5,sleep=off
+    with Board(image, link="eth") as board:           # qemu-system-arm -icount shift=5,sleep=off
         ctl = FirmwareController(board, lib, "left", cfg)   # the loop's Controller: tau = ctl.step(frame)
 
 The board's answers carry the instruction counts of each cycle (SysTick under -icount: ticks / 0.8

@@ -412,6 +412,8 @@ def cases() -> list[Case]:
     add(Case("sim: --pil with --model", ("sim", "hold", "--pil", "--model", "m.toml"), {"m.toml": MODEL_TEXT}))
     add(Case("sim: --fw-opt without --pil", ("sim", "hold", "--fw-opt", "O2")))
     add(Case("sim: --fw-opt O3", ("sim", "hold", "--pil", "--fw-opt", "O3")))
+    add(Case("sim: --fw-link without --pil", ("sim", "hold", "--fw-link", "uart")))
+    add(Case("sim: --fw-link can", ("sim", "hold", "--pil", "--fw-link", "can")))
     add(Case("sim: --pil with a value", ("sim", "hold", "--pil=yes")))
     for label, bad in (("0", "0"), ("9", "9"), ("1e6", "1000001"), ("not a number", "ten"), ("a fraction", "10.5")):
         add(Case(f"sim: --cycles {label}", ("sim", "hold", "--cycles", bad)))

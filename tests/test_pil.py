@@ -368,6 +368,6 @@ def test_cli_pil_json(image) -> None:  # type: ignore[no-untyped-def]
     out = json.loads(p.stdout)
     assert out["controller"]["loop"] == "pil" and out["controller"]["precision"] == "float"
     left = out["pil"]["arms"]["left"]
-    assert out["pil"]["opt"] == "-Os" and out["pil"]["image"]["text"] == image.text
+    assert out["pil"]["opt"] == "-Os" and out["pil"]["link"] == "eth" and out["pil"]["image"]["text"] == image.text
     assert left["frames"]["ok"] == 50 and 0 < left["stack_bytes"] <= 4096
     assert left["instructions_ade_ctrl_step"]["max"] < left["instructions_per_cycle"]["max"] <= 20000

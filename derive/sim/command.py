@@ -88,6 +88,8 @@ def run(args: argparse.Namespace) -> int:
         raise ValueError(f"--payload must be a mass in [0, {MAX_PAYLOAD_KG:g}] kg, got {args.payload!r}")
     if args.fw_opt is not None and not args.pil:
         raise ValueError("--fw-opt applies to --pil runs only")
+    if args.fw_link is not None and not args.pil:
+        raise ValueError("--fw-link applies to --pil runs only")
     if args.cycles is not None and not MIN_CYCLES <= args.cycles <= MAX_CYCLES:
         raise ValueError(f"--cycles must be in [{MIN_CYCLES}, {MAX_CYCLES}], got {args.cycles}")
     if args.pil and args.precision == "double":
@@ -105,7 +107,7 @@ def run(args: argparse.Namespace) -> int:
 
     settings = Settings(payload_kg=args.payload, mode=args.mode, gains=g, feedforward=not args.no_feedforward,
                         precision=precision, model_path=args.model, cycles=args.cycles,
-                        pil=None if not args.pil else f"-{args.fw_opt or 'Os'}")
+                        pil=None if not args.pil else f"-{args.fw_opt or 'Os'}", pil_link=args.fw_link or "eth")
     if any(v is not None for v in g.values()):
         lib = _library(precision, args.model)
         cfg = lib.default_config(arms_of(args.scenario, args.arm)[0], args.mode)
@@ -145,8 +147,9 @@ def _print_text(result, timing: bool) -> None:  # type: ignore[no-untyped-def]
             print(line)
     if result.pil is not None:
         s = result.pil.summary()
-        print(f"  firmware in the loop: Cortex-M4F (QEMU mps2-an386, -icount), {s['opt']}, image .text "
-              f"{s['image']['text']} B, .data {s['image']['data']} B, .bss {s['image']['bss']} B")
+        print(f"  firmware in the loop: Cortex-M4F (QEMU mps2-an386, -icount), {s['opt']}, over "
+              f"{'Ethernet' if s['link'] == 'eth' else 'UART0'}, image .text {s['image']['text']} B, "
+              f".data {s['image']['data']} B, .bss {s['image']['bss']} B")
         for a, v in s["arms"].items():
             c, st = v["instructions_per_cycle"], v["instructions_ade_ctrl_step"]
             rejected = sum(n for k, n in v["frames"].items() if k != "ok")

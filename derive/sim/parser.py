@@ -52,10 +52,13 @@ def add_parser(subparsers: Any, **kwargs: Any) -> argparse.ArgumentParser:
                         "float with --pil)")
     p.add_argument("--pil", action="store_true",
                    help="firmware in the loop: the controller's firmware image (examples/firmware/pil, float) on an "
-                        "emulated Cortex-M4F (QEMU mps2-an386, -icount) in lockstep over its UART; needs a checkout, "
-                        "arm-none-eabi-gcc with newlib and qemu-system-arm (docs/pil.md)")
+                        "emulated Cortex-M4F (QEMU mps2-an386, -icount) in lockstep over its Ethernet controller; needs "
+                        "a checkout, arm-none-eabi-gcc with newlib and qemu-system-arm (docs/pil.md)")
     p.add_argument("--fw-opt", choices=("Os", "O2"), default=None,
                    help="with --pil: the image's optimisation, -Os (default) or -O2")
+    p.add_argument("--fw-link", choices=("eth", "uart"), default=None,
+                   help="with --pil: the board's device for the frames, eth (default: a packet per frame) or uart "
+                        "(UART0, the same bytes, slower)")
     p.add_argument("--cycles", type=int, metavar="N",
                    help="run N control cycles (10 to 100000): the scenario cut short, or held at its last reference")
     p.add_argument("--model", metavar="FILE", help="model file instead of the shipped one (the MJCF and the C "

@@ -509,9 +509,10 @@ class FirmwareController:
 
 @dataclass
 class PilInfo:
-    """What a PIL run adds to a simulation result, per arm: the image, the board's report, the cycles."""
+    """What a PIL run adds to a simulation result, per arm: the image, the link, the board's report, the cycles."""
 
     image: Image
+    link: str = "eth"
     reports: dict[str, dict] = field(default_factory=dict)
     cycles: dict[str, list[Cycle]] = field(default_factory=dict)
     logs: dict[str, bytes] = field(default_factory=dict)
@@ -525,7 +526,7 @@ class PilInfo:
 
     def summary(self) -> dict:
         """JSON-ready: image sizes, stack, instructions per cycle (mean, max) and the link counters per arm."""
-        out: dict = {"opt": self.image.opt, "image": {"text": self.image.text, "data": self.image.data,
+        out: dict = {"opt": self.image.opt, "link": self.link, "image": {"text": self.image.text, "data": self.image.data,
                                                       "bss": self.image.bss}, "arms": {}}
         for a, r in self.reports.items():
             out["arms"][a] = {"stack_bytes": r["stack_bytes"], "frames": r["frames"]}

@@ -161,7 +161,7 @@ def _run_pil(lib: nctrl.CtrlLib, plant: Plant, models, plans, configs, opt: str,
     from derive.sim import pil
 
     image = pil.build(opt)
-    info = pil.PilInfo(image)
+    info = pil.PilInfo(image, link)
     with ExitStack() as stack:
         boards = {a: stack.enter_context(pil.Board(image, link=link)) for a in plans}
         make = lambda a: pil.FirmwareController(boards[a], lib, a, configs[a])  # noqa: E731

@@ -747,11 +747,13 @@ ade_status ade_traj_sample(const ade_traj *traj, ade_real t, ade_real q[4], ade_
         const ade_traj_joint *jt = &traj->joint[i];
         const R tend = jt->t[ADE_TRAJ_SEGMENTS];
         R tt = t < tend ? t : tend, dt, j;
-        int k = 0;
+        int k;
         tt = tt > ADE_R(0.0) ? tt : ADE_R(0.0);
-        while (k < ADE_TRAJ_SEGMENTS - 1 && tt >= jt->t[k + 1]) {
-            ++k;
-        }
+        /* the last segment k (0..6) with t[k] <= tt: a binary search over the non-decreasing starts
+         * (3 comparisons, where a linear scan took up to 6 per joint) */
+        k = tt >= jt->t[4] ? 4 : 0;
+        k += tt >= jt->t[k + 2] ? 2 : 0;
+        k += k < ADE_TRAJ_SEGMENTS - 1 && tt >= jt->t[k + 1] ? 1 : 0;
         dt = tt - jt->t[k];
         dt = dt > ADE_R(0.0) ? dt : ADE_R(0.0);
         j = jt->j[k];

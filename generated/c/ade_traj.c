@@ -103,10 +103,27 @@ static R prof_run(const tr_prof *p, R v, R a, R *v_out, R *a_out, R *dur)
     return x;
 }
 
-/* Appends the time-optimal change from (v, a) to (vt, at) (|a|, |at| <= A): a ramp of jerk sJ to
- * the peak ap, a plateau at ap = sA if reached, a ramp of jerk -sJ to at. s = +1 when vt lies above
- * the velocity a single ramp from a to at reaches. Returns the peak acceleration (signed). */
-static R transfer(R v, R a, R vt, R at, const tr_lim *L, tr_prof *p)
+/* One piece of constant jerk j for time t (clamped at 0, as prof_add does) run from (*x, *v): the
+ * arithmetic of prof_run, for the root searches' evaluations, which need the distance and duration only
+ * (building the pieces and running them cost twice as much). The acceleration after it is ae. */
+static void piece_run(R j, R t, R a, R *x, R *v, R *T)
+{
+    t = t > ADE_R(0.0) ? t : ADE_R(0.0);
+    *x += t * (*v + t * (a * ADE_R(0.5) + t * j * (ADE_R(1.0) / ADE_R(6.0))));
+    *v += t * (a + t * j * ADE_R(0.5));
+    *T += t;
+}
+
+/* The time-optimal change from (v, a) to (vt, at) (|a|, |at| <= A): a ramp of jerk sJ to the peak
+ * ap, a plateau at ap = sA if reached, a ramp of jerk -sJ to at. s = +1 when vt lies above the
+ * velocity a single ramp from a to at reaches. */
+typedef struct {
+    R j;  /* the first ramp's jerk, s J */
+    R ap; /* the peak acceleration, signed (s ap) */
+    R t1, tp, t3; /* the durations of the ramp, the plateau, the ramp */
+} tr_xfer;
+
+static void transfer_shape(R v, R a, R vt, R at, const tr_lim *L, tr_xfer *x)
 {
     const R J = L->J, A = L->A;
     R vdir, s, dv, a1, at1, ap2, ap, tp = ADE_R(0.0);
@@ -128,10 +145,44 @@ static R transfer(R v, R a, R vt, R at, const tr_lim *L, tr_prof *p)
         ap = A;
         tp = (dv - (ADE_R(2.0) * A * A - a1 * a1 - at1 * at1) / (ADE_R(2.0) * J)) / A;
     }
-    prof_add(p, s * J, (ap - a1) / J, s * ap);
-    prof_add(p, ADE_R(0.0), tp, s * ap);
-    prof_add(p, -s * J, (ap - at1) / J, at);
-    return s * ap;
+    x->j = s * J;
+    x->ap = s * ap;
+    x->t1 = (ap - a1) / J;
+    x->tp = tp;
+    x->t3 = (ap - at1) / J;
+}
+
+/* Appends the transfer from (v, a) to (vt, at) to p. Returns the peak acceleration (signed). */
+static R transfer(R v, R a, R vt, R at, const tr_lim *L, tr_prof *p)
+{
+    tr_xfer x;
+    transfer_shape(v, a, vt, at, L, &x);
+    prof_add(p, x.j, x.t1, x.ap);
+    prof_add(p, ADE_R(0.0), x.tp, x.ap);
+    prof_add(p, -x.j, x.t3, at);
+    return x.ap;
+}
+
+/* Runs the transfer from (*v, a) to (vt, at) without storing it: advances *x, *v (to about vt), *T;
+ * *s: its shape. */
+static void transfer_run(R a, R vt, R at, const tr_lim *L, R *x, R *v, R *T, tr_xfer *s)
+{
+    transfer_shape(*v, a, vt, at, L, s);
+    piece_run(s->j, s->t1, a, x, v, T);
+    piece_run(ADE_R(0.0), s->tp, s->ap, x, v, T);
+    piece_run(-s->j, s->t3, s->ap, x, v, T);
+}
+
+/* The derivatives of a transfer's distance x and duration T over its target velocity vt (the start and
+ * the target acceleration fixed): with s its direction, ap its peak (signed, so s ap > 0 where the
+ * transfer is regular) and t3 its last ramp, dT/dvt = 1 / ap and dx/dvt = vt / ap + s J t3^2 / (2 ap)
+ * (the plateau, or the peak of the ramps, moves; everything after it is carried by the velocity change).
+ * Returns dx/dvt - vt dT/dvt = s J t3^2 / (2 ap): the part of it that does not depend on vt.
+ * 0 where the peak is 0 (a degenerate transfer: the searches then bisect). */
+static R xfer_dx(const tr_xfer *s)
+{
+    const R J = ADE_FABS(s->j);
+    return s->ap != ADE_R(0.0) ? J * s->t3 * s->t3 / (ADE_R(2.0) * ADE_FABS(s->ap)) : ADE_R(0.0);
 }
 
 /* ---- bracketed root search (Anderson-Bjorck), f(lo) <= 0 <= f(hi) ----
@@ -175,6 +226,47 @@ static R transfer(R v, R a, R vt, R at, const tr_lim *L, tr_prof *p)
         return best;                                                                                  \
     }
 
+/* ---- bracketed Newton search, f(a), f(b) of opposite signs ----
+ * For the functions whose derivative comes with their value (F(ctx, x, &df)): a Newton step from the
+ * last point, a bisection where it leaves the bracket or the bracket stopped halving, the bracket kept
+ * by the signs, so it converges whatever the derivative's quality (quadratically where it is right).
+ * Returns the x with the smallest |f| seen. */
+#define TR_NEWTON(name, F, CTX)                                                                        \
+    static R name(const CTX *ctx, R a, R fa, R b, R fb, R ftol)                                       \
+    {                                                                                                 \
+        R best = ADE_FABS(fa) < ADE_FABS(fb) ? a : b, fbest = tr_min(ADE_FABS(fa), ADE_FABS(fb));    \
+        R x = b - fb * (b - a) / (fb - fa), width = ADE_FABS(b - a);                                 \
+        int it;                                                                                       \
+        for (it = 0; it < TR_MAXIT && fbest > ftol; ++it) {                                           \
+            const R lo = tr_min(a, b), hi = tr_max(a, b);                                             \
+            R fx, dfx, xn;                                                                            \
+            if (!(x > lo && x < hi) || (it % 3 == 2 && ADE_FABS(b - a) > ADE_R(0.5) * width)) {       \
+                x = ADE_R(0.5) * (a + b);                                                             \
+            }                                                                                         \
+            if (it % 3 == 2) {                                                                        \
+                width = ADE_FABS(b - a);                                                              \
+            }                                                                                         \
+            if (!(x > lo && x < hi) || hi - lo <= ADE_R(4.0) * TR_EPS * (ADE_FABS(lo) + ADE_FABS(hi))) { \
+                break; /* the bracket is a few ulps wide */                                           \
+            }                                                                                         \
+            fx = F(ctx, x, &dfx);                                                                     \
+            if (ADE_FABS(fx) < fbest) {                                                               \
+                best = x;                                                                             \
+                fbest = ADE_FABS(fx);                                                                 \
+            }                                                                                         \
+            if ((fx < ADE_R(0.0)) == (fa < ADE_R(0.0))) {                                             \
+                a = x;                                                                                \
+                fa = fx;                                                                              \
+            } else {                                                                                  \
+                b = x;                                                                                \
+                fb = fx;                                                                              \
+            }                                                                                         \
+            xn = dfx != ADE_R(0.0) ? x - fx / dfx : ADE_R(0.5) * (a + b);                             \
+            x = xn;                                                                                   \
+        }                                                                                             \
+        return best;                                                                                  \
+    }
+
 /* ---- one joint, up case: d >= Db ---- */
 typedef struct {
     R d, v0, a0, T;     /* distance, initial velocity and acceleration, target duration */
@@ -206,9 +298,16 @@ static R push_stop(const tr_joint *c, R u, tr_prof *p, R *peak)
 static R f_push(const tr_joint *ctx, R u)
 {
     const tr_joint *c = ctx;
-    tr_prof p;
-    R peak;
-    return push_stop(c, u, &p, &peak) - c->d;
+    const R tr = (c->L.A - c->a0) / c->L.J;
+    const R ae = u < tr ? c->a0 + c->L.J * u : c->L.A;
+    R x = ADE_R(0.0), v = c->v0, T = ADE_R(0.0);
+    piece_run(c->L.J, tr_min(u, tr), c->a0, &x, &v, &T); /* push_stop's profile, run as built */
+    piece_run(ADE_R(0.0), u - tr, ae, &x, &v, &T);
+    {
+        tr_xfer s;
+        transfer_run(ae, ADE_R(0.0), ADE_R(0.0), &c->L, &x, &v, &T, &s);
+    }
+    return x - c->d;
 }
 
 TR_ROOT(root_push, f_push, tr_joint)
@@ -234,15 +333,27 @@ static R cruise_prof(const tr_joint *c, R vc, tr_prof *p, R *T12)
 }
 
 /* g(vc) = D12(vc) + vc (T - T12(vc)) - d: zero when the cruise at vc fills the duration T. */
-static R f_cruise(const tr_joint *ctx, R vc)
+/* *dg: its derivative over vc, the cruise's duration plus half the two ramps next to it (xfer_dx: the
+ * reach's ramp to zero acceleration gives s J t3^2 / (2 ap) = t3 / 2, the stop's by symmetry). */
+static R f_cruise_d(const tr_joint *ctx, R vc, R *dg)
 {
     const tr_joint *c = ctx;
-    tr_prof p;
-    R T12, D12 = cruise_prof(c, vc, &p, &T12);
-    return D12 + vc * (c->T - T12) - c->d;
+    R x1 = ADE_R(0.0), x2 = ADE_R(0.0), v = c->v0, T12 = ADE_R(0.0);
+    tr_xfer s1, s2;
+    transfer_run(c->a0, vc, ADE_R(0.0), &c->L, &x1, &v, &T12, &s1); /* cruise_prof's, run as built */
+    v = vc;
+    transfer_run(ADE_R(0.0), ADE_R(0.0), ADE_R(0.0), &c->L, &x2, &v, &T12, &s2);
+    *dg = (c->T - T12) + xfer_dx(&s1) + ADE_R(0.5) * s2.t1;
+    return (x1 + x2) + vc * (c->T - T12) - c->d;
 }
 
-TR_ROOT(root_cruise, f_cruise, tr_joint)
+static R f_cruise(const tr_joint *ctx, R vc)
+{
+    R dg;
+    return f_cruise_d(ctx, vc, &dg);
+}
+
+TR_NEWTON(root_cruise, f_cruise_d, tr_joint)
 
 /* The K family at c->alpha: reach (v_h, -alpha), v_h = alpha^2 / (2J) + alpha w, hold -alpha for w,
  * ramp to zero. Returns the distance; *T its duration, *vmax its largest velocity. */
@@ -263,15 +374,29 @@ static R k_prof(const tr_joint *c, R w, tr_prof *p, R *T, R *vmax)
     return x;
 }
 
-static R f_k_dist(const tr_joint *ctx, R w)
+/* *df: its derivative over w, alpha dx_tr/dvh + vh (the transfer reaches vh = v_h(w) higher, the hold
+ * carries it). */
+static R f_k_dist_d(const tr_joint *ctx, R w, R *df)
 {
     const tr_joint *c = ctx;
-    tr_prof p;
-    R T, vmax;
-    return k_prof(c, w, &p, &T, &vmax) - c->d;
+    const R al = c->alpha, J = c->L.J, vh = al * al / (ADE_R(2.0) * J) + al * w;
+    R x = ADE_R(0.0), v = c->v0, T = ADE_R(0.0);
+    tr_xfer s;
+    transfer_run(c->a0, vh, -al, &c->L, &x, &v, &T, &s); /* k_prof's, run as built */
+    piece_run(ADE_R(0.0), w, -al, &x, &v, &T);
+    piece_run(J, al / J, -al, &x, &v, &T);
+    *df = s.ap != ADE_R(0.0) ? al * (vh / s.ap + xfer_dx(&s)) + vh
+                             : ADE_R(0.0);
+    return x - c->d;
 }
 
-TR_ROOT(root_kdist, f_k_dist, tr_joint)
+static R f_k_dist(const tr_joint *ctx, R w)
+{
+    R df;
+    return f_k_dist_d(ctx, w, &df);
+}
+
+TR_NEWTON(root_kdist, f_k_dist_d, tr_joint)
 
 /* The K profile at alpha that travels d: returns its duration (negative when none exists within V). */
 static R k_solve(tr_joint *c, R alpha, R ftol, tr_prof *p)
@@ -285,7 +410,23 @@ static R k_solve(tr_joint *c, R alpha, R ftol, tr_prof *p)
     }
     /* an upper bracket: the hold alone covers the rest at its smallest velocity */
     hi = ADE_SQRT(ADE_R(2.0) * tr_max(c->d - (flo + c->d), ADE_R(0.0)) / alpha) + c->L.A / c->L.J;
-    fhi = f_k_dist(c, hi);
+    { /* the velocity limit: the hold starts at v_h = alpha^2 / (2J) + alpha w <= V, so w <= wV; where the
+       * distance needs a longer hold there is no profile at this alpha (found before the search, which
+       * took 5 to 15 evaluations to find a profile then refused) */
+        const R wV = (c->L.V - alpha * alpha / (ADE_R(2.0) * c->L.J)) / alpha;
+        if (!(wV >= ADE_R(0.0))) {
+            return ADE_R(-1.0);
+        }
+        if (wV < hi) {
+            hi = wV;
+            fhi = f_k_dist(c, hi);
+            if (fhi < -ftol) {
+                return ADE_R(-1.0);
+            }
+        } else {
+            fhi = f_k_dist(c, hi);
+        }
+    }
     for (k = 0; k < 60 && fhi < ADE_R(0.0); ++k) {
         lo = hi;
         flo = fhi;
@@ -515,6 +656,27 @@ static int synchronised(tr_joint *c, R peak, R vtop, tr_prof *p)
         }
         alo = ahi;
         tlo = thi;
+        { /* a first alpha: after the stop from the start (distance xs, time ts), the hold covers the rest
+           * of the distance in the rest of the time, its velocity falling linearly to zero:
+           * alpha = 2 (d - xs) / (T - ts)^2. Where the move is mostly the hold (a joint that must creep to
+           * its goal), halving from the peak took up to 17 steps to reach it. */
+            R xs = ADE_R(0.0), vs = c->v0, ts = ADE_R(0.0);
+            tr_xfer s;
+            transfer_run(c->a0, ADE_R(0.0), ADE_R(0.0), &c->L, &xs, &vs, &ts, &s);
+            if (c->d > xs && c->T > ts) {
+                const R g = ADE_R(2.0) * (c->d - xs) / ((c->T - ts) * (c->T - ts));
+                const R tg = g < ahi ? f_k_time(&ck, g) : ADE_R(-1e30);
+                if (tg > ADE_R(0.0)) { /* the root lies in [g, ahi] */
+                    alo = g;
+                    tlo = tg;
+                } else if (tg > ADE_R(-1e29)) { /* below g: halve from there */
+                    ahi = g;
+                    thi = tg;
+                    alo = g;
+                    tlo = tg;
+                }
+            }
+        }
         for (k = 0; k < 80 && tlo <= ADE_R(0.0); ++k) {
             ahi = alo;
             thi = tlo;
@@ -528,7 +690,7 @@ static int synchronised(tr_joint *c, R peak, R vtop, tr_prof *p)
             return 0;
         }
         al = thi == ADE_R(0.0) ? ahi
-             : root_ktime(&ck, ahi, thi, alo, tlo, ADE_R(8.0) * TR_EPS * tr_max(c->T, ADE_R(1.0)));
+             : root_ktime(&ck, ahi, thi, alo, tlo, ADE_R(0.25) * TR_SYNC_TOL * c->T);
         return k_solve(&ck, al, ftol, p) >= ADE_R(0.0) && prof_ok(c, p, ftol);
     }
     return 0;
@@ -611,11 +773,10 @@ static void prof_range(const tr_prof *p, R x, R v, R a, R *lo, R *hi)
 /* Distance of the time-optimal stop from (v0, a0). */
 static R stop_distance(R v0, R a0, const tr_lim *L)
 {
-    tr_prof p;
-    R v, a, T;
-    p.n = 0;
-    (void)transfer(v0, a0, ADE_R(0.0), ADE_R(0.0), L, &p);
-    return prof_run(&p, v0, a0, &v, &a, &T);
+    R x = ADE_R(0.0), T = ADE_R(0.0);
+    tr_xfer s;
+    transfer_run(a0, ADE_R(0.0), ADE_R(0.0), L, &x, &v0, &T, &s);
+    return x;
 }
 
 ade_status ade_traj_plan(const ade_traj_limits *lim, const ade_real q0[4], const ade_real qd0[4],

@@ -17,16 +17,16 @@ from fwtest import fwbuild, require_library, require_toolchain  # noqa: E402
 
 HERE = Path(__file__).resolve().parent / "firmware"
 ROOTS = ("ade_traj_plan", "ade_traj_sample", "ade_traj_limits_of")
-#: the issue's budget is 500 instructions for the largest call; today's 506 (-Os) misses it since the
-#: sample's finiteness test stopped overflowing for states near the largest finite value: this is the
-#: regression bound of today's figure (docs/trajectories.md)
-SAMPLE_BUDGET = 510
+SAMPLE_BUDGET = 500  # instructions, the issue's budget for the largest call (406 measured, -Os)
 PLAN_REST_BUDGET = 30_000  # instructions, the largest rest-to-rest plan
-#: regression bounds of today's figures where the 30k budget is not met yet (docs/trajectories.md)
-PLAN_MOVING_MEAN_BOUND = 40_000
-PLAN_MAX_BOUND = 100_000
-TEXT_BOUND = {"-Os": 8_000, "-O2": 9_500}
-STACK_BOUND = 1_400  # bytes, regression bound: 1280 B (-Os) / 1312 B (-O2) measured
+PLAN_MOVING_MEAN_BUDGET = 30_000  # instructions, the issue's budget held by the mean re-plan (28.2k, -Os)
+#: regression bound of today's largest re-plan (52.5k, -Os), where the 30k budget is not met yet
+#: (docs/trajectories.md: a joint synchronised by its final deceleration nests two searches)
+PLAN_MAX_BOUND = 60_000
+#: regression bounds: the root searches' evaluations without building profiles and the Newton
+#: searches take ~900 B more than the searches they replaced (8594 B -Os / 10300 B -O2 measured)
+TEXT_BOUND = {"-Os": 9_000, "-O2": 10_800}
+STACK_BOUND = 1_400  # bytes, regression bound: 1280 B (-Os) / 1264 B (-O2) measured
 
 
 def build(out: Path, opt: str) -> tuple[fwbuild.LibBuild, dict[str, tuple[float, float]]]:
@@ -78,5 +78,5 @@ def test_instructions(fw) -> None:
     opt, _, counts = fw
     assert counts["ade_traj_sample"][1] <= SAMPLE_BUDGET, counts
     assert counts["ade_traj_plan_rest"][1] <= PLAN_REST_BUDGET, counts
-    assert counts["ade_traj_plan_moving"][0] <= PLAN_MOVING_MEAN_BOUND, counts
+    assert counts["ade_traj_plan_moving"][0] <= PLAN_MOVING_MEAN_BUDGET, counts
     assert max(counts["ade_traj_plan_rest"][1], counts["ade_traj_plan_moving"][1]) <= PLAN_MAX_BOUND, counts

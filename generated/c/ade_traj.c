@@ -410,10 +410,12 @@ static R k_solve(tr_joint *c, R alpha, R ftol, tr_prof *p)
     }
     /* an upper bracket: the hold alone covers the rest at its smallest velocity */
     hi = ADE_SQRT(ADE_R(2.0) * tr_max(c->d - (flo + c->d), ADE_R(0.0)) / alpha) + c->L.A / c->L.J;
-    { /* the velocity limit: the hold starts at v_h = alpha^2 / (2J) + alpha w <= V, so w <= wV; where the
-       * distance needs a longer hold there is no profile at this alpha (found before the search, which
-       * took 5 to 15 evaluations to find a profile then refused) */
-        const R wV = (c->L.V - alpha * alpha / (ADE_R(2.0) * c->L.J)) / alpha;
+    { /* the velocity limit: the hold starts at v_h = alpha^2 / (2J) + alpha w <= V, and from a0 >= 0 the
+       * acceleration passes zero on its way to -alpha at a velocity >= v_h + alpha^2 / (2J) <= V: so
+       * w <= wV; where the distance needs a longer hold there is no profile at this alpha (found before
+       * the search, which took 5 to 15 evaluations to find a profile then refused) */
+        const R vpass = c->a0 >= ADE_R(0.0) ? alpha * alpha / c->L.J : alpha * alpha / (ADE_R(2.0) * c->L.J);
+        const R wV = (c->L.V - vpass) / alpha;
         if (!(wV >= ADE_R(0.0))) {
             return ADE_R(-1.0);
         }

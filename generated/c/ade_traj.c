@@ -227,15 +227,16 @@ static R xfer_dx(const tr_xfer *s)
     }
 
 /* ---- bracketed Newton search, f(a), f(b) of opposite signs ----
- * For the functions whose derivative comes with their value (F(ctx, x, &df)): a Newton step from the
- * last point, a bisection where it leaves the bracket or the bracket stopped halving, the bracket kept
+ * For the functions whose derivative comes with their value (F(ctx, x, &df)): from x0 (the secant point
+ * where x0 lies outside the bracket), a Newton step from the last point, a bisection where it leaves the bracket or the bracket stopped halving, the bracket kept
  * by the signs, so it converges whatever the derivative's quality (quadratically where it is right).
  * Returns the x with the smallest |f| seen. */
 #define TR_NEWTON(name, F, CTX)                                                                        \
-    static R name(const CTX *ctx, R a, R fa, R b, R fb, R ftol)                                       \
+    static R name(const CTX *ctx, R a, R fa, R b, R fb, R ftol, R x0)                                \
     {                                                                                                 \
         R best = ADE_FABS(fa) < ADE_FABS(fb) ? a : b, fbest = tr_min(ADE_FABS(fa), ADE_FABS(fb));    \
-        R x = b - fb * (b - a) / (fb - fa), width = ADE_FABS(b - a);                                 \
+        R x = x0 > tr_min(a, b) && x0 < tr_max(a, b) ? x0 : b - fb * (b - a) / (fb - fa);           \
+        R width = ADE_FABS(b - a);                                                                    \
         int it;                                                                                       \
         for (it = 0; it < TR_MAXIT && fbest > ftol; ++it) {                                           \
             const R lo = tr_min(a, b), hi = tr_max(a, b);                                             \
@@ -272,6 +273,7 @@ typedef struct {
     R d, v0, a0, T;     /* distance, initial velocity and acceleration, target duration */
     R alpha;            /* final deceleration of the K family */
     R ftol;             /* tolerance of the distance (root searches) */
+    R *kc;              /* NULL, or (alpha, w, |T error|) of the closest K profile a search found */
     tr_lim L;
 } tr_joint;
 
@@ -399,58 +401,94 @@ static R f_k_dist(const tr_joint *ctx, R w)
 TR_NEWTON(root_kdist, f_k_dist_d, tr_joint)
 
 /* The K profile at alpha that travels d: returns its duration (negative when none exists within V). */
-static R k_solve(tr_joint *c, R alpha, R ftol, tr_prof *p)
+/* The K profile at c->alpha with hold w into *p: its duration, or -1 where it passes V. */
+static R k_at(const tr_joint *c, R w, tr_prof *p)
 {
-    R lo = ADE_R(0.0), hi, flo, fhi, w, T, vmax;
+    R T, vmax;
+    (void)k_prof(c, w, p, &T, &vmax);
+    return vmax > c->L.V * (ADE_R(1.0) + TR_STATE_TOL) ? ADE_R(-1.0) : T;
+}
+
+static R k_solve(tr_joint *c, R alpha, R ftol, tr_prof *p, R *w_out)
+{
+    R lo = ADE_R(0.0), hi, flo, fhi, d0, w, wV;
     int k;
     c->alpha = alpha;
-    flo = f_k_dist(c, lo);
+    flo = f_k_dist_d(c, lo, &d0);
     if (flo > ftol) {
         return ADE_R(-1.0);
     }
-    /* an upper bracket: the hold alone covers the rest at its smallest velocity */
-    hi = ADE_SQRT(ADE_R(2.0) * tr_max(c->d - (flo + c->d), ADE_R(0.0)) / alpha) + c->L.A / c->L.J;
     { /* the velocity limit: the hold starts at v_h = alpha^2 / (2J) + alpha w <= V, and from a0 >= 0 the
        * acceleration passes zero on its way to -alpha at a velocity >= v_h + alpha^2 / (2J) <= V: so
        * w <= wV; where the distance needs a longer hold there is no profile at this alpha (found before
        * the search, which took 5 to 15 evaluations to find a profile then refused) */
         const R vpass = c->a0 >= ADE_R(0.0) ? alpha * alpha / c->L.J : alpha * alpha / (ADE_R(2.0) * c->L.J);
-        const R wV = (c->L.V - vpass) / alpha;
+        wV = (c->L.V - vpass) / alpha;
         if (!(wV >= ADE_R(0.0))) {
             return ADE_R(-1.0);
         }
-        if (wV < hi) {
-            hi = wV;
+    }
+    if (ADE_FABS(flo) <= ftol) {
+        w = lo;
+    } else {
+        /* a first hold: the root of f(0) + f'(0) w + alpha w^2 / 2, the hold's growth exact (its distance
+         * (v_h^2 - v_s^2) / (2 alpha) is quadratic in w), the transfer's linearised; the Newton search
+         * starts from the step after it (the secant of [0, hi] was far off: 5 to 8 evaluations) */
+        const R r = -flo, dd = tr_max(d0, ADE_R(0.0));
+        const R wg = tr_min(ADE_R(2.0) * r / (dd + ADE_SQRT(dd * dd + ADE_R(2.0) * alpha * r)), wV);
+        R dg;
+        const R fg = f_k_dist_d(c, wg, &dg);
+        const R x0 = dg > ADE_R(0.0) ? wg - fg / dg : wg;
+        if (ADE_FABS(fg) <= ftol) {
+            w = wg;
+        } else if (fg > ADE_R(0.0)) {
+            w = root_kdist(c, lo, flo, wg, fg, ftol, x0);
+        } else if (wg >= wV) {
+            return ADE_R(-1.0);
+        } else {
+            lo = wg;
+            flo = fg;
+            /* an upper bracket: the Newton step from wg (f grows faster than its linearisation: the
+             * step passes the root), else the hold alone covering the rest at its smallest velocity;
+             * within wV */
+            hi = tr_min(x0 > wg ? x0 : ADE_SQRT(ADE_R(2.0) * r / alpha) + c->L.A / c->L.J, wV);
             fhi = f_k_dist(c, hi);
-            if (fhi < -ftol) {
+            if (fhi < ADE_R(0.0) && hi < wV) {
+                lo = hi;
+                flo = fhi;
+                hi = tr_min(tr_max(ADE_SQRT(ADE_R(2.0) * r / alpha) + c->L.A / c->L.J, hi), wV);
+                fhi = f_k_dist(c, hi);
+            }
+            if (hi >= wV && fhi < -ftol) {
                 return ADE_R(-1.0);
             }
-        } else {
-            fhi = f_k_dist(c, hi);
+            for (k = 0; k < 60 && fhi < ADE_R(0.0); ++k) {
+                lo = hi;
+                flo = fhi;
+                hi *= ADE_R(2.0);
+                fhi = f_k_dist(c, hi);
+            }
+            if (fhi < ADE_R(0.0)) {
+                return ADE_R(-1.0);
+            }
+            w = ADE_FABS(fhi) <= ftol ? hi : root_kdist(c, lo, flo, hi, fhi, ftol, x0);
         }
     }
-    for (k = 0; k < 60 && fhi < ADE_R(0.0); ++k) {
-        lo = hi;
-        flo = fhi;
-        hi *= ADE_R(2.0);
-        fhi = f_k_dist(c, hi);
-    }
-    if (fhi < ADE_R(0.0)) {
-        return ADE_R(-1.0);
-    }
-    w = ADE_FABS(flo) <= ftol ? lo : root_kdist(c, lo, flo, hi, fhi, ftol);
-    (void)k_prof(c, w, p, &T, &vmax);
-    if (vmax > c->L.V * (ADE_R(1.0) + TR_STATE_TOL)) {
-        return ADE_R(-1.0);
-    }
-    return T;
+    *w_out = w;
+    return k_at(c, w, p);
 }
 
 static R f_k_time(const tr_joint *ctx, R alpha)
 {
     tr_joint c = *ctx;
     tr_prof p;
-    const R T = k_solve(&c, alpha, c.ftol, &p);
+    R w;
+    const R T = k_solve(&c, alpha, c.ftol, &p, &w);
+    if (T >= ADE_R(0.0) && c.kc != NULL && ADE_FABS(T - c.T) < c.kc[2]) {
+        c.kc[0] = alpha;
+        c.kc[1] = w;
+        c.kc[2] = ADE_FABS(T - c.T);
+    }
     return T < ADE_R(0.0) ? ADE_R(-1e30) : T - c.T;
 }
 
@@ -630,7 +668,7 @@ static int synchronised(tr_joint *c, R peak, R vtop, tr_prof *p)
             if (hi > lo && glo <= ADE_R(0.0) && ghi >= ADE_R(0.0)) {
                 /* g's error over vc is the duration's error: keep it within a quarter of TR_SYNC_TOL */
                 const R gtol = tr_min(ftol, ADE_R(0.25) * TR_SYNC_TOL * c->T * tr_max(lo, ADE_R(1e-3) * hi));
-                const R vc = ADE_FABS(ghi) <= gtol ? hi : root_cruise(c, lo, glo, hi, ghi, gtol);
+                const R vc = ADE_FABS(ghi) <= gtol ? hi : root_cruise(c, lo, glo, hi, ghi, gtol, lo);
                 if (vc > ADE_R(0.0)) {
                     R T12;
                     const R D12 = cruise_prof(c, vc, p, &T12);
@@ -645,39 +683,46 @@ static int synchronised(tr_joint *c, R peak, R vtop, tr_prof *p)
     /* 2. the final deceleration alpha: T(alpha) falls from +inf (alpha -> 0) to the optimum at peak */
     if (peak > ADE_R(0.0)) {
         tr_joint ck = *c;
-        R ahi = peak, alo, thi, tlo, al;
+        R kc[3], ahi = peak, alo = ADE_R(0.0), thi, tlo = ADE_R(-1e30), al, g = ADE_R(-1.0), tg = ADE_R(-1e30);
         int k;
+        kc[0] = ADE_R(-1.0);
+        kc[1] = ADE_R(0.0);
+        kc[2] = ADE_R(1e30);
         ck.ftol = ftol;
-        thi = f_k_time(&ck, ahi);
-        for (k = 0; k < 40 && thi < ADE_R(-1e29); ++k) {
-            ahi *= ADE_R(0.75);
-            thi = f_k_time(&ck, ahi);
-        }
-        if (thi < ADE_R(-1e29) || thi > ADE_R(0.0)) {
-            return 0;
-        }
-        alo = ahi;
-        tlo = thi;
+        ck.kc = kc;
         { /* a first alpha: after the stop from the start (distance xs, time ts), the hold covers the rest
            * of the distance in the rest of the time, its velocity falling linearly to zero:
            * alpha = 2 (d - xs) / (T - ts)^2. Where the move is mostly the hold (a joint that must creep to
-           * its goal), halving from the peak took up to 17 steps to reach it. */
+           * its goal), halving from the peak took up to 17 steps to reach it; tried first, it spares the
+           * peak's evaluations where the root lies below it. */
             R xs = ADE_R(0.0), vs = c->v0, ts = ADE_R(0.0);
             tr_xfer s;
             transfer_run(c->a0, ADE_R(0.0), ADE_R(0.0), &c->L, &xs, &vs, &ts, &s);
             if (c->d > xs && c->T > ts) {
-                const R g = ADE_R(2.0) * (c->d - xs) / ((c->T - ts) * (c->T - ts));
-                const R tg = g < ahi ? f_k_time(&ck, g) : ADE_R(-1e30);
-                if (tg > ADE_R(0.0)) { /* the root lies in [g, ahi] */
-                    alo = g;
-                    tlo = tg;
-                } else if (tg > ADE_R(-1e29)) { /* below g: halve from there */
-                    ahi = g;
-                    thi = tg;
-                    alo = g;
-                    tlo = tg;
-                }
+                g = ADE_R(2.0) * (c->d - xs) / ((c->T - ts) * (c->T - ts));
+                tg = g < peak ? f_k_time(&ck, g) : ADE_R(-1e30);
             }
+        }
+        if (tg <= ADE_R(0.0) && tg > ADE_R(-1e29)) { /* below g: halve from there */
+            ahi = g;
+            thi = tg;
+        } else {
+            thi = f_k_time(&ck, ahi);
+            for (k = 0; k < 40 && thi < ADE_R(-1e29); ++k) {
+                ahi *= ADE_R(0.75);
+                thi = f_k_time(&ck, ahi);
+            }
+            if (thi < ADE_R(-1e29) || thi > ADE_R(0.0)) {
+                return 0;
+            }
+            if (tg > ADE_R(0.0) && g < ahi) { /* the root lies in [g, ahi] */
+                alo = g;
+                tlo = tg;
+            }
+        }
+        if (!(tlo > ADE_R(0.0))) {
+            alo = ahi;
+            tlo = thi;
         }
         for (k = 0; k < 80 && tlo <= ADE_R(0.0); ++k) {
             ahi = alo;
@@ -693,7 +738,15 @@ static int synchronised(tr_joint *c, R peak, R vtop, tr_prof *p)
         }
         al = thi == ADE_R(0.0) ? ahi
              : root_ktime(&ck, ahi, thi, alo, tlo, ADE_R(0.25) * TR_SYNC_TOL * c->T);
-        return k_solve(&ck, al, ftol, p) >= ADE_R(0.0) && prof_ok(c, p, ftol);
+        ck.kc = NULL;
+        if (al == kc[0]) { /* the search's closest profile: not solved again */
+            ck.alpha = al;
+            return k_at(&ck, kc[1], p) >= ADE_R(0.0) && prof_ok(c, p, ftol);
+        }
+        {
+            R w;
+            return k_solve(&ck, al, ftol, p, &w) >= ADE_R(0.0) && prof_ok(c, p, ftol);
+        }
     }
     return 0;
 }
@@ -833,6 +886,7 @@ ade_status ade_traj_plan(const ade_traj_limits *lim, const ade_real q0[4], const
         }
         c[i].alpha = ADE_R(0.0);
         c[i].ftol = ADE_R(0.0);
+        c[i].kc = NULL;
         c[i].T = ADE_R(0.0);
         optimal(&c[i], &prof[i], &peak[i], &vtop[i]);
         {

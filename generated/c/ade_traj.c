@@ -436,9 +436,9 @@ static R k_solve(tr_joint *c, R alpha, R ftol, tr_prof *p, R *w_out)
          * starts from the step after it (the secant of [0, hi] was far off: 5 to 8 evaluations) */
         const R r = -flo, dd = tr_max(d0, ADE_R(0.0));
         const R wg = tr_min(ADE_R(2.0) * r / (dd + ADE_SQRT(dd * dd + ADE_R(2.0) * alpha * r)), wV);
-        R dg;
+        R dg, dh;
         const R fg = f_k_dist_d(c, wg, &dg);
-        const R x0 = dg > ADE_R(0.0) ? wg - fg / dg : wg;
+        R x0 = dg > ADE_R(0.0) ? wg - fg / dg : wg;
         if (ADE_FABS(fg) <= ftol) {
             w = wg;
         } else if (fg > ADE_R(0.0)) {
@@ -452,7 +452,8 @@ static R k_solve(tr_joint *c, R alpha, R ftol, tr_prof *p, R *w_out)
              * step passes the root), else the hold alone covering the rest at its smallest velocity;
              * within wV */
             hi = tr_min(x0 > wg ? x0 : ADE_SQRT(ADE_R(2.0) * r / alpha) + c->L.A / c->L.J, wV);
-            fhi = f_k_dist(c, hi);
+            fhi = f_k_dist_d(c, hi, &dh);
+            x0 = dh > ADE_R(0.0) ? hi - fhi / dh : x0; /* the search goes on from the last point */
             if (fhi < ADE_R(0.0) && hi < wV) {
                 lo = hi;
                 flo = fhi;
@@ -492,7 +493,17 @@ static R f_k_time(const tr_joint *ctx, R alpha)
     return T < ADE_R(0.0) ? ADE_R(-1e30) : T - c.T;
 }
 
-TR_ROOT(root_ktime, f_k_time, tr_joint)
+/* f_k_time over b = 1 / sqrt(alpha): where the hold makes most of the move, its duration grows like
+ * sqrt(2 d / alpha), nearly linear in b, and the secant steps of the search land close (over alpha the
+ * search took 5 to 8 evaluations). */
+static R k_alpha(R b) { return ADE_R(1.0) / (b * b); }
+
+static R f_k_time_b(const tr_joint *ctx, R b)
+{
+    return f_k_time(ctx, k_alpha(b));
+}
+
+TR_ROOT(root_ktime, f_k_time_b, tr_joint)
 
 
 /* Rest to rest (v0 = a0 = 0), Ta(v): the time to reach v from rest (and to stop from v), ramps of
@@ -659,12 +670,16 @@ static int synchronised(tr_joint *c, R peak, R vtop, tr_prof *p)
         }
     }
     /* 1. lower the cruise velocity: vc in [max(vnat, 0), vtop], then (a start that moves towards
-     * the goal: first slow down to vc, cruise, stop) in [0, vnat] */
-    if (vtop > vm) {
+     * the goal: first slow down to vc, cruise, stop) in [0, vnat]. The second interval is tried even
+     * where the first is empty (a start at V, vtop = vnat: before, such a joint went through every final
+     * deceleration, all beyond V, and finished early); g at vm, their common end, is evaluated once. */
+    if (vtop > vm || vm > ADE_R(0.0)) {
+        const R gm = f_cruise(c, vm);
         int pass;
         for (pass = 0; pass < 2; ++pass) {
             const R lo = pass == 0 ? vm : ADE_R(0.0), hi = pass == 0 ? vtop : vm;
-            const R glo = f_cruise(c, lo), ghi = f_cruise(c, hi);
+            const R glo = pass == 0 ? gm : (hi > lo ? f_cruise(c, lo) : ADE_R(1.0));
+            const R ghi = pass == 1 ? gm : (hi > lo ? f_cruise(c, hi) : ADE_R(-1.0));
             if (hi > lo && glo <= ADE_R(0.0) && ghi >= ADE_R(0.0)) {
                 /* g's error over vc is the duration's error: keep it within a quarter of TR_SYNC_TOL */
                 const R gtol = tr_min(ftol, ADE_R(0.25) * TR_SYNC_TOL * c->T * tr_max(lo, ADE_R(1e-3) * hi));
@@ -737,7 +752,8 @@ static int synchronised(tr_joint *c, R peak, R vtop, tr_prof *p)
             return 0;
         }
         al = thi == ADE_R(0.0) ? ahi
-             : root_ktime(&ck, ahi, thi, alo, tlo, ADE_R(0.25) * TR_SYNC_TOL * c->T);
+             : k_alpha(root_ktime(&ck, ADE_R(1.0) / ADE_SQRT(ahi), thi, ADE_R(1.0) / ADE_SQRT(alo), tlo,
+                                  ADE_R(0.25) * TR_SYNC_TOL * c->T));
         ck.kc = NULL;
         if (al == kc[0]) { /* the search's closest profile: not solved again */
             ck.alpha = al;

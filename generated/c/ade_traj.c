@@ -174,11 +174,11 @@ static void transfer_run(R a, R vt, R at, const tr_lim *L, R *x, R *v, R *T, tr_
 }
 
 /* The derivatives of a transfer's distance x and duration T over its target velocity vt (the start and
- * the target acceleration fixed): with s its direction, ap its peak (signed, so s ap > 0 where the
- * transfer is regular) and t3 its last ramp, dT/dvt = 1 / ap and dx/dvt = vt / ap + s J t3^2 / (2 ap)
- * (the plateau, or the peak of the ramps, moves; everything after it is carried by the velocity change).
- * Returns dx/dvt - vt dT/dvt = s J t3^2 / (2 ap): the part of it that does not depend on vt.
- * 0 where the peak is 0 (a degenerate transfer: the searches then bisect). */
+ * the target acceleration fixed): with ap its peak (signed: s |ap|, s its direction, where the transfer
+ * is regular) and t3 its last ramp, dT/dvt = 1 / ap and dx/dvt = vt / ap + J t3^2 / (2 |ap|) (the
+ * plateau, or the peak of the ramps, moves; everything after it is carried by the velocity change).
+ * Returns dx/dvt - vt dT/dvt = J t3^2 / (2 |ap|), the part that does not depend on vt; 0 where the peak
+ * is 0 (a degenerate transfer: the searches then bisect). */
 static R xfer_dx(const tr_xfer *s)
 {
     const R J = ADE_FABS(s->j);
@@ -228,9 +228,10 @@ static R xfer_dx(const tr_xfer *s)
 
 /* ---- bracketed Newton search, f(a), f(b) of opposite signs ----
  * For the functions whose derivative comes with their value (F(ctx, x, &df)): from x0 (the secant point
- * where x0 lies outside the bracket), a Newton step from the last point, a bisection where it leaves the bracket or the bracket stopped halving, the bracket kept
- * by the signs, so it converges whatever the derivative's quality (quadratically where it is right).
- * Returns the x with the smallest |f| seen. */
+ * where x0 lies outside the bracket), a Newton step from the last point, a bisection where the step
+ * leaves the bracket or the bracket stopped halving; the bracket is kept by the signs, so it converges
+ * whatever the derivative's quality (quadratically where it is right). Returns the x with the smallest
+ * |f| seen. */
 #define TR_NEWTON(name, F, CTX)                                                                        \
     static R name(const CTX *ctx, R a, R fa, R b, R fb, R ftol, R x0)                                \
     {                                                                                                 \
@@ -240,7 +241,7 @@ static R xfer_dx(const tr_xfer *s)
         int it;                                                                                       \
         for (it = 0; it < TR_MAXIT && fbest > ftol; ++it) {                                           \
             const R lo = tr_min(a, b), hi = tr_max(a, b);                                             \
-            R fx, dfx, xn;                                                                            \
+            R fx, dfx;                                                                                \
             if (!(x > lo && x < hi) || (it % 3 == 2 && ADE_FABS(b - a) > ADE_R(0.5) * width)) {       \
                 x = ADE_R(0.5) * (a + b);                                                             \
             }                                                                                         \
@@ -262,8 +263,7 @@ static R xfer_dx(const tr_xfer *s)
                 b = x;                                                                                \
                 fb = fx;                                                                              \
             }                                                                                         \
-            xn = dfx != ADE_R(0.0) ? x - fx / dfx : ADE_R(0.5) * (a + b);                             \
-            x = xn;                                                                                   \
+            x = dfx != ADE_R(0.0) ? x - fx / dfx : ADE_R(0.5) * (a + b);                              \
         }                                                                                             \
         return best;                                                                                  \
     }
@@ -334,9 +334,9 @@ static R cruise_prof(const tr_joint *c, R vc, tr_prof *p, R *T12)
     return x1 + x2;
 }
 
-/* g(vc) = D12(vc) + vc (T - T12(vc)) - d: zero when the cruise at vc fills the duration T. */
-/* *dg: its derivative over vc, the cruise's duration plus half the two ramps next to it (xfer_dx: the
- * reach's ramp to zero acceleration gives s J t3^2 / (2 ap) = t3 / 2, the stop's by symmetry). */
+/* g(vc) = D12(vc) + vc (T - T12(vc)) - d: zero when the cruise at vc fills the duration T. *dg: its
+ * derivative over vc, the cruise's duration plus half the two ramps next to it (xfer_dx: the reach's
+ * ramp to zero acceleration gives J t3^2 / (2 |ap|) = t3 / 2, the stop's by symmetry). */
 static R f_cruise_d(const tr_joint *ctx, R vc, R *dg)
 {
     const tr_joint *c = ctx;
@@ -376,19 +376,18 @@ static R k_prof(const tr_joint *c, R w, tr_prof *p, R *T, R *vmax)
     return x;
 }
 
-/* *df: its derivative over w, alpha dx_tr/dvh + vh (the transfer reaches vh = v_h(w) higher, the hold
- * carries it). */
+/* The K profile's distance error at hold w (k_prof's profile, run as built); *df: its derivative over w,
+ * alpha dx_tr/dvh + vh (the transfer reaches v_h(w) = alpha^2 / (2J) + alpha w, the hold carries it). */
 static R f_k_dist_d(const tr_joint *ctx, R w, R *df)
 {
     const tr_joint *c = ctx;
     const R al = c->alpha, J = c->L.J, vh = al * al / (ADE_R(2.0) * J) + al * w;
     R x = ADE_R(0.0), v = c->v0, T = ADE_R(0.0);
     tr_xfer s;
-    transfer_run(c->a0, vh, -al, &c->L, &x, &v, &T, &s); /* k_prof's, run as built */
+    transfer_run(c->a0, vh, -al, &c->L, &x, &v, &T, &s);
     piece_run(ADE_R(0.0), w, -al, &x, &v, &T);
     piece_run(J, al / J, -al, &x, &v, &T);
-    *df = s.ap != ADE_R(0.0) ? al * (vh / s.ap + xfer_dx(&s)) + vh
-                             : ADE_R(0.0);
+    *df = s.ap != ADE_R(0.0) ? al * (vh / s.ap + xfer_dx(&s)) + vh : ADE_R(0.0);
     return x - c->d;
 }
 
@@ -400,7 +399,6 @@ static R f_k_dist(const tr_joint *ctx, R w)
 
 TR_NEWTON(root_kdist, f_k_dist_d, tr_joint)
 
-/* The K profile at alpha that travels d: returns its duration (negative when none exists within V). */
 /* The K profile at c->alpha with hold w into *p: its duration, or -1 where it passes V. */
 static R k_at(const tr_joint *c, R w, tr_prof *p)
 {
@@ -409,6 +407,8 @@ static R k_at(const tr_joint *c, R w, tr_prof *p)
     return vmax > c->L.V * (ADE_R(1.0) + TR_STATE_TOL) ? ADE_R(-1.0) : T;
 }
 
+/* The K profile at alpha that travels d into *p, *w_out its hold: returns its duration (negative when
+ * none exists within V). */
 static R k_solve(tr_joint *c, R alpha, R ftol, tr_prof *p, R *w_out)
 {
     R lo = ADE_R(0.0), hi, flo, fhi, d0, w, wV;
@@ -962,6 +962,9 @@ ade_status ade_traj_plan(const ade_traj_limits *lim, const ade_real q0[4], const
     }
     return ADE_OK;
 }
+
+/* The binary search of ade_traj_sample is written for 7 segments (starts t[1..6] to compare). */
+typedef char tr_sample_search_is_for_7_segments[ADE_TRAJ_SEGMENTS == 7 ? 1 : -1];
 
 ade_status ade_traj_sample(const ade_traj *traj, ade_real t, ade_real q[4], ade_real qd[4], ade_real qdd[4])
 {

@@ -18,15 +18,11 @@ from fwtest import fwbuild, require_library, require_toolchain  # noqa: E402
 HERE = Path(__file__).resolve().parent / "firmware"
 ROOTS = ("ade_traj_plan", "ade_traj_sample", "ade_traj_limits_of")
 SAMPLE_BUDGET = 500  # instructions, the issue's budget for the largest call (406 measured, -Os)
-PLAN_REST_BUDGET = 30_000  # instructions, the largest rest-to-rest plan
-PLAN_MOVING_MEAN_BUDGET = 30_000  # instructions, the issue's budget held by the mean re-plan (28.2k, -Os)
-#: regression bound of today's largest re-plan (52.5k, -Os), where the 30k budget is not met yet
-#: (docs/trajectories.md: a joint synchronised by its final deceleration nests two searches)
-PLAN_MAX_BOUND = 60_000
-#: regression bounds: the root searches' evaluations without building profiles and the Newton
-#: searches take ~900 B more than the searches they replaced (8594 B -Os / 10300 B -O2 measured)
-TEXT_BOUND = {"-Os": 9_000, "-O2": 10_800}
-STACK_BOUND = 1_400  # bytes, regression bound: 1280 B (-Os) / 1264 B (-O2) measured
+PLAN_BUDGET = 30_000  # instructions, the issue's budget for the largest plan, rest to rest or re-plan (29.1k, -Os)
+#: regression bounds: the evaluations without building profiles and the Newton searches take ~1.7 kB
+#: more than the searches they replaced (9370 B -Os / 11112 B -O2 measured)
+TEXT_BOUND = {"-Os": 9_600, "-O2": 11_400}
+STACK_BOUND = 1_400  # bytes, regression bound: 1376 B (-Os) / 1352 B (-O2) measured
 
 
 def build(out: Path, opt: str) -> tuple[fwbuild.LibBuild, dict[str, tuple[float, float]]]:
@@ -77,6 +73,4 @@ def test_size_and_stack(fw) -> None:
 def test_instructions(fw) -> None:
     opt, _, counts = fw
     assert counts["ade_traj_sample"][1] <= SAMPLE_BUDGET, counts
-    assert counts["ade_traj_plan_rest"][1] <= PLAN_REST_BUDGET, counts
-    assert counts["ade_traj_plan_moving"][0] <= PLAN_MOVING_MEAN_BUDGET, counts
-    assert max(counts["ade_traj_plan_rest"][1], counts["ade_traj_plan_moving"][1]) <= PLAN_MAX_BOUND, counts
+    assert max(counts["ade_traj_plan_rest"][1], counts["ade_traj_plan_moving"][1]) <= PLAN_BUDGET, counts

@@ -103,10 +103,27 @@ static R prof_run(const tr_prof *p, R v, R a, R *v_out, R *a_out, R *dur)
     return x;
 }
 
-/* Appends the time-optimal change from (v, a) to (vt, at) (|a|, |at| <= A): a ramp of jerk sJ to
- * the peak ap, a plateau at ap = sA if reached, a ramp of jerk -sJ to at. s = +1 when vt lies above
- * the velocity a single ramp from a to at reaches. Returns the peak acceleration (signed). */
-static R transfer(R v, R a, R vt, R at, const tr_lim *L, tr_prof *p)
+/* One piece of constant jerk j for time t (clamped at 0, as prof_add does) run from (*x, *v): the
+ * arithmetic of prof_run, for the root searches' evaluations, which need the distance and duration only
+ * (building the pieces and running them cost twice as much). The acceleration after it is ae. */
+static void piece_run(R j, R t, R a, R *x, R *v, R *T)
+{
+    t = t > ADE_R(0.0) ? t : ADE_R(0.0);
+    *x += t * (*v + t * (a * ADE_R(0.5) + t * j * (ADE_R(1.0) / ADE_R(6.0))));
+    *v += t * (a + t * j * ADE_R(0.5));
+    *T += t;
+}
+
+/* The time-optimal change from (v, a) to (vt, at) (|a|, |at| <= A): a ramp of jerk sJ to the peak
+ * ap, a plateau at ap = sA if reached, a ramp of jerk -sJ to at. s = +1 when vt lies above the
+ * velocity a single ramp from a to at reaches. */
+typedef struct {
+    R j;  /* the first ramp's jerk, s J */
+    R ap; /* the peak acceleration, signed (s ap) */
+    R t1, tp, t3; /* the durations of the ramp, the plateau, the ramp */
+} tr_xfer;
+
+static void transfer_shape(R v, R a, R vt, R at, const tr_lim *L, tr_xfer *x)
 {
     const R J = L->J, A = L->A;
     R vdir, s, dv, a1, at1, ap2, ap, tp = ADE_R(0.0);
@@ -128,10 +145,44 @@ static R transfer(R v, R a, R vt, R at, const tr_lim *L, tr_prof *p)
         ap = A;
         tp = (dv - (ADE_R(2.0) * A * A - a1 * a1 - at1 * at1) / (ADE_R(2.0) * J)) / A;
     }
-    prof_add(p, s * J, (ap - a1) / J, s * ap);
-    prof_add(p, ADE_R(0.0), tp, s * ap);
-    prof_add(p, -s * J, (ap - at1) / J, at);
-    return s * ap;
+    x->j = s * J;
+    x->ap = s * ap;
+    x->t1 = (ap - a1) / J;
+    x->tp = tp;
+    x->t3 = (ap - at1) / J;
+}
+
+/* Appends the transfer from (v, a) to (vt, at) to p. Returns the peak acceleration (signed). */
+static R transfer(R v, R a, R vt, R at, const tr_lim *L, tr_prof *p)
+{
+    tr_xfer x;
+    transfer_shape(v, a, vt, at, L, &x);
+    prof_add(p, x.j, x.t1, x.ap);
+    prof_add(p, ADE_R(0.0), x.tp, x.ap);
+    prof_add(p, -x.j, x.t3, at);
+    return x.ap;
+}
+
+/* Runs the transfer from (*v, a) to (vt, at) without storing it: advances *x, *v (to about vt), *T;
+ * *s: its shape. */
+static void transfer_run(R a, R vt, R at, const tr_lim *L, R *x, R *v, R *T, tr_xfer *s)
+{
+    transfer_shape(*v, a, vt, at, L, s);
+    piece_run(s->j, s->t1, a, x, v, T);
+    piece_run(ADE_R(0.0), s->tp, s->ap, x, v, T);
+    piece_run(-s->j, s->t3, s->ap, x, v, T);
+}
+
+/* The derivatives of a transfer's distance x and duration T over its target velocity vt (the start and
+ * the target acceleration fixed): with ap its peak (signed: s |ap|, s its direction, where the transfer
+ * is regular) and t3 its last ramp, dT/dvt = 1 / ap and dx/dvt = vt / ap + J t3^2 / (2 |ap|) (the
+ * plateau, or the peak of the ramps, moves; everything after it is carried by the velocity change).
+ * Returns dx/dvt - vt dT/dvt = J t3^2 / (2 |ap|), the part that does not depend on vt; 0 where the peak
+ * is 0 (a degenerate transfer: the searches then bisect). */
+static R xfer_dx(const tr_xfer *s)
+{
+    const R J = ADE_FABS(s->j);
+    return s->ap != ADE_R(0.0) ? J * s->t3 * s->t3 / (ADE_R(2.0) * ADE_FABS(s->ap)) : ADE_R(0.0);
 }
 
 /* ---- bracketed root search (Anderson-Bjorck), f(lo) <= 0 <= f(hi) ----
@@ -175,11 +226,54 @@ static R transfer(R v, R a, R vt, R at, const tr_lim *L, tr_prof *p)
         return best;                                                                                  \
     }
 
+/* ---- bracketed Newton search, f(a), f(b) of opposite signs ----
+ * For the functions whose derivative comes with their value (F(ctx, x, &df)): from x0 (the secant point
+ * where x0 lies outside the bracket), a Newton step from the last point, a bisection where the step
+ * leaves the bracket or the bracket stopped halving; the bracket is kept by the signs, so it converges
+ * whatever the derivative's quality (quadratically where it is right). Returns the x with the smallest
+ * |f| seen. */
+#define TR_NEWTON(name, F, CTX)                                                                        \
+    static R name(const CTX *ctx, R a, R fa, R b, R fb, R ftol, R x0)                                \
+    {                                                                                                 \
+        R best = ADE_FABS(fa) < ADE_FABS(fb) ? a : b, fbest = tr_min(ADE_FABS(fa), ADE_FABS(fb));    \
+        R x = x0 > tr_min(a, b) && x0 < tr_max(a, b) ? x0 : b - fb * (b - a) / (fb - fa);           \
+        R width = ADE_FABS(b - a);                                                                    \
+        int it;                                                                                       \
+        for (it = 0; it < TR_MAXIT && fbest > ftol; ++it) {                                           \
+            const R lo = tr_min(a, b), hi = tr_max(a, b);                                             \
+            R fx, dfx;                                                                                \
+            if (!(x > lo && x < hi) || (it % 3 == 2 && ADE_FABS(b - a) > ADE_R(0.5) * width)) {       \
+                x = ADE_R(0.5) * (a + b);                                                             \
+            }                                                                                         \
+            if (it % 3 == 2) {                                                                        \
+                width = ADE_FABS(b - a);                                                              \
+            }                                                                                         \
+            if (!(x > lo && x < hi) || hi - lo <= ADE_R(4.0) * TR_EPS * (ADE_FABS(lo) + ADE_FABS(hi))) { \
+                break; /* the bracket is a few ulps wide */                                           \
+            }                                                                                         \
+            fx = F(ctx, x, &dfx);                                                                     \
+            if (ADE_FABS(fx) < fbest) {                                                               \
+                best = x;                                                                             \
+                fbest = ADE_FABS(fx);                                                                 \
+            }                                                                                         \
+            if ((fx < ADE_R(0.0)) == (fa < ADE_R(0.0))) {                                             \
+                a = x;                                                                                \
+                fa = fx;                                                                              \
+            } else {                                                                                  \
+                b = x;                                                                                \
+                fb = fx;                                                                              \
+            }                                                                                         \
+            x = dfx != ADE_R(0.0) ? x - fx / dfx : ADE_R(0.5) * (a + b);                              \
+        }                                                                                             \
+        return best;                                                                                  \
+    }
+
 /* ---- one joint, up case: d >= Db ---- */
 typedef struct {
     R d, v0, a0, T;     /* distance, initial velocity and acceleration, target duration */
     R alpha;            /* final deceleration of the K family */
     R ftol;             /* tolerance of the distance (root searches) */
+    R *kc;              /* NULL, or (alpha, w, |T error|) of the closest K profile a search found */
     tr_lim L;
 } tr_joint;
 
@@ -206,9 +300,16 @@ static R push_stop(const tr_joint *c, R u, tr_prof *p, R *peak)
 static R f_push(const tr_joint *ctx, R u)
 {
     const tr_joint *c = ctx;
-    tr_prof p;
-    R peak;
-    return push_stop(c, u, &p, &peak) - c->d;
+    const R tr = (c->L.A - c->a0) / c->L.J;
+    const R ae = u < tr ? c->a0 + c->L.J * u : c->L.A;
+    R x = ADE_R(0.0), v = c->v0, T = ADE_R(0.0);
+    piece_run(c->L.J, tr_min(u, tr), c->a0, &x, &v, &T); /* push_stop's profile, run as built */
+    piece_run(ADE_R(0.0), u - tr, ae, &x, &v, &T);
+    {
+        tr_xfer s;
+        transfer_run(ae, ADE_R(0.0), ADE_R(0.0), &c->L, &x, &v, &T, &s);
+    }
+    return x - c->d;
 }
 
 TR_ROOT(root_push, f_push, tr_joint)
@@ -233,16 +334,28 @@ static R cruise_prof(const tr_joint *c, R vc, tr_prof *p, R *T12)
     return x1 + x2;
 }
 
-/* g(vc) = D12(vc) + vc (T - T12(vc)) - d: zero when the cruise at vc fills the duration T. */
-static R f_cruise(const tr_joint *ctx, R vc)
+/* g(vc) = D12(vc) + vc (T - T12(vc)) - d: zero when the cruise at vc fills the duration T. *dg: its
+ * derivative over vc, the cruise's duration plus half the two ramps next to it (xfer_dx: the reach's
+ * ramp to zero acceleration gives J t3^2 / (2 |ap|) = t3 / 2, the stop's by symmetry). */
+static R f_cruise_d(const tr_joint *ctx, R vc, R *dg)
 {
     const tr_joint *c = ctx;
-    tr_prof p;
-    R T12, D12 = cruise_prof(c, vc, &p, &T12);
-    return D12 + vc * (c->T - T12) - c->d;
+    R x1 = ADE_R(0.0), x2 = ADE_R(0.0), v = c->v0, T12 = ADE_R(0.0);
+    tr_xfer s1, s2;
+    transfer_run(c->a0, vc, ADE_R(0.0), &c->L, &x1, &v, &T12, &s1); /* cruise_prof's, run as built */
+    v = vc;
+    transfer_run(ADE_R(0.0), ADE_R(0.0), ADE_R(0.0), &c->L, &x2, &v, &T12, &s2);
+    *dg = (c->T - T12) + xfer_dx(&s1) + ADE_R(0.5) * s2.t1;
+    return (x1 + x2) + vc * (c->T - T12) - c->d;
 }
 
-TR_ROOT(root_cruise, f_cruise, tr_joint)
+static R f_cruise(const tr_joint *ctx, R vc)
+{
+    R dg;
+    return f_cruise_d(ctx, vc, &dg);
+}
+
+TR_NEWTON(root_cruise, f_cruise_d, tr_joint)
 
 /* The K family at c->alpha: reach (v_h, -alpha), v_h = alpha^2 / (2J) + alpha w, hold -alpha for w,
  * ramp to zero. Returns the distance; *T its duration, *vmax its largest velocity. */
@@ -263,55 +376,134 @@ static R k_prof(const tr_joint *c, R w, tr_prof *p, R *T, R *vmax)
     return x;
 }
 
-static R f_k_dist(const tr_joint *ctx, R w)
+/* The K profile's distance error at hold w (k_prof's profile, run as built); *df: its derivative over w,
+ * alpha dx_tr/dvh + vh (the transfer reaches v_h(w) = alpha^2 / (2J) + alpha w, the hold carries it). */
+static R f_k_dist_d(const tr_joint *ctx, R w, R *df)
 {
     const tr_joint *c = ctx;
-    tr_prof p;
-    R T, vmax;
-    return k_prof(c, w, &p, &T, &vmax) - c->d;
+    const R al = c->alpha, J = c->L.J, vh = al * al / (ADE_R(2.0) * J) + al * w;
+    R x = ADE_R(0.0), v = c->v0, T = ADE_R(0.0);
+    tr_xfer s;
+    transfer_run(c->a0, vh, -al, &c->L, &x, &v, &T, &s);
+    piece_run(ADE_R(0.0), w, -al, &x, &v, &T);
+    piece_run(J, al / J, -al, &x, &v, &T);
+    *df = s.ap != ADE_R(0.0) ? al * (vh / s.ap + xfer_dx(&s)) + vh : ADE_R(0.0);
+    return x - c->d;
 }
 
-TR_ROOT(root_kdist, f_k_dist, tr_joint)
-
-/* The K profile at alpha that travels d: returns its duration (negative when none exists within V). */
-static R k_solve(tr_joint *c, R alpha, R ftol, tr_prof *p)
+static R f_k_dist(const tr_joint *ctx, R w)
 {
-    R lo = ADE_R(0.0), hi, flo, fhi, w, T, vmax;
+    R df;
+    return f_k_dist_d(ctx, w, &df);
+}
+
+TR_NEWTON(root_kdist, f_k_dist_d, tr_joint)
+
+/* The K profile at c->alpha with hold w into *p: its duration, or -1 where it passes V. */
+static R k_at(const tr_joint *c, R w, tr_prof *p)
+{
+    R T, vmax;
+    (void)k_prof(c, w, p, &T, &vmax);
+    return vmax > c->L.V * (ADE_R(1.0) + TR_STATE_TOL) ? ADE_R(-1.0) : T;
+}
+
+/* The K profile at alpha that travels d into *p, *w_out its hold: returns its duration (negative when
+ * none exists within V). */
+static R k_solve(tr_joint *c, R alpha, R ftol, tr_prof *p, R *w_out)
+{
+    R lo = ADE_R(0.0), hi, flo, fhi, d0, w, wV;
     int k;
     c->alpha = alpha;
-    flo = f_k_dist(c, lo);
+    flo = f_k_dist_d(c, lo, &d0);
     if (flo > ftol) {
         return ADE_R(-1.0);
     }
-    /* an upper bracket: the hold alone covers the rest at its smallest velocity */
-    hi = ADE_SQRT(ADE_R(2.0) * tr_max(c->d - (flo + c->d), ADE_R(0.0)) / alpha) + c->L.A / c->L.J;
-    fhi = f_k_dist(c, hi);
-    for (k = 0; k < 60 && fhi < ADE_R(0.0); ++k) {
-        lo = hi;
-        flo = fhi;
-        hi *= ADE_R(2.0);
-        fhi = f_k_dist(c, hi);
+    { /* the velocity limit: the hold starts at v_h = alpha^2 / (2J) + alpha w <= V, and from a0 >= 0 the
+       * acceleration passes zero on its way to -alpha at a velocity >= v_h + alpha^2 / (2J) <= V: so
+       * w <= wV; where the distance needs a longer hold there is no profile at this alpha (found before
+       * the search, which took 5 to 15 evaluations to find a profile then refused) */
+        const R vpass = c->a0 >= ADE_R(0.0) ? alpha * alpha / c->L.J : alpha * alpha / (ADE_R(2.0) * c->L.J);
+        wV = (c->L.V - vpass) / alpha;
+        if (!(wV >= ADE_R(0.0))) {
+            return ADE_R(-1.0);
+        }
     }
-    if (fhi < ADE_R(0.0)) {
-        return ADE_R(-1.0);
+    if (ADE_FABS(flo) <= ftol) {
+        w = lo;
+    } else {
+        /* a first hold: the root of f(0) + f'(0) w + alpha w^2 / 2, the hold's growth exact (its distance
+         * (v_h^2 - v_s^2) / (2 alpha) is quadratic in w), the transfer's linearised; the Newton search
+         * starts from the step after it (the secant of [0, hi] was far off: 5 to 8 evaluations) */
+        const R r = -flo, dd = tr_max(d0, ADE_R(0.0));
+        const R wg = tr_min(ADE_R(2.0) * r / (dd + ADE_SQRT(dd * dd + ADE_R(2.0) * alpha * r)), wV);
+        R dg, dh;
+        const R fg = f_k_dist_d(c, wg, &dg);
+        R x0 = dg > ADE_R(0.0) ? wg - fg / dg : wg;
+        if (ADE_FABS(fg) <= ftol) {
+            w = wg;
+        } else if (fg > ADE_R(0.0)) {
+            w = root_kdist(c, lo, flo, wg, fg, ftol, x0);
+        } else if (wg >= wV) {
+            return ADE_R(-1.0);
+        } else {
+            lo = wg;
+            flo = fg;
+            /* an upper bracket: the Newton step from wg (f grows faster than its linearisation: the
+             * step passes the root), else the hold alone covering the rest at its smallest velocity;
+             * within wV */
+            hi = tr_min(x0 > wg ? x0 : ADE_SQRT(ADE_R(2.0) * r / alpha) + c->L.A / c->L.J, wV);
+            fhi = f_k_dist_d(c, hi, &dh);
+            x0 = dh > ADE_R(0.0) ? hi - fhi / dh : x0; /* the search goes on from the last point */
+            if (fhi < ADE_R(0.0) && hi < wV) {
+                lo = hi;
+                flo = fhi;
+                hi = tr_min(tr_max(ADE_SQRT(ADE_R(2.0) * r / alpha) + c->L.A / c->L.J, hi), wV);
+                fhi = f_k_dist(c, hi);
+            }
+            if (hi >= wV && fhi < -ftol) {
+                return ADE_R(-1.0);
+            }
+            for (k = 0; k < 60 && fhi < ADE_R(0.0); ++k) {
+                lo = hi;
+                flo = fhi;
+                hi *= ADE_R(2.0);
+                fhi = f_k_dist(c, hi);
+            }
+            if (fhi < ADE_R(0.0)) {
+                return ADE_R(-1.0);
+            }
+            w = ADE_FABS(fhi) <= ftol ? hi : root_kdist(c, lo, flo, hi, fhi, ftol, x0);
+        }
     }
-    w = ADE_FABS(flo) <= ftol ? lo : root_kdist(c, lo, flo, hi, fhi, ftol);
-    (void)k_prof(c, w, p, &T, &vmax);
-    if (vmax > c->L.V * (ADE_R(1.0) + TR_STATE_TOL)) {
-        return ADE_R(-1.0);
-    }
-    return T;
+    *w_out = w;
+    return k_at(c, w, p);
 }
 
 static R f_k_time(const tr_joint *ctx, R alpha)
 {
     tr_joint c = *ctx;
     tr_prof p;
-    const R T = k_solve(&c, alpha, c.ftol, &p);
+    R w;
+    const R T = k_solve(&c, alpha, c.ftol, &p, &w);
+    if (T >= ADE_R(0.0) && c.kc != NULL && ADE_FABS(T - c.T) < c.kc[2]) {
+        c.kc[0] = alpha;
+        c.kc[1] = w;
+        c.kc[2] = ADE_FABS(T - c.T);
+    }
     return T < ADE_R(0.0) ? ADE_R(-1e30) : T - c.T;
 }
 
-TR_ROOT(root_ktime, f_k_time, tr_joint)
+/* f_k_time over b = 1 / sqrt(alpha): where the hold makes most of the move, its duration grows like
+ * sqrt(2 d / alpha), nearly linear in b, and the secant steps of the search land close (over alpha the
+ * search took 5 to 8 evaluations). */
+static R k_alpha(R b) { return ADE_R(1.0) / (b * b); }
+
+static R f_k_time_b(const tr_joint *ctx, R b)
+{
+    return f_k_time(ctx, k_alpha(b));
+}
+
+TR_ROOT(root_ktime, f_k_time_b, tr_joint)
 
 
 /* Rest to rest (v0 = a0 = 0), Ta(v): the time to reach v from rest (and to stop from v), ramps of
@@ -478,16 +670,20 @@ static int synchronised(tr_joint *c, R peak, R vtop, tr_prof *p)
         }
     }
     /* 1. lower the cruise velocity: vc in [max(vnat, 0), vtop], then (a start that moves towards
-     * the goal: first slow down to vc, cruise, stop) in [0, vnat] */
-    if (vtop > vm) {
+     * the goal: first slow down to vc, cruise, stop) in [0, vnat]. The second interval is tried even
+     * where the first is empty (a start at V, vtop = vnat: before, such a joint went through every final
+     * deceleration, all beyond V, and finished early); g at vm, their common end, is evaluated once. */
+    if (vtop > vm || vm > ADE_R(0.0)) {
+        const R gm = f_cruise(c, vm);
         int pass;
         for (pass = 0; pass < 2; ++pass) {
             const R lo = pass == 0 ? vm : ADE_R(0.0), hi = pass == 0 ? vtop : vm;
-            const R glo = f_cruise(c, lo), ghi = f_cruise(c, hi);
+            const R glo = pass == 0 ? gm : (hi > lo ? f_cruise(c, lo) : ADE_R(1.0));
+            const R ghi = pass == 1 ? gm : (hi > lo ? f_cruise(c, hi) : ADE_R(-1.0));
             if (hi > lo && glo <= ADE_R(0.0) && ghi >= ADE_R(0.0)) {
                 /* g's error over vc is the duration's error: keep it within a quarter of TR_SYNC_TOL */
                 const R gtol = tr_min(ftol, ADE_R(0.25) * TR_SYNC_TOL * c->T * tr_max(lo, ADE_R(1e-3) * hi));
-                const R vc = ADE_FABS(ghi) <= gtol ? hi : root_cruise(c, lo, glo, hi, ghi, gtol);
+                const R vc = ADE_FABS(ghi) <= gtol ? hi : root_cruise(c, lo, glo, hi, ghi, gtol, lo);
                 if (vc > ADE_R(0.0)) {
                     R T12;
                     const R D12 = cruise_prof(c, vc, p, &T12);
@@ -502,19 +698,47 @@ static int synchronised(tr_joint *c, R peak, R vtop, tr_prof *p)
     /* 2. the final deceleration alpha: T(alpha) falls from +inf (alpha -> 0) to the optimum at peak */
     if (peak > ADE_R(0.0)) {
         tr_joint ck = *c;
-        R ahi = peak, alo, thi, tlo, al;
+        R kc[3], ahi = peak, alo = ADE_R(0.0), thi, tlo = ADE_R(-1e30), al, g = ADE_R(-1.0), tg = ADE_R(-1e30);
         int k;
+        kc[0] = ADE_R(-1.0);
+        kc[1] = ADE_R(0.0);
+        kc[2] = ADE_R(1e30);
         ck.ftol = ftol;
-        thi = f_k_time(&ck, ahi);
-        for (k = 0; k < 40 && thi < ADE_R(-1e29); ++k) {
-            ahi *= ADE_R(0.75);
+        ck.kc = kc;
+        { /* a first alpha: after the stop from the start (distance xs, time ts), the hold covers the rest
+           * of the distance in the rest of the time, its velocity falling linearly to zero:
+           * alpha = 2 (d - xs) / (T - ts)^2. Where the move is mostly the hold (a joint that must creep to
+           * its goal), halving from the peak took up to 17 steps to reach it; tried first, it spares the
+           * peak's evaluations where the root lies below it. */
+            R xs = ADE_R(0.0), vs = c->v0, ts = ADE_R(0.0);
+            tr_xfer s;
+            transfer_run(c->a0, ADE_R(0.0), ADE_R(0.0), &c->L, &xs, &vs, &ts, &s);
+            if (c->d > xs && c->T > ts) {
+                g = ADE_R(2.0) * (c->d - xs) / ((c->T - ts) * (c->T - ts));
+                tg = g < peak ? f_k_time(&ck, g) : ADE_R(-1e30);
+            }
+        }
+        if (tg <= ADE_R(0.0) && tg > ADE_R(-1e29)) { /* below g: halve from there */
+            ahi = g;
+            thi = tg;
+        } else {
             thi = f_k_time(&ck, ahi);
+            for (k = 0; k < 40 && thi < ADE_R(-1e29); ++k) {
+                ahi *= ADE_R(0.75);
+                thi = f_k_time(&ck, ahi);
+            }
+            if (thi < ADE_R(-1e29) || thi > ADE_R(0.0)) {
+                return 0;
+            }
+            if (tg > ADE_R(0.0) && g < ahi) { /* the root lies in [g, ahi] */
+                alo = g;
+                tlo = tg;
+            }
         }
-        if (thi < ADE_R(-1e29) || thi > ADE_R(0.0)) {
-            return 0;
+        if (!(tlo > ADE_R(0.0))) {
+            alo = ahi;
+            tlo = thi;
         }
-        alo = ahi;
-        tlo = thi;
         for (k = 0; k < 80 && tlo <= ADE_R(0.0); ++k) {
             ahi = alo;
             thi = tlo;
@@ -528,8 +752,17 @@ static int synchronised(tr_joint *c, R peak, R vtop, tr_prof *p)
             return 0;
         }
         al = thi == ADE_R(0.0) ? ahi
-             : root_ktime(&ck, ahi, thi, alo, tlo, ADE_R(8.0) * TR_EPS * tr_max(c->T, ADE_R(1.0)));
-        return k_solve(&ck, al, ftol, p) >= ADE_R(0.0) && prof_ok(c, p, ftol);
+             : k_alpha(root_ktime(&ck, ADE_R(1.0) / ADE_SQRT(ahi), thi, ADE_R(1.0) / ADE_SQRT(alo), tlo,
+                                  ADE_R(0.25) * TR_SYNC_TOL * c->T));
+        ck.kc = NULL;
+        if (al == kc[0]) { /* the search's closest profile: not solved again */
+            ck.alpha = al;
+            return k_at(&ck, kc[1], p) >= ADE_R(0.0) && prof_ok(c, p, ftol);
+        }
+        {
+            R w;
+            return k_solve(&ck, al, ftol, p, &w) >= ADE_R(0.0) && prof_ok(c, p, ftol);
+        }
     }
     return 0;
 }
@@ -611,11 +844,10 @@ static void prof_range(const tr_prof *p, R x, R v, R a, R *lo, R *hi)
 /* Distance of the time-optimal stop from (v0, a0). */
 static R stop_distance(R v0, R a0, const tr_lim *L)
 {
-    tr_prof p;
-    R v, a, T;
-    p.n = 0;
-    (void)transfer(v0, a0, ADE_R(0.0), ADE_R(0.0), L, &p);
-    return prof_run(&p, v0, a0, &v, &a, &T);
+    R x = ADE_R(0.0), T = ADE_R(0.0);
+    tr_xfer s;
+    transfer_run(a0, ADE_R(0.0), ADE_R(0.0), L, &x, &v0, &T, &s);
+    return x;
 }
 
 ade_status ade_traj_plan(const ade_traj_limits *lim, const ade_real q0[4], const ade_real qd0[4],
@@ -670,6 +902,7 @@ ade_status ade_traj_plan(const ade_traj_limits *lim, const ade_real q0[4], const
         }
         c[i].alpha = ADE_R(0.0);
         c[i].ftol = ADE_R(0.0);
+        c[i].kc = NULL;
         c[i].T = ADE_R(0.0);
         optimal(&c[i], &prof[i], &peak[i], &vtop[i]);
         {
@@ -730,6 +963,9 @@ ade_status ade_traj_plan(const ade_traj_limits *lim, const ade_real q0[4], const
     return ADE_OK;
 }
 
+/* The binary search of ade_traj_sample is written for 7 segments (starts t[1..6] to compare). */
+typedef char tr_sample_search_is_for_7_segments[ADE_TRAJ_SEGMENTS == 7 ? 1 : -1];
+
 ade_status ade_traj_sample(const ade_traj *traj, ade_real t, ade_real q[4], ade_real qd[4], ade_real qdd[4])
 {
     R x[4], v[4], a[4], sum;
@@ -747,11 +983,13 @@ ade_status ade_traj_sample(const ade_traj *traj, ade_real t, ade_real q[4], ade_
         const ade_traj_joint *jt = &traj->joint[i];
         const R tend = jt->t[ADE_TRAJ_SEGMENTS];
         R tt = t < tend ? t : tend, dt, j;
-        int k = 0;
+        int k;
         tt = tt > ADE_R(0.0) ? tt : ADE_R(0.0);
-        while (k < ADE_TRAJ_SEGMENTS - 1 && tt >= jt->t[k + 1]) {
-            ++k;
-        }
+        /* the last segment k (0..6) with t[k] <= tt: a binary search over the non-decreasing starts
+         * (3 comparisons, where a linear scan took up to 6 per joint) */
+        k = tt >= jt->t[4] ? 4 : 0;
+        k += tt >= jt->t[k + 2] ? 2 : 0;
+        k += k < ADE_TRAJ_SEGMENTS - 1 && tt >= jt->t[k + 1] ? 1 : 0;
         dt = tt - jt->t[k];
         dt = dt > ADE_R(0.0) ? dt : ADE_R(0.0);
         j = jt->j[k];

@@ -2,6 +2,10 @@
 
 bench/c/bench_all.cpp holds three builds of ade_arm.c side by side (every public symbol renamed by -D
 macros): "today", the library before the IK search redesign (commit 94de798, double), this checkout in double and in float;
+for the kernel rows (ade_where, ade_jacobian, ade_gravity, ade_inverse_dynamics) also "old", generated/c at
+a60ee95 (objects with every symbol prefixed old_ by objcopy; skipped with a note without git history),
+this checkout's ade_dynamics.c in both precisions, Pinocchio's rnea on the arm's URDF, and each kernel's
+floating-point operations counted on its emitted expressions (derive.emit.codegen.kernel_ops);
 and the peers: Pinocchio C++ (the arm built from the model numbers), Orocos KDL (chain from the URDF by
 kdl_parser: FK, Jacobian, gravity, ChainIkSolverPos_LMA with position-only weights and random in-limit
 restarts), the hand-written 4x4 DH chain and the damped-least-squares IK with restarts (bench/c). In
@@ -54,6 +58,12 @@ GEN = ROOT / "generated" / "c"
 BENCH_C = ROOT / "bench" / "c"
 ARM = "left"
 BASELINE = "94de798"  # "today": the library before the IK search redesign and the kernels
+#: "old": the kernels before issue 24 (ade_where, ade_jacobian, ade_gravity, ade_inverse_dynamics), linked
+#: as one more peer: its objects' symbols prefixed with old_ by objcopy
+KERNEL_BASELINE = "a60ee95"
+#: the kernel rows: case group -> (public function, goal in instructions, goal against Pinocchio's Ir)
+KERNELS = {"where": ("ade_where", 450, None), "jacobian": ("ade_jacobian", 600, None), "gravity": ("ade_gravity", 450, None),
+           "inverse_dynamics": ("ade_inverse_dynamics", None, 4.0)}
 IK_SETS = ["random", "tracking", "at1", "at2", "at3", "near", "elbow"]  # order = bench_all.cpp's SET_NAMES
 #: variant tag -> (label, precision); the tags prefix the renamed symbols (td_ade_ik, ...)
 VARIANTS = {"td": ("today", "double"), "nd": ("new_double", "double"), "nf": ("new_float", "float")}
@@ -64,7 +74,7 @@ OPT = "-O2"  # every side: our library, the peers' translation units, the harnes
 GOALS = {"ik_random": "<= 15k instr, median <= 2 us, >= 10x RTB C++",
          "ik_tracking": "<= 4k instr, median <= 0.5 us, >= 10x RTB C++",
          "where": "<= 450 instr, >= 4x Pinocchio", "jacobian": "<= 600 instr, >= 4x Pinocchio",
-         "gravity": "<= 500 instr, >= 8x Pinocchio"}
+         "gravity": "<= 450 instr, >= 8x Pinocchio"}
 
 
 def log(msg: str) -> None:
@@ -150,10 +160,45 @@ def variants_header(build: Path, variants: dict[str, tuple[Path, str, list[str]]
     (build / "ade_variants.h").write_text("\n".join(text) + "\n")
 
 
+def build_old(cc: str, build: Path) -> tuple[list[Path], tuple[Path, str, list[str]]] | None:
+    """generated/c/ade_arm.c and ade_dynamics.c at KERNEL_BASELINE compiled to objects whose every symbol
+    is prefixed with old_ (objcopy; the libm calls they make keep their names), and the variants_header
+    entry of their header. None, with a note, when the checkout has no such commit (no git history)."""
+    out = build / "old"
+    out.mkdir(exist_ok=True)
+    try:
+        for name in ("ade_arm.c", "ade_arm.h", "ade_dynamics.c"):
+            (out / name).write_text(_run(["git", "-C", str(ROOT), "show", f"{KERNEL_BASELINE}:generated/c/{name}"]))
+    except (RuntimeError, OSError) as e:
+        log(f"no git history of {KERNEL_BASELINE} ({str(e).splitlines()[0]}): the kernels' old column is skipped")
+        return None
+    objs = []
+    for name in ("ade_arm.c", "ade_dynamics.c"):
+        plain = out / name.replace(".c", ".o")
+        _run([cc, OPT, "-std=c99", "-I", str(out), "-c", str(out / name), "-o", str(plain)])
+        undefined = [ln.split()[-1] for ln in _run(["nm", "-u", str(plain)]).splitlines() if ln.strip()]
+        obj = out / ("old_" + plain.name)
+        _run(["objcopy", "--prefix-symbols=old_", str(plain), str(obj)])
+        if undefined:  # libm's names back (objcopy prefixes the undefined symbols too)
+            _run(["objcopy", *[f"--redefine-sym=old_{u}={u}" for u in undefined], str(obj)])
+        objs.append(obj)
+    declared = re.findall(r"^\s*ade_status\s+(ade_\w+)\s*\(", (out / "ade_arm.h").read_text(), re.M)
+    return objs, (out, "double", sorted(set(declared)))
+
+
+def compile_dynamics(cc: str, tag: str, precision: str, names: list[str], build: Path) -> Path:
+    """This checkout's ade_dynamics.c with the public names renamed to tag_NAME, as compile_variant."""
+    defs = ["-DADE_SINGLE_PRECISION"] if precision == "float" else []
+    obj = build / f"{tag}_ade_dynamics.o"
+    _run([cc, OPT, "-std=c99", *defs, *[f"-D{s}={tag}_{s}" for s in names], "-I", str(GEN), "-c",
+          str(GEN / "ade_dynamics.c"), "-o", str(obj)])
+    return obj
+
+
 def _cache_dir(cc: str, today: str) -> Path:
     """Builds are cached by the hash of every source and the compilers' versions."""
     h = hashlib.sha256(today.encode())
-    for f in sorted(BENCH_C.glob("*")) + [GEN / "ade_arm.c", GEN / "ade_arm.h", Path(__file__)]:
+    for f in sorted(BENCH_C.glob("*")) + [GEN / "ade_arm.c", GEN / "ade_arm.h", GEN / "ade_dynamics.c", Path(__file__)]:
         h.update(f.name.encode() + f.read_bytes())
     h.update(_run([cc, "--version"]).encode() + _run(["g++", "--version"]).encode())
     return Path(tempfile.gettempdir()) / f"ade_bench_c_{os.getuid()}" / h.hexdigest()[:16]
@@ -180,6 +225,12 @@ def build_all(cc: str) -> tuple[Path, dict[str, Path]]:
         compile_variant(cc, tag, srcs[tag], precision, build, pic=True)
         variants[tag] = (srcs[tag], precision, names)
         objs.append(obj)
+    for tag in ("nd", "nf"):  # the kernel rows' inverse dynamics
+        objs.append(compile_dynamics(cc, tag, VARIANTS[tag][1], variants[tag][2], build))
+    old = build_old(cc, build)
+    if old:
+        objs += old[0]
+        variants["old"] = old[1]
     variants_header(build, variants)
     nd_renames = [f"-D{s}=nd_{s}" for s in variants["nd"][2]]
     for name in ("ik_dls.c", "dh_chain.c"):  # the DLS baseline calls the new double build
@@ -200,9 +251,9 @@ def build_all(cc: str) -> tuple[Path, dict[str, Path]]:
               "-c", str(BENCH_C / "peer_pin.cpp"), "-o", str(pin_obj)], beat="compiling peer_pin.cpp")
     shutil.copy(pin_obj, build / "peer_pin.o")
     log("building... bench_all.cpp")
-    _run([*cxx, "-c", str(BENCH_C / "bench_all.cpp"), "-o", str(build / "bench_all.o")])
+    _run([*cxx, *(["-DBENCH_HAVE_OLD"] if old else []), "-c", str(BENCH_C / "bench_all.cpp"), "-o", str(build / "bench_all.o")])
     _run(["g++", OPT, *map(str, [build / "bench_all.o", build / "peer_pin.o", build / "peer_kdl.o", *objs]), "-o", str(exe),
-          f"-L{prefix / 'lib'}", f"-Wl,-rpath,{prefix / 'lib'}", "-lpinocchio_default", "-lkdl_parser", "-lorocos-kdl", "-lm"])
+          f"-L{prefix / 'lib'}", f"-Wl,-rpath,{prefix / 'lib'}", "-lpinocchio_default", "-lpinocchio_parsers", "-lkdl_parser", "-lorocos-kdl", "-lm"])
     return exe, sos
 
 
@@ -244,6 +295,9 @@ def write_data(path: Path, n: int, sets: dict[str, tuple[np.ndarray, np.ndarray]
     link frame, tool frame). Returns the kernel configurations."""
     m = derive.load_model(ARM)
     q = np.random.default_rng(7).uniform(m.q_min, m.q_max, (n, 4))
+    rates = np.random.default_rng(8)  # the inverse dynamics' rates, within the actuator limits
+    qd = rates.uniform(-1.0, 1.0, (n, 4)) * np.array(m.velocity_max)
+    qdd = rates.uniform(-1.0, 1.0, (n, 4)) * np.array(m.acceleration_max)
     values = parameter_values(m)
     zero = {s: 0 for s in Q}
     place = [np.array(t.xreplace(zero).xreplace(values), dtype=float).reshape(16) for t in kin.link_transforms(ARM)]
@@ -251,7 +305,7 @@ def write_data(path: Path, n: int, sets: dict[str, tuple[np.ndarray, np.ndarray]
     bodies = [m.bodies[b] for b in m.gravity_links]
     assert [b.frame for b in bodies] == ["1", "2", "3", "4"]
     dh = [[r.alpha, r.a.evaluate(m.distances), r.d.evaluate(m.distances), r.theta_offset] for r in m.dh]
-    rec = [_record("kernel/q", q), _record("lo", m.q_min), _record("hi", m.q_max), _record("dh", dh),
+    rec = [_record("kernel/q", q), _record("kernel/qd", qd), _record("kernel/qdd", qdd), _record("lo", m.q_min), _record("hi", m.q_max), _record("dh", dh),
            _record("g", [m.gravity_g]), _record("pin/place", place), _record("pin/tool", tool),
            _record("pin/mass", [b.mass for b in bodies]), _record("pin/com", [b.com for b in bodies]),
            _record("pin/inertia", [np.array(b.inertia).reshape(9) for b in bodies]),
@@ -513,6 +567,42 @@ def report(ns: dict[str, list[float]], ir: dict[str, float], ok: dict[str, dict[
     return "\n".join(lines) + "\n"
 
 
+def kernel_report(ns: dict[str, list[float]], ir: dict[str, float]) -> str:
+    """The kernel rows: old (KERNEL_BASELINE) beside new (double, float) and Pinocchio, instructions and
+    ns from this run, with each kernel's floating-point operations counted on its emitted expressions
+    (derive.emit.codegen.kernel_ops) and the goal."""
+    from derive.emit.codegen import kernel_ops
+    ops = kernel_ops()
+    med = {c: float(np.median(v)) for c, v in ns.items()}
+    rows = ["| kernel | old Ir | new Ir (double) | new Ir (float) | Pinocchio Ir | Pinocchio / new | flops (+ sin/cos pairs) | "
+            "new Ir / flop | old ns | new ns | Pinocchio ns | goal | met |",
+            "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- | --- |"]
+    for g, (fn, goal_ir, goal_ratio) in KERNELS.items():
+        n_old, n_new, n_f, n_pin = (ir.get(f"{g}/{w}") for w in ("old", "new_double", "new_float", "pinocchio"))
+        count, pairs = ops[fn]
+        ratio = n_pin / n_new if n_pin and n_new else None
+        if goal_ir is not None:
+            goal, met = f"<= {goal_ir} instr", (n_new is not None and n_new <= goal_ir)
+        else:
+            goal, met = f">= {goal_ratio:g}x Pinocchio", (ratio is not None and ratio >= goal_ratio)
+        t = [med.get(f"{g}/{w}") for w in ("old", "new_double", "pinocchio")]
+        rows.append(f"| `{fn}` | {_fmt_ir(n_old)} | {_fmt_ir(n_new)} | {_fmt_ir(n_f)} | {_fmt_ir(n_pin)} | "
+                    f"{f'{ratio:.2f}x' if ratio else '-'} | {count.flops} (+ {pairs}) | "
+                    f"{f'{n_new / count.flops:.2f}' if n_new else '-'} | "
+                    + " | ".join(_fmt_ns(v) if v is not None else "-" for v in t)
+                    + f" | {goal} | {'yes' if met else ('NO' if n_new else '-')} |")
+    note = (f"Kernels, left arm, no payload, the same run and binary: old = generated/c at {KERNEL_BASELINE} (the kernels "
+            "before issue 24), linked into this process with its symbols prefixed (objcopy)"
+            + ("" if any(c.endswith("/old") for c in ns) else "; NOT BUILT in this run (no git history)")
+            + ". flops: the floating-point operations of the bodies each kernel evaluates, counted on their CSE output "
+            "(derive.emit.opcount: additions, multiplications, divisions, square roots; constant products folded), "
+            "plus the joint sine/cosine pairs of its one ade_sincos4_near call (four, about 45 instructions per angle, "
+            "two angles at a time in SSE2). Ir / flop: the distance to the op-count limit (1 instruction per operation, "
+            "before the sines, the argument checks, the loads and the stores). Inverse dynamics: q, qd, qdd uniform within the joint and "
+            "actuator limits; Pinocchio: rnea on the same model.")
+    return "\n".join(["", "\n".join(rows), "", note]) + "\n"
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--quick", action="store_true", help="smoke run: small N, 3 rounds, few callgrind calls")
@@ -552,7 +642,7 @@ def main(argv: list[str] | None = None) -> int:
             log("callgrind: instructions per call, every case in one run")
             ir = callgrind(exe, data, urdf, work, args.cg_kernel, args.cg_ik)
         rtb = None if args.no_rtb else rtb_compare(sets, sos, min(args.n_rtb, args.n_ik), args.rounds)
-        table = report(ns, ir, ok, rtb, checks, args, time.perf_counter() - t_start)
+        table = report(ns, ir, ok, rtb, checks, args, time.perf_counter() - t_start) + kernel_report(ns, ir)
     finally:
         shutil.rmtree(work, ignore_errors=True)
     print(table)

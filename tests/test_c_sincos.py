@@ -50,6 +50,19 @@ void sc_batch(const ade_real *x, ade_real *s, ade_real *c, size_t n)
         c[i] = r.c;
     }
 }
+void sc4_batch(const ade_real *x, ade_real *s, ade_real *c, size_t n);
+void sc4_batch(const ade_real *x, ade_real *s, ade_real *c, size_t n)
+{
+    size_t i, j;
+    for (i = 0; i + 4 <= n; i += 4) {
+        ade_sc sc[4];
+        ade_sincos4_near(x + i, sc);
+        for (j = 0; j < 4; ++j) {
+            s[i + j] = sc[j].s;
+            c[i + j] = sc[j].c;
+        }
+    }
+}
 """
 
 
@@ -100,10 +113,10 @@ def kernels(tmp_path_factory) -> dict[str, object]:
         dll = ctypes.CDLL(str(lib))
         ptr = ctypes.POINTER(CTYPE[precision])
 
-        def run(x, dll=dll, ptr=ptr, dt=DTYPE[precision]):
+        def run(x, dll=dll, ptr=ptr, dt=DTYPE[precision], fn="sc_batch"):
             x = np.ascontiguousarray(x, dtype=dt)
             s, c = np.empty_like(x), np.empty_like(x)
-            dll.sc_batch(x.ctypes.data_as(ptr), s.ctypes.data_as(ptr), c.ctypes.data_as(ptr), ctypes.c_size_t(x.size))
+            getattr(dll, fn)(x.ctypes.data_as(ptr), s.ctypes.data_as(ptr), c.ctypes.data_as(ptr), ctypes.c_size_t(x.size))
             return s, c
 
         funcs[precision] = run
@@ -236,3 +249,19 @@ def test_non_finite_gives_nan(kernels, precision: str) -> None:
     """NaN and infinities give NaN (the library's callers reject them first)."""
     s, c = kernels[precision](np.array([np.nan, np.inf, -np.inf]))
     assert np.isnan(s).all() and np.isnan(c).all()
+
+
+@pytest.mark.parametrize("precision", PRECISIONS)
+def test_four_angle_kernel_is_the_scalar_one(kernels, precision: str) -> None:
+    """ade_sincos4_near (the kernels' and the IK's: step 4 as an exact rotation by k quarter turns,
+    docs/kernels.md) gives ade_sincos's values to the bit over its whole range |x| <= X: a dense grid
+    over two turns, the multiples of pi/4 (the quadrant boundaries) and uniform random angles."""
+    rng = np.random.default_rng(424)
+    x_max = X_MAX[precision]
+    x = np.concatenate([np.linspace(-4 * np.pi, 4 * np.pi, 40000), np.arange(-64, 64) * (np.pi / 4),
+                        rng.uniform(-x_max, x_max, 40000), [x_max, -x_max, 0.0, -0.0]])
+    x = x[: x.size - x.size % 4].astype(DTYPE[precision])
+    s1, c1 = kernels[precision](x)
+    s4, c4 = kernels[precision](x, fn="sc4_batch")
+    assert np.array_equal(s1, s4) and np.array_equal(c1, c4), (
+        f"{int(np.sum((s1 != s4) | (c1 != c4)))} angles differ")

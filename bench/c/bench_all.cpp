@@ -3,7 +3,9 @@
 // macros (ade_variants.h, written by bench_c.py): td = the library before the IK search redesign (commit 94de798, double),
 // nd = this checkout in double, nf = this checkout in float (ADE_SINGLE_PRECISION). Peers: Pinocchio
 // and Orocos KDL (peers.h), the hand-written 4x4 DH chain and the damped-least-squares IK with restarts
-// (dh_chain.c, ik_dls.c, on the nd build). Inputs come from the data file bench_c.py writes (left arm):
+// (dh_chain.c, ik_dls.c, on the nd build). Kernel rows: old = generated/c at a60ee95 (ade_arm.c and
+// ade_dynamics.c, symbols prefixed old_ by objcopy; BENCH_HAVE_OLD), ade_inverse_dynamics of nd/nf
+// against Pinocchio's rnea on the URDF (pin_init_urdf). Inputs come from the data file bench_c.py writes (left arm):
 //   bench_all DATA URDF check            -> max |difference| of every case's output against nd
 //   bench_all DATA URDF solve OUT        -> every IK case's q_out over its set (judged in Python)
 //   bench_all DATA URDF time ROUNDS      -> "ns CASE ROUND ns_per_call": interleaved rounds, every case
@@ -158,6 +160,33 @@ std::vector<Case> build_cases(const std::map<std::string, Mat> &d, std::vector<I
             float t[4]; nf::nf_ade_gravity(nf::ADE_LEFT, Qf + 4 * i, 0.0f, t); for (int k = 0; k < 4; ++k) o[k] = (double)t[k]; }));
         cs.push_back(make_case("gravity/pinocchio", "gravity", n, 4, [Q](int i, double *o) { pin_gravity(Q + 4 * i, o); }));
         cs.push_back(make_case("gravity/kdl", "gravity", n, 4, [Q](int i, double *o) { kdl_gravity(Q + 4 * i, o); }));
+#ifdef BENCH_HAVE_OLD
+        // the kernels before issue 24 (old = generated/c at a60ee95, symbols prefixed by objcopy)
+        cs.push_back(make_case("where/old", "where", n, 3, [Q](int i, double *o) {
+            double T[16]; old::old_ade_where(old::ADE_LEFT, Q + 4 * i, T); o[0] = T[3]; o[1] = T[7]; o[2] = T[11]; }));
+        cs.push_back(make_case("jacobian/old", "jacobian", n, 24, [Q](int i, double *o) { old::old_ade_jacobian(old::ADE_LEFT, Q + 4 * i, o); }));
+        cs.push_back(make_case("gravity/old", "gravity", n, 4, [Q](int i, double *o) { old::old_ade_gravity(old::ADE_LEFT, Q + 4 * i, 0.0, o); }));
+#endif
+    }
+    {  // inverse dynamics: random in-limit q, qd, qdd (kernel/q and the rates bench_c.py writes), no payload
+        const Mat &q = need(d, "kernel/q"), &qd = need(d, "kernel/qd"), &qdd = need(d, "kernel/qdd");
+        store.push_back(Inputs{q.rows, q.v, qd.v, convert<float>(q), convert<float>(qd)});
+        store.push_back(Inputs{qdd.rows, qdd.v, {}, convert<float>(qdd), {}});
+        const Inputs &in = store[store.size() - 2], &acc = store.back();
+        const int n = in.n;
+        const double *Q = in.a.data(), *V = in.b.data(), *A = acc.a.data();
+        const float *Qf = in.af.data(), *Vf = in.bf.data(), *Af = acc.af.data();
+        cs.push_back(make_case("inverse_dynamics/new_double", "inverse_dynamics", n, 4, [Q, V, A](int i, double *o) {
+            nd::nd_ade_inverse_dynamics(nd::ADE_LEFT, Q + 4 * i, V + 4 * i, A + 4 * i, 0.0, o); }));
+        cs.push_back(make_case("inverse_dynamics/new_float", "inverse_dynamics", n, 4, [Qf, Vf, Af](int i, double *o) {
+            float t[4]; nf::nf_ade_inverse_dynamics(nf::ADE_LEFT, Qf + 4 * i, Vf + 4 * i, Af + 4 * i, 0.0f, t);
+            for (int k = 0; k < 4; ++k) o[k] = (double)t[k]; }));
+        cs.push_back(make_case("inverse_dynamics/pinocchio", "inverse_dynamics", n, 4, [Q, V, A](int i, double *o) {
+            pin_rnea(Q + 4 * i, V + 4 * i, A + 4 * i, o); }));
+#ifdef BENCH_HAVE_OLD
+        cs.push_back(make_case("inverse_dynamics/old", "inverse_dynamics", n, 4, [Q, V, A](int i, double *o) {
+            old::old_ade_inverse_dynamics(old::ADE_LEFT, Q + 4 * i, V + 4 * i, A + 4 * i, 0.0, o); }));
+#endif
     }
     const Mat &sets = need(d, "ik/sets");  // row i: set index (names below, as bench_c.py writes them)
     static const char *SET_NAMES[] = {"random", "tracking", "at1", "at2", "at3", "near", "elbow"};
@@ -286,6 +315,7 @@ int main(int argc, char **argv) {
     pin_init(need(d, "pin/place").v.data(), need(d, "pin/tool").v.data(), need(d, "pin/mass").v.data(),
              need(d, "pin/com").v.data(), need(d, "pin/inertia").v.data(), g.v[0]);
     if (kdl_init(argv[2], "left_base", "left_tool", lo.v.data(), hi.v.data(), g.v[0]) != 0) return 1;
+    pin_init_urdf(argv[2], "left_finger_upper_joint", "left_finger_lower_joint", g.v[0]);
     std::vector<Inputs> store;
     std::vector<Case> cs = build_cases(d, store);
     const std::string mode = argv[3];

@@ -8,7 +8,10 @@
 #include <pinocchio/algorithm/frames.hpp>
 #include <pinocchio/algorithm/jacobian.hpp>
 #include <pinocchio/algorithm/kinematics.hpp>
+#include <pinocchio/algorithm/joint-configuration.hpp>
+#include <pinocchio/algorithm/model.hpp>
 #include <pinocchio/algorithm/rnea.hpp>
+#include <pinocchio/parsers/urdf.hpp>
 
 #include <memory>
 #include <string>
@@ -21,7 +24,7 @@ struct Pin {
     Model model;
     std::unique_ptr<Data> data;
     FrameIndex tool = 0;
-    Eigen::VectorXd q = Eigen::VectorXd::Zero(4);
+    Eigen::VectorXd q = Eigen::VectorXd::Zero(4), v = Eigen::VectorXd::Zero(4), a = Eigen::VectorXd::Zero(4);
     Data::Matrix6x J = Data::Matrix6x::Zero(6, 4);
 };
 
@@ -79,6 +82,34 @@ extern "C" void pin_jacobian(const double q[4], double J[24]) {
     computeFrameJacobian(P->model, *P->data, P->q, P->tool, LOCAL_WORLD_ALIGNED, P->J);
     for (int r = 0; r < 6; ++r)
         for (int c = 0; c < 4; ++c) J[4 * r + c] = P->J(r, c);
+}
+
+// the URDF model of pin_rnea (built once; Eigen vectors preallocated: no allocation per call)
+struct PinUrdf {
+    Model model;
+    std::unique_ptr<Data> data;
+    Eigen::VectorXd q = Eigen::VectorXd::Zero(4), v = Eigen::VectorXd::Zero(4), a = Eigen::VectorXd::Zero(4);
+};
+PinUrdf *U = nullptr;
+
+extern "C" void pin_init_urdf(const char *urdf_path, const char *finger_upper, const char *finger_lower, double g) {
+    U = new PinUrdf();
+    Model full;
+    pinocchio::urdf::buildModel(urdf_path, full);
+    std::vector<JointIndex> lock = {full.getJointId(finger_upper), full.getJointId(finger_lower)};
+    U->model = buildReducedModel(full, lock, neutral(full));
+    U->model.gravity.linear(Eigen::Vector3d(0, 0, -g));
+    U->data.reset(new Data(U->model));
+}
+
+extern "C" void pin_rnea(const double q[4], const double qd[4], const double qdd[4], double tau[4]) {
+    for (int j = 0; j < 4; ++j) {
+        U->q(j) = q[j];
+        U->v(j) = qd[j];
+        U->a(j) = qdd[j];
+    }
+    const Eigen::VectorXd &t = rnea(U->model, *U->data, U->q, U->v, U->a);
+    for (int j = 0; j < 4; ++j) tau[j] = t(j);
 }
 
 extern "C" void pin_gravity(const double q[4], double tau[4]) {

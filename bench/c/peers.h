@@ -17,6 +17,11 @@ void pin_init(const double *place, const double *tool, const double *mass, const
 void pin_where(const double q[4], double p[3]);
 void pin_jacobian(const double q[4], double J[24]);
 void pin_gravity(const double q[4], double tau[4]);
+/* Inverse dynamics (rnea) on the arm's URDF (the model the dynamics are checked against, as
+ * bench/c/bench_dyn.cpp: finger joints locked out of the model; gravity -g z): pin_init_urdf once,
+ * then tau (N*m) for q (rad), qd (rad/s), qdd (rad/s^2), no payload. */
+void pin_init_urdf(const char *urdf_path, const char *finger_upper, const char *finger_lower, double g);
+void pin_rnea(const double q[4], const double qd[4], const double qdd[4], double tau[4]);
 
 /* Orocos KDL: the chain base -> tip from the URDF file (kdl_parser); lo/hi: joint limits (rad).
  * Returns 0 on success. */

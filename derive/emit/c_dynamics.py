@@ -21,6 +21,7 @@ from typing import Mapping
 import sympy as sp
 
 from derive.emit.cprinter import AdePrinter, fuse_joint_trig
+from derive.emit.opcount import cse_ops
 from derive.model.parse import ArmModel
 from derive.native.resources import templates_dir
 from derive.symbolic import dynamics as dyn
@@ -74,7 +75,7 @@ def _body(exprs: list[sp.Expr], outputs: list[str], inputs: list[tuple[sp.Symbol
         used |= e.free_symbols
     return {"trig": list(trig), "inputs": [(str(s), init) for s, init in inputs if s in used],
             "temps": [(str(t), _PRINTER.doprint(e)) for t, e in temps],
-            "outputs": [(o, _PRINTER.doprint(e)) for o, e in zip(outputs, reduced)]}
+            "outputs": [(o, _PRINTER.doprint(e)) for o, e in zip(outputs, reduced)], "ops": cse_ops(temps, reduced)}
 
 
 def _program_body(prog: list[tuple[sp.Symbol, sp.Expr]], exprs: list[sp.Expr], outputs: list[str],
@@ -101,6 +102,8 @@ def _program_body(prog: list[tuple[sp.Symbol, sp.Expr]], exprs: list[sp.Expr], o
 
     def emit(e: sp.Expr) -> None:
         for sym in sorted(e.free_symbols & needed - done, key=str):
+            if sym in done:  # defined meanwhile, by a sibling's dependencies
+                continue
             done.add(sym)
             emit(defs[sym])
             order.append(sym)
@@ -118,7 +121,8 @@ def _program_body(prog: list[tuple[sp.Symbol, sp.Expr]], exprs: list[sp.Expr], o
         used |= e.free_symbols
     return {"trig": list(trig), "inputs": [(str(s), init) for s, init in inputs if s in used],
             "temps": [(str(t), _PRINTER.doprint(defs[t])) for t in order],
-            "outputs": [(o, _PRINTER.doprint(e)) for o, e in zip(outputs, outs)]}
+            "outputs": [(o, _PRINTER.doprint(e)) for o, e in zip(outputs, outs)],
+            "ops": cse_ops([(t, defs[t]) for t in order], outs)}
 
 
 def dynamics_context(models: Mapping[str, ArmModel]) -> dict[str, object]:

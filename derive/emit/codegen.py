@@ -34,6 +34,7 @@ from derive.version import __version__
 from derive.emit.c_ctrl import ctrl_context
 from derive.emit.c_dynamics import dynamics_context
 from derive.emit.cprinter import AdePrinter, SinCos, fuse_joint_trig
+from derive.emit.opcount import OpCount, cse_ops
 from derive.symbolic import gravity as grav
 from derive.symbolic import kinematics as kin
 from derive.numeric import api as numeric
@@ -155,12 +156,14 @@ def public_constants(model: ArmModel) -> list[Constant]:
 @dataclass(frozen=True)
 class Body:
     """A straight-line C body: fused joint sines/cosines (ade_sincos calls), local inputs, CSE
-    temporaries, and output assignments."""
+    temporaries, and output assignments; ``ops``: its floating-point operations (derive.emit.opcount),
+    the sines and cosines not included."""
 
     inputs: tuple[tuple[str, str], ...]
     temps: tuple[tuple[str, str], ...]
     outputs: tuple[tuple[str, str], ...]
     trig: tuple[SinCos, ...] = ()
+    ops: OpCount = OpCount()
 
 
 def _to_c_symbols(arm: str, exprs: list[sp.Expr]) -> list[sp.Expr]:
@@ -180,7 +183,8 @@ def make_body(arm: str, exprs: list[sp.Expr], outputs: list[str], inputs: list[t
     for e in reduced:
         used |= e.free_symbols
     ins = tuple((str(s), init) for s, init in inputs if s in used and str(s) != init)
-    return Body(ins, tuple((str(t), c_code(e)) for t, e in temps), tuple((o, c_code(e)) for o, e in zip(outputs, reduced)), trig)
+    return Body(ins, tuple((str(t), c_code(e)) for t, e in temps), tuple((o, c_code(e)) for o, e in zip(outputs, reduced)), trig,
+                cse_ops(temps, reduced))
 
 
 def nested_trig(m: sp.Matrix, extra: tuple[sp.Symbol, ...] = ()) -> sp.Matrix:
@@ -366,9 +370,10 @@ def _mirror_spec(left: ArmModel, right: ArmModel) -> dict[str, object]:
 
 
 def _tool_body(arm: ArmModel, origin_only: bool = False) -> Body:
-    """0_TT from 0_4T: the product A 4_TT for a homogeneous A (symbols f0..f11 = A's top rows), so that
-    WHERE reuses the FK body (4_TT is a constant signed permutation plus an offset); with
-    ``origin_only`` just its translation column (the tool origin in the base frame)."""
+    """0_TT from 0_4T: the product A 4_TT for a homogeneous A (symbols f0..f11 = A's top rows; 4_TT is a
+    constant signed permutation plus an offset), so that WHERE can reuse the FK body (the size-optimised
+    build; the fast one has a WHERE body of its own, arm_spec); with ``origin_only`` just its translation
+    column (the tool origin in the base frame, pos_left: the IK)."""
     a = sp.symbols("f0:12", real=True)  # not a0..: a3 is a model symbol
     if set(a) & set(model_symbols()):
         raise ValueError("codegen: matrix symbols collide with model symbols")
@@ -405,15 +410,44 @@ def arm_spec(model: ArmModel) -> dict[str, object]:
     return {
         "name": arm,
         "upper": arm.upper(),
-        "fk": _matrix_body(arm, kin.fk(model)[:3, :], "T"),
+        # nested_trig before CSE: the products of the chain factored one joint at a time (fk 77 -> 53
+        # operations; WHERE as one body 68, was fk + the tool product 95; the base Jacobian as one
+        # body 72, was the axes 111 + the C cross products 36). "where" and "jacobian" are the fast
+        # build's (ADE_FAST_KERNELS); the size-optimised one composes fk + tool and jac_axes + jac_cross.
+        "fk": _matrix_body(arm, nested_trig(kin.fk(model)[:3, :]), "T"),
+        "where": _matrix_body(arm, nested_trig(kin.where(model)[:3, :]), "T"),
         "tool": _tool_body(model),
         "tool_pos": _tool_body(model, origin_only=True),
-        "jac_axes": _matrix_body(arm, jacobian_axes(model), "J"),
+        "jac_axes": _matrix_body(arm, nested_trig(jacobian_axes(model)), "J"),
+        "jacobian": _matrix_body(arm, nested_trig(kin.jacobian_base(model)), "J"),
         "gravity": _matrix_body(arm, nested_trig(grav.gravity_torque(model), (PAYLOAD,)), "tau", ((PAYLOAD, "payload_kg"),)),
         "point1": points[1],
         "point2": points[2],
         **_ik_bodies(model),
     }
+
+
+#: The public kernels of the benchmark (bench/bench_c.py) -> the bodies each call evaluates, in
+#: arm_spec (ade_arm.c) or in the dynamics context (ade_dynamics.c, key "dyn.<body>").
+KERNEL_BODIES = {"ade_fk": ("fk",), "ade_where": ("where",), "ade_jacobian": ("jacobian",), "ade_gravity": ("gravity",),
+                 "ade_inverse_dynamics": ("dyn.id",), "ade_mass_matrix": ("dyn.mass",)}
+
+
+def kernel_ops(models: Models | None = None) -> dict[str, tuple[OpCount, int]]:
+    """Per public kernel: the floating-point operations of the bodies it evaluates (counted on their
+    CSE output, derive.emit.opcount) and the number of joint sine/cosine pairs it computes (one
+    ade_sincos4_near call: four pairs)."""
+    models = shipped_models() if models is None else models
+    arm = arm_spec(models["left"])
+    dyn_bodies = dynamics_context(models)["dyn"]
+    out = {}
+    for kernel, names in KERNEL_BODIES.items():
+        total = OpCount()
+        for name in names:
+            body = dyn_bodies[name[4:]] if name.startswith("dyn.") else arm[name]
+            total = total + (body["ops"] if isinstance(body, dict) else body.ops)
+        out[kernel] = (total, 4)
+    return out
 
 
 def spec(models: Models | None = None, model_file: str = SHIPPED_FILE) -> dict[str, object]:

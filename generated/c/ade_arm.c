@@ -45,6 +45,25 @@
 #else
 #define ADE_NOINLINE
 #endif
+/* gcc's basic-block vectorizer pairs the stores of WHERE's body at the cost of more shuffles than it
+ * saves (x86-64 -O2: 40 instructions more per call, measured by bench/bench_c.py): off for that body
+ * only. Only a code-generation hint: without it the results are the same. */
+/* ADE_FAST_KERNELS (1 or 0): the fast kernels' paths, WHERE and the base Jacobian as bodies of their own,
+ * the finiteness of a vector tested through its sum; about 0.6 KiB more .text in float -Os than their
+ * size paths (fk_left + the tool product, jac_axes_left + jac_cross, one test per value), which
+ * give the same values to rounding. Default: 1, 0 in size-optimised builds (the firmware's .text budget). */
+#ifndef ADE_FAST_KERNELS
+#if defined(__OPTIMIZE_SIZE__)
+#define ADE_FAST_KERNELS 0
+#else
+#define ADE_FAST_KERNELS 1
+#endif
+#endif
+#if defined(__GNUC__) && !defined(__clang__)
+#define ADE_NO_SLP __attribute__((optimize("no-tree-slp-vectorize")))
+#else
+#define ADE_NO_SLP
+#endif
 #define ADE_PI ADE_R(3.14159265358979323846)
 /* m: ade_point scales a target whose |x| or |y| is beyond this down to it (its direction). There
  * d2 / rho <= 1e-16 in double, 1e-9 in float, below the rounding of the angles, so the angles are the
@@ -185,6 +204,22 @@ static ade_real ade_wrap_pi(ade_real x)
 
 #define ADE_SC_TWO_OVER_PI ADE_R(0.6366197723675814) /* 2/pi, rounded: k may be off by one only
                                                         * where |r| is pi/4 to a rounding sliver */
+/* ADE_SC_ROUND(y): the nearest integer of y (ties to even), for |y| < 2^22 (|y| <= 333772 here): adding
+ * and subtracting 1.5 2^52 (1.5 2^23 in float) leaves y rounded to an integer by the arithmetic itself
+ * (IEEE 754, round to nearest, evaluated in the type's own precision: FLT_EVAL_METHOD 0; elsewhere,
+ * the conversion to an integer, ties away from zero). No branch, so that the four-angle loop below is
+ * the same instructions in every lane. */
+#include <float.h>
+#if defined(FLT_EVAL_METHOD) && FLT_EVAL_METHOD == 0
+#ifdef ADE_SINGLE_PRECISION
+#define ADE_SC_RND ADE_R(12582912.0)
+#else
+#define ADE_SC_RND ADE_R(6755399441055744.0)
+#endif
+#define ADE_SC_ROUND(y) (((y) + ADE_SC_RND) - ADE_SC_RND)
+#else
+#define ADE_SC_ROUND(y) ((ade_real)(int32_t)((y) >= ADE_R(0.0) ? (y) + ADE_SC_HALF : (y) - ADE_SC_HALF))
+#endif
 #ifdef ADE_SINGLE_PRECISION
 /* pi/2 = PIO2_1 + PIO2_2 + PIO2_3 (+5.1e-14): PIO2_1 and PIO2_2 have 8 significant bits each, so
  * k PIO2_1 and k PIO2_2 are exact for |k| < 2^16; |x| <= ADE_SC_MAX keeps |k| <= 20861. */
@@ -260,10 +295,8 @@ static inline ade_sc ade_sincos_near(ade_real x)
 static inline ade_sc ade_sincos_near(ade_real x)
 {
     ade_sc out;
-    const ade_real y = x * ADE_SC_TWO_OVER_PI;
-    /* round half away from zero (the conversion truncates); |k| <= 333772 fits an int32_t */
-    const int32_t k = (int32_t)(y >= ADE_R(0.0) ? y + ADE_SC_HALF : y - ADE_SC_HALF);
-    const ade_real kf = (ade_real)k;
+    const ade_real kf = ADE_SC_ROUND(x * ADE_SC_TWO_OVER_PI);
+    const int32_t k = (int32_t)kf; /* |k| <= 333772 fits an int32_t */
     const ade_real r = ADE_SC_REDUCE(x, kf);
     const ade_real z = r * r;
     const uint32_t quadrant = (uint32_t)k & 3u; /* k mod 4, also for k < 0 (the conversion is modular) */
@@ -320,19 +353,45 @@ static inline ade_sc ade_sincos(ade_real x)
 #define ADE_SC_MAYBE_UNUSED
 #endif
 
-/* sc[i] = ade_sincos_near(q[i]), i = 0..3, for |q[i]| <= ADE_SC_MAX (the IK's clamped joints) */
-static inline ADE_SC_MAYBE_UNUSED void ade_sincos4_near(const ade_real q[4], ade_sc sc[4])
+#if defined(__OPTIMIZE_SIZE__) && !defined(ADE_SINCOS_POLY)
+/* sc[i] = ade_sincos_near(q[i]), i = 0..3, for |q[i]| <= ADE_SC_ARG_MAX (the IK's clamped joints) */
+static inline ADE_SC_MAYBE_UNUSED void ade_sincos4_near(const ade_real *restrict q, ade_sc *restrict sc)
 {
     int i;
     for (i = 0; i < 4; ++i) {
         sc[i] = ade_sincos_near(q[i]);
     }
 }
+#else
+/* sc[i] = (sin q[i], cos q[i]), i = 0..3, for |q[i]| <= ADE_SC_MAX (the IK's clamped joints; every
+ * caller checks): ade_sincos_near's steps 1-3, and step 4 without a branch, as the rotation of
+ * (sin r, cos r) by k quarter turns, (sin x, cos x) = (sr C + cr S, cr C - sr S) with C = cos(k pi/2)
+ * and S = sin(k pi/2) in {-1, 0, 1}: exact products and sums, so the values are ade_sincos_near's
+ * to the bit. C and S come from m = k - 4 round(k / 4) in {-2, ..., 2}: C = 1 - |m|, S = m (2 - |m|).
+ * The same operations on every angle, no call and no alias (restrict): a compiler can evaluate two
+ * or four angles at once (gcc -O2 on x86-64 does: 2 x 2 lanes, about 40 % fewer instructions). */
+static inline ADE_SC_MAYBE_UNUSED void ade_sincos4_near(const ade_real *restrict q, ade_sc *restrict sc)
+{
+    int i;
+    for (i = 0; i < 4; ++i) {
+        const ade_real kf = ADE_SC_ROUND(q[i] * ADE_SC_TWO_OVER_PI);
+        const ade_real r = ADE_SC_REDUCE(q[i], kf);
+        const ade_real z = r * r;
+        const ade_real sr = r + (r * z) * ADE_SC_SIN_POLY(z);
+        const ade_real cr = (ADE_R(1.0) - ADE_SC_HALF * z) + (z * z) * ADE_SC_COS_POLY(z);
+        const ade_real m = kf - ADE_R(4.0) * ADE_SC_ROUND(kf * ADE_R(0.25));
+        const ade_real am = ADE_FABS(m);
+        const ade_real c = ADE_R(1.0) - am, s = m * (ADE_R(2.0) - am);
+        sc[i].s = sr * c + cr * s;
+        sc[i].c = cr * c - sr * s;
+    }
+}
+#endif
 
 /* sc[i] = ade_sincos(q[i]), i = 0..3: the prologue of every generated body, one call. The bodies then
  * read their sines and cosines from sc instead of keeping them in callee-saved registers across four
  * calls (the firmware's stack budget). */
-static inline ADE_SC_MAYBE_UNUSED void ade_sincos4(const ade_real q[4], ade_sc sc[4])
+static inline ADE_SC_MAYBE_UNUSED void ade_sincos4(const ade_real *restrict q, ade_sc *restrict sc)
 {
     int i;
     for (i = 0; i < 4; ++i) {
@@ -352,30 +411,66 @@ static void fk_left(const ade_sc sc[4], ade_real T[12])
     const ade_real s2 = sc[1].s, c2 = sc[1].c;
     const ade_real s3 = sc[2].s, c3 = sc[2].c;
     const ade_real s4 = sc[3].s, c4 = sc[3].c;
-    const ade_real t0 = c1*s2;
-    const ade_real t1 = s1*s3;
-    const ade_real t2 = c1*c3;
-    const ade_real t3 = c2*s4;
-    const ade_real t4 = c3*s1;
-    const ade_real t5 = c1*s3;
-    const ade_real t6 = ADE_LEFT_A3*c2;
-    const ade_real t7 = s1*s2;
-    const ade_real t8 = c2*c4;
-    const ade_real t9 = s2*s3;
-    T[0] = c1*c2*c3*c4 - c4*t1 - s4*t0;
-    T[1] = -c4*t0 + s1*s3*s4 - t2*t3;
-    T[2] = -c2*t5 - t4;
-    T[3] = ADE_LEFT_A3*s1*s3 - ADE_LEFT_D2*s1 - ADE_LEFT_D3*t0 + ADE_LEFT_D4*c1*c2*s3 + ADE_LEFT_D4*c3*s1 - t2*t6;
-    T[4] = c4*t5 - s4*t7 + t4*t8;
-    T[5] = -c4*t7 - s4*t5 - t3*t4;
-    T[6] = -c2*t1 + t2;
-    T[7] = -ADE_LEFT_A3*t5 + ADE_LEFT_D2*c1 - ADE_LEFT_D3*t7 + ADE_LEFT_D4*c2*s1*s3 - ADE_LEFT_D4*t2 - t4*t6;
-    T[8] = -c3*c4*s2 - t3;
-    T[9] = c3*s2*s4 - t8;
-    T[10] = t9;
-    T[11] = ADE_LEFT_A3*c3*s2 - ADE_LEFT_D3*c2 - ADE_LEFT_D4*t9;
+    const ade_real t0 = s1*s3;
+    const ade_real t1 = c2*c4;
+    const ade_real t2 = c3*t1 - s2*s4;
+    const ade_real t3 = c4*s2;
+    const ade_real t4 = c2*s4;
+    const ade_real t5 = -c3*t4 - t3;
+    const ade_real t6 = c1*s3;
+    const ade_real t7 = ADE_LEFT_A3*s3 - ADE_LEFT_D2 + ADE_LEFT_D4*c3;
+    const ade_real t8 = ADE_LEFT_A3*c3 - ADE_LEFT_D4*s3;
+    const ade_real t9 = -ADE_LEFT_D3*s2 - c2*t8;
+    T[0] = c1*t2 - c4*t0;
+    T[1] = c1*t5 + s4*t0;
+    T[2] = -c2*t6 - c3*s1;
+    T[3] = c1*t9 + s1*t7;
+    T[4] = c4*t6 + s1*t2;
+    T[5] = s1*t5 - s4*t6;
+    T[6] = c1*c3 - c2*t0;
+    T[7] = -c1*t7 + s1*t9;
+    T[8] = -c3*t3 - t4;
+    T[9] = c3*s2*s4 - t1;
+    T[10] = s2*s3;
+    T[11] = -ADE_LEFT_D3*c2 + s2*t8;
 }
 
+#if ADE_FAST_KERNELS
+/* 0_TT(q) = 0_4T(q) 4_TT, top three rows, row-major (derive.symbolic.kinematics.where), as one body:
+ * the tool's offset folded into the chain (fewer operations than fk_left and the tool product) */
+static ADE_NO_SLP void where_left(const ade_sc sc[4], ade_real T[12])
+{
+    const ade_real s1 = sc[0].s, c1 = sc[0].c;
+    const ade_real s2 = sc[1].s, c2 = sc[1].c;
+    const ade_real s3 = sc[2].s, c3 = sc[2].c;
+    const ade_real s4 = sc[3].s, c4 = sc[3].c;
+    const ade_real t0 = s1*s3;
+    const ade_real t1 = c4*s2;
+    const ade_real t2 = c2*s4;
+    const ade_real t3 = -c3*t2 - t1;
+    const ade_real t4 = c1*s3;
+    const ade_real t5 = c2*c4;
+    const ade_real t6 = c3*t5 - s2*s4;
+    const ade_real t7 = ADE_LEFT_D4 - ADE_LEFT_TOOL_Z;
+    const ade_real t8 = ADE_LEFT_A3 - ADE_LEFT_TOOL_X*c4 + ADE_LEFT_TOOL_Y*s4;
+    const ade_real t9 = -ADE_LEFT_D3 - ADE_LEFT_TOOL_X*s4 - ADE_LEFT_TOOL_Y*c4;
+    const ade_real t10 = -t8;
+    const ade_real t11 = c2*(c3*t10 + s3*t7) + s2*t9;
+    const ade_real t12 = -t7;
+    T[0] = c1*t3 + s4*t0;
+    T[1] = -c2*t4 - c3*s1;
+    T[2] = c1*t6 - c4*t0;
+    T[3] = c1*t11 + s1*(-ADE_LEFT_D2 + c3*t7 + s3*t8);
+    T[4] = s1*t3 - s4*t4;
+    T[5] = c1*c3 - c2*t0;
+    T[6] = c4*t4 + s1*t6;
+    T[7] = c1*(ADE_LEFT_D2 + c3*t12 + s3*t10) + s1*t11;
+    T[8] = c3*s2*s4 - t5;
+    T[9] = s2*s3;
+    T[10] = -c3*t1 - t2;
+    T[11] = c2*t9 + s2*(c3*t8 + s3*t12);
+}
+#else
 /* top rows of A 4_TT for a homogeneous A (top rows given): 0_TT = 0_4T 4_TT (derive.symbolic.kinematics.where) */
 static void tool_left(const ade_real A[12], ade_real T[12])
 {
@@ -404,6 +499,15 @@ static void tool_left(const ade_real A[12], ade_real T[12])
     T[10] = f8;
     T[11] = ADE_LEFT_TOOL_X*f8 + ADE_LEFT_TOOL_Y*f9 + ADE_LEFT_TOOL_Z*f10 + f11;
 }
+
+/* 0_TT(q) as fk_left and the tool product (the IK's body reused: less .text) */
+static void where_left(const ade_sc sc[4], ade_real T[12])
+{
+    ade_real A[12];
+    fk_left(sc, A);
+    tool_left(A, T);
+}
+#endif
 
 /* translation column of A 4_TT for a homogeneous A (top rows given) */
 static void tool_pos_left(const ade_real A[12], ade_real p[3])
@@ -443,52 +547,58 @@ static void jac_axes_left(const ade_sc sc[4], ade_real J[24])
     const ade_real s2 = sc[1].s, c2 = sc[1].c;
     const ade_real s3 = sc[2].s, c3 = sc[2].c;
     const ade_real s4 = sc[3].s, c4 = sc[3].c;
-    const ade_real t0 = c1*s2;
-    const ade_real t1 = c1*c3;
-    const ade_real t2 = ADE_LEFT_A3*c2;
-    const ade_real t3 = c3*s1;
-    const ade_real t4 = ADE_LEFT_TOOL_X*s4;
-    const ade_real t5 = ADE_LEFT_TOOL_X*c4;
-    const ade_real t6 = ADE_LEFT_TOOL_Y*c4;
-    const ade_real t7 = c2*s3;
-    const ade_real t8 = c1*t7;
-    const ade_real t9 = ADE_LEFT_TOOL_Y*s4;
-    const ade_real t10 = -ADE_LEFT_TOOL_X*c1*c2*c3*c4 - ADE_LEFT_TOOL_Y*s1*s3*s4 + ADE_LEFT_TOOL_Z*t3 + ADE_LEFT_TOOL_Z*t8 + c2*t1*t9 + s1*s3*t5 + t0*t4 + t0*t6;
-    const ade_real t11 = -ADE_LEFT_A3*s1*s3 - ADE_LEFT_D4*c1*c2*s3 - ADE_LEFT_D4*c3*s1 + t1*t2 + t10;
-    const ade_real t12 = ADE_LEFT_D3*t0 + t11;
-    const ade_real t13 = s1*s2;
-    const ade_real t14 = s1*t7;
-    const ade_real t15 = -ADE_LEFT_TOOL_X*c1*c4*s3 - ADE_LEFT_TOOL_X*c2*c3*c4*s1 - ADE_LEFT_TOOL_Z*c1*c3 + ADE_LEFT_TOOL_Z*t14 + c1*s3*t9 + c2*t3*t9 + t13*t4 + t13*t6;
-    const ade_real t16 = ADE_LEFT_A3*c1*s3 - ADE_LEFT_D4*c2*s1*s3 + ADE_LEFT_D4*t1 + t15 + t2*t3;
-    const ade_real t17 = ADE_LEFT_D3*t13 + t16;
-    const ade_real t18 = s2*s3;
-    const ade_real t19 = -ADE_LEFT_TOOL_Y*c3*s2*s4 - ADE_LEFT_TOOL_Z*s2*s3 + c2*t4 + c2*t6 + c3*s2*t5;
-    const ade_real t20 = -ADE_LEFT_A3*c3*s2 + ADE_LEFT_D4*t18 + t19;
-    const ade_real t21 = -ADE_LEFT_D3*c2 - t20;
-    J[0] = -ADE_LEFT_D2*s1 - t12;
-    J[1] = -t12;
-    J[2] = -t11;
-    J[3] = -t10;
-    J[4] = ADE_LEFT_D2*c1 - t17;
-    J[5] = -t17;
-    J[6] = -t16;
-    J[7] = -t15;
-    J[8] = t21;
-    J[9] = t21;
-    J[10] = -t20;
-    J[11] = -t19;
+    const ade_real t0 = ADE_LEFT_D4 - ADE_LEFT_TOOL_Z;
+    const ade_real t1 = ADE_LEFT_TOOL_Y*s4;
+    const ade_real t2 = ADE_LEFT_TOOL_X*c4;
+    const ade_real t3 = ADE_LEFT_A3 + t1 - t2;
+    const ade_real t4 = c3*t0 + s3*t3;
+    const ade_real t5 = ADE_LEFT_TOOL_X*s4 + ADE_LEFT_TOOL_Y*c4;
+    const ade_real t6 = -ADE_LEFT_D3 - t5;
+    const ade_real t7 = -t3;
+    const ade_real t8 = c2*(c3*t7 + s3*t0);
+    const ade_real t9 = s2*t6 + t8;
+    const ade_real t10 = c1*t9;
+    const ade_real t11 = s1*t4;
+    const ade_real t12 = -t5;
+    const ade_real t13 = s2*t12;
+    const ade_real t14 = t13 + t8;
+    const ade_real t15 = ADE_LEFT_TOOL_Z*c3;
+    const ade_real t16 = -t1 + t2;
+    const ade_real t17 = -t16;
+    const ade_real t18 = ADE_LEFT_TOOL_Z*s3;
+    const ade_real t19 = c2*(c3*t16 - t18) + t13;
+    const ade_real t20 = -t0;
+    const ade_real t21 = c3*t20 + s3*t7;
+    const ade_real t22 = s1*t9;
+    const ade_real t23 = c1*t21;
+    const ade_real t24 = s2*(c3*t3 + s3*t20);
+    const ade_real t25 = c2*t6 + t24;
+    const ade_real t26 = c2*t12;
+    const ade_real t27 = c2*s3;
+    J[0] = s1*(-ADE_LEFT_D2 + t4) + t10;
+    J[1] = t10 + t11;
+    J[2] = c1*t14 + t11;
+    J[3] = c1*t19 + s1*(s3*t17 - t15);
+    J[4] = c1*(ADE_LEFT_D2 + t21) + t22;
+    J[5] = t22 + t23;
+    J[6] = s1*t14 + t23;
+    J[7] = c1*(s3*t16 + t15) + s1*t19;
+    J[8] = t25;
+    J[9] = t25;
+    J[10] = t24 + t26;
+    J[11] = s2*(c3*t17 + t18) + t26;
     J[12] = ADE_R(0.0);
     J[13] = -s1;
-    J[14] = t0;
-    J[15] = -t3 - t8;
+    J[14] = c1*s2;
+    J[15] = -c1*t27 - c3*s1;
     J[16] = ADE_R(0.0);
     J[17] = c1;
-    J[18] = t13;
-    J[19] = t1 - t14;
+    J[18] = s1*s2;
+    J[19] = c1*c3 - s1*t27;
     J[20] = ADE_R(1.0);
     J[21] = ADE_R(0.0);
     J[22] = c2;
-    J[23] = t18;
+    J[23] = s2*s3;
 }
 
 /* J from jac_axes_left turned into the base-form Jacobian (derive.symbolic.kinematics.jacobian_base):
@@ -505,12 +615,69 @@ static void jac_cross(ade_real J[24])
     }
 }
 
-/* base-form Jacobian from the FK quantities (one sin/cos per joint) */
-static void jac_left(const ade_sc sc[4], ade_real J[24])
+/* base-form Jacobian (derive.symbolic.kinematics.jacobian_base) as one body: column i =
+ * [z_i x (p_T - o_i); z_i], the cross products expanded and factored with the chain (fewer operations
+ * than jac_axes_left and jac_cross, which the IK keeps: it reads p_T from the axes) */
+#if ADE_FAST_KERNELS
+static void jacobian_left(const ade_sc sc[4], ade_real J[24])
+{
+    const ade_real s1 = sc[0].s, c1 = sc[0].c;
+    const ade_real s2 = sc[1].s, c2 = sc[1].c;
+    const ade_real s3 = sc[2].s, c3 = sc[2].c;
+    const ade_real s4 = sc[3].s, c4 = sc[3].c;
+    const ade_real t0 = ADE_LEFT_D4 - ADE_LEFT_TOOL_Z;
+    const ade_real t1 = ADE_LEFT_TOOL_Y*s4;
+    const ade_real t2 = ADE_LEFT_TOOL_X*c4;
+    const ade_real t3 = ADE_LEFT_A3 + t1 - t2;
+    const ade_real t4 = c3*t0 + s3*t3;
+    const ade_real t5 = -ADE_LEFT_D2 + t4;
+    const ade_real t6 = ADE_LEFT_TOOL_X*s4 + ADE_LEFT_TOOL_Y*c4;
+    const ade_real t7 = ADE_LEFT_D3 + t6;
+    const ade_real t8 = -t0;
+    const ade_real t9 = c3*t3 + s3*t8;
+    const ade_real t10 = c2*t9 + s2*t7;
+    const ade_real t11 = -t7;
+    const ade_real t12 = c2*t11 + s2*t9;
+    const ade_real t13 = c2*t4;
+    const ade_real t14 = s1*s3;
+    const ade_real t15 = t1 - t2;
+    const ade_real t16 = -t6;
+    const ade_real t17 = c2*c3*t16 + s2*t15;
+    const ade_real t18 = -t3;
+    const ade_real t19 = c3*t18 + s3*t0;
+    const ade_real t20 = c1*s3;
+    J[0] = c1*t5 + s1*t10;
+    J[1] = c1*t12;
+    J[2] = c1*t13 + s1*t9;
+    J[3] = c1*t17 + t14*t6;
+    J[4] = c1*(c2*t19 + s2*t11) + s1*t5;
+    J[5] = s1*t12;
+    J[6] = c1*t19 + s1*t13;
+    J[7] = s1*t17 + t16*t20;
+    J[8] = ADE_R(0.0);
+    J[9] = t10;
+    J[10] = s2*(c3*t8 + s3*t18);
+    J[11] = c2*t15 + c3*s2*t6;
+    J[12] = ADE_R(0.0);
+    J[13] = -s1;
+    J[14] = c1*s2;
+    J[15] = -c2*t20 - c3*s1;
+    J[16] = ADE_R(0.0);
+    J[17] = c1;
+    J[18] = s1*s2;
+    J[19] = c1*c3 - c2*t14;
+    J[20] = ADE_R(1.0);
+    J[21] = ADE_R(0.0);
+    J[22] = c2;
+    J[23] = s2*s3;
+}
+#else
+static void jacobian_left(const ade_sc sc[4], ade_real J[24])
 {
     jac_axes_left(sc, J);
     jac_cross(J);
 }
+#endif
 
 /* holding torque tau = dV/dq (derive.symbolic.gravity.gravity_torque) */
 static void gravity_left(const ade_sc sc[4], ade_real payload_kg, ade_real tau[4])
@@ -593,9 +760,21 @@ static int arm_ok(ade_arm arm)
     return arm == ADE_LEFT || arm == ADE_RIGHT;
 }
 
+/* every v[i] finite: a finite sum proves it in one test (a NaN or an infinity makes the sum NaN or
+ * infinite); only a sum that is not (a non-finite term, or an overflow of finite ones) tests the terms
+ * one by one */
 static int all_finite(const ade_real *v, int n)
 {
     int i;
+#if ADE_FAST_KERNELS
+    ade_real sum = ADE_R(0.0);
+    for (i = 0; i < n; ++i) {
+        sum += v[i];
+    }
+    if (ADE_ISFINITE(sum)) {
+        return 1;
+    }
+#endif
     for (i = 0; i < n; ++i) {
         if (!ADE_ISFINITE(v[i])) {
             return 0;
@@ -628,22 +807,31 @@ static ADE_NOINLINE void mirror_q(ade_real q[4])
     q[2] = -q[2];
 }
 
-/* the joint angles at which the left arm's expressions are evaluated: mirrored for the right arm.
- * Not reduced: every body takes its angles through ade_sincos, which reduces any finite angle itself. */
-static void left_q(ade_arm arm, const ade_real q[4], ade_real ql[4])
+/* sc[i] = sin and cos of the left arm's joint angle i (s q for the right arm; not reduced: ade_sincos
+ * reduces any finite angle itself); ADE_E_NONFINITE when a q[i] is not finite (sc untouched), else
+ * ADE_OK. The finiteness test rides on the range test of ade_sincos4_near: a sum of the |x[i]| within
+ * ADE_SC_ARG_MAX proves every x[i] finite and within it (a NaN or an infinity fails the comparison),
+ * in one test; otherwise each angle is tested (a rare path, through ade_sincos). */
+static ade_status left_sc(ade_arm arm, const ade_real q[4], ade_sc sc[4])
 {
-    copy_n(ql, q, 4);
+    ade_real xr[4];
+    const ade_real *x = q; /* the left arm's angles are the caller's: no copy */
     if (arm == ADE_RIGHT) {
-        mirror_q(ql);
+        copy_n(xr, q, 4);
+        mirror_q(xr);
+        x = xr;
     }
-}
-
-/* sines and cosines of the left arm's joint angles (left_q) */
-static void left_sc(ade_arm arm, const ade_real q[4], ade_sc sc[4])
-{
-    ade_real ql[4];
-    left_q(arm, q, ql);
-    ade_sincos4(ql, sc);
+#if ADE_FAST_KERNELS
+    if (ADE_FABS(x[0]) + ADE_FABS(x[1]) + ADE_FABS(x[2]) + ADE_FABS(x[3]) <= ADE_SC_ARG_MAX) {
+        ade_sincos4_near(x, sc);
+        return ADE_OK;
+    }
+#endif
+    if (!all_finite(x, 4)) {
+        return ADE_E_NONFINITE;
+    }
+    ade_sincos4(x, sc);
+    return ADE_OK;
 }
 
 /* the bottom row (0 0 0 1) of a homogeneous transform */
@@ -655,11 +843,9 @@ static void last_row(ade_real T[16])
     T[15] = ADE_R(1.0);
 }
 
-/* 0_4T of the arm: M 0_4T_left(s q) D_4 for the right arm */
-static void fk_arm(ade_arm arm, const ade_real q[4], ade_real T[16])
+/* 0_4T of the arm from left_sc's sines and cosines: M 0_4T_left(s q) D_4 for the right arm */
+static void fk_arm(ade_arm arm, const ade_sc sc[4], ade_real T[16])
 {
-    ade_sc sc[4];
-    left_sc(arm, q, sc);
     fk_left(sc, T);
     if (arm == ADE_RIGHT) {
         negate(&T[4 * ADE_MIRROR_AXIS], 4, 1);
@@ -668,14 +854,10 @@ static void fk_arm(ade_arm arm, const ade_real q[4], ade_real T[16])
     last_row(T);
 }
 
-/* 0_TT of the arm: M 0_TT_left(s q) D_T for the right arm */
-static void where_arm(ade_arm arm, const ade_real q[4], ade_real T[16])
+/* 0_TT of the arm from left_sc's sines and cosines: M 0_TT_left(s q) D_T for the right arm */
+static void where_arm(ade_arm arm, const ade_sc sc[4], ade_real T[16])
 {
-    ade_sc sc[4];
-    ade_real A[12];
-    left_sc(arm, q, sc);
-    fk_left(sc, A);
-    tool_left(A, T);
+    where_left(sc, T);
     if (arm == ADE_RIGHT) {
         negate(&T[4 * ADE_MIRROR_AXIS], 4, 1);
         negate(&T[1], 3, 4);
@@ -683,12 +865,11 @@ static void where_arm(ade_arm arm, const ade_real q[4], ade_real T[16])
     last_row(T);
 }
 
-/* base-form Jacobian of the arm: columns v_i = s_i M v_i_left, w_i = -s_i M w_i_left for the right arm */
-static void jacobian_arm(ade_arm arm, const ade_real q[4], ade_real J[24])
+/* base-form Jacobian of the arm from left_sc's sines and cosines: columns v_i = s_i M v_i_left,
+ * w_i = -s_i M w_i_left for the right arm */
+static void jacobian_arm(ade_arm arm, const ade_sc sc[4], ade_real J[24])
 {
-    ade_sc sc[4];
-    left_sc(arm, q, sc);
-    jac_left(sc, J);
+    jacobian_left(sc, J);
     if (arm == ADE_RIGHT) {
         negate(&J[4 * ADE_MIRROR_AXIS], 4, 1);
         negate(&J[12 + 4 * ADE_MIRROR_AXIS], 4, 1);
@@ -724,38 +905,42 @@ if (arm == ADE_LEFT) {
 
 /* ==== Public API (contract: ade_arm.h) ==== */
 
-/* The argument check shared by the functions of q: ADE_E_ARG, ADE_E_NONFINITE or ADE_OK. */
-static ade_status check_q(ade_arm arm, const ade_real *q, const void *out)
+/* The argument check shared by the functions of q, and their sines and cosines (left_sc): ADE_E_ARG,
+ * ADE_E_NONFINITE or ADE_OK (then sc holds the four joints'). */
+static ade_status check_q(ade_arm arm, const ade_real *q, const void *out, ade_sc sc[4])
 {
     if (!arm_ok(arm) || q == NULL || out == NULL) {
         return ADE_E_ARG;
     }
-    return all_finite(q, 4) ? ADE_OK : ADE_E_NONFINITE;
+    return left_sc(arm, q, sc);
 }
 
 ade_status ade_fk(ade_arm arm, const ade_real q[4], ade_real T04[16])
 {
-    const ade_status st = check_q(arm, q, T04);
+    ade_sc sc[4];
+    const ade_status st = check_q(arm, q, T04, sc);
     if (st == ADE_OK) {
-        fk_arm(arm, q, T04);
+        fk_arm(arm, sc, T04);
     }
     return st;
 }
 
 ade_status ade_where(ade_arm arm, const ade_real q[4], ade_real T[16])
 {
-    const ade_status st = check_q(arm, q, T);
+    ade_sc sc[4];
+    const ade_status st = check_q(arm, q, T, sc);
     if (st == ADE_OK) {
-        where_arm(arm, q, T);
+        where_arm(arm, sc, T);
     }
     return st;
 }
 
 ade_status ade_jacobian(ade_arm arm, const ade_real q[4], ade_real J[24])
 {
-    const ade_status st = check_q(arm, q, J);
+    ade_sc sc[4];
+    const ade_status st = check_q(arm, q, J, sc);
     if (st == ADE_OK) {
-        jacobian_arm(arm, q, J);
+        jacobian_arm(arm, sc, J);
     }
     return st;
 }
@@ -765,14 +950,15 @@ ade_status ade_jacobian(ade_arm arm, const ade_real q[4], ade_real J[24])
  * document's own column formula (derive.symbolic.kinematics.jacobian_tool, verification id jacobian.formula). */
 ade_status ade_jacobian_tool(ade_arm arm, const ade_real q[4], ade_real J[24])
 {
+    ade_sc sc[4];
     ade_real T[16], Jb[24];
     int r, j, k;
-    const ade_status st = check_q(arm, q, J);
+    const ade_status st = check_q(arm, q, J, sc);
     if (st != ADE_OK) {
         return st;
     }
-    where_arm(arm, q, T);
-    jacobian_arm(arm, q, Jb);
+    where_arm(arm, sc, T);
+    jacobian_arm(arm, sc, Jb);
     for (r = 0; r < 3; ++r) {
         for (j = 0; j < 4; ++j) {
             ade_real w = ADE_R(0.0), v = ADE_R(0.0);
@@ -794,18 +980,19 @@ ade_status ade_gravity(ade_arm arm, const ade_real q[4], ade_real payload_kg, ad
     if (!arm_ok(arm) || q == NULL || tau == NULL) {
         return ADE_E_ARG;
     }
-    if (!all_finite(q, 4) || !ADE_ISFINITE(payload_kg)) {
+    if (left_sc(arm, q, sc) != ADE_OK || !ADE_ISFINITE(payload_kg)) {
         return ADE_E_NONFINITE;
     }
     if (!(payload_kg >= ADE_R(0.0) && payload_kg <= ADE_PAYLOAD_MAX_KG)) {
         return ADE_E_ARG;
     }
-    left_sc(arm, q, sc);
     gravity_left(sc, payload_kg, out);
     if (arm == ADE_RIGHT) {
         mirror_q(out); /* tau = s * tau_left(s q) */
     }
-    if (!all_finite(out, 4)) {
+    /* a finite sum proves every term finite (one test instead of four); only a non-finite sum
+     * tests them one by one */
+    if (!ADE_ISFINITE(out[0] + out[1] + out[2] + out[3]) && !all_finite(out, 4)) {
         return ADE_E_NONFINITE; /* not reached with a bounded payload: the contract's guard */
     }
     copy_n(tau, out, 4);
@@ -864,9 +1051,11 @@ ade_status ade_check_limits(ade_arm arm, const ade_real q[4])
 {
     ade_real lo[4], hi[4];
     int i;
-    const ade_status st = check_q(arm, q, q); /* no output buffer */
-    if (st != ADE_OK) {
-        return st;
+    if (!arm_ok(arm) || q == NULL) {
+        return ADE_E_ARG;
+    }
+    if (!all_finite(q, 4)) {
+        return ADE_E_NONFINITE;
     }
     joint_limits(arm, lo, hi);
     for (i = 0; i < 4; ++i) {

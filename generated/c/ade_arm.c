@@ -370,6 +370,8 @@ static inline ADE_SC_MAYBE_UNUSED void ade_sincos4_near(const ade_real *restrict
  * to the bit. C and S come from m = k - 4 round(k / 4) in {-2, ..., 2}: C = 1 - |m|, S = m (2 - |m|).
  * The same operations on every angle, no call and no alias (restrict): a compiler can evaluate two
  * or four angles at once (gcc -O2 on x86-64 does: 2 x 2 lanes, about 40 % fewer instructions). */
+#define ADE_SC_QUARTERS ADE_R(4.0)      /* quarter turns per turn: m = k mod 4, centred */
+#define ADE_SC_INV_QUARTERS ADE_R(0.25) /* its inverse (exact) */
 static inline ADE_SC_MAYBE_UNUSED void ade_sincos4_near(const ade_real *restrict q, ade_sc *restrict sc)
 {
     int i;
@@ -379,7 +381,7 @@ static inline ADE_SC_MAYBE_UNUSED void ade_sincos4_near(const ade_real *restrict
         const ade_real z = r * r;
         const ade_real sr = r + (r * z) * ADE_SC_SIN_POLY(z);
         const ade_real cr = (ADE_R(1.0) - ADE_SC_HALF * z) + (z * z) * ADE_SC_COS_POLY(z);
-        const ade_real m = kf - ADE_R(4.0) * ADE_SC_ROUND(kf * ADE_R(0.25));
+        const ade_real m = kf - ADE_SC_QUARTERS * ADE_SC_ROUND(kf * ADE_SC_INV_QUARTERS);
         const ade_real am = ADE_FABS(m);
         const ade_real c = ADE_R(1.0) - am, s = m * (ADE_R(2.0) - am);
         sc[i].s = sr * c + cr * s;
@@ -672,6 +674,7 @@ static void jacobian_left(const ade_sc sc[4], ade_real J[24])
     J[23] = s2*s3;
 }
 #else
+/* the size path: the IK's axes, then the cross products (the same Jacobian to rounding) */
 static void jacobian_left(const ade_sc sc[4], ade_real J[24])
 {
     jac_axes_left(sc, J);

@@ -35,11 +35,6 @@ def _load(name: str):
 resources = _load("resources")
 
 
-#: The compiled-in ade_ik seeds derive.solve_ik's NLP, where tens of microseconds do not matter: it
-#: refines every branch within 4x the best cost and takes up to 24 steps along the solution curve (the
-#: library's defaults, 1.25x and 8 steps, are the firmware's tuning; docs/c-ik.md).
-IK_TUNING = [("ADE_IK_REFINE_RATIO", "ADE_R(4.0)"), ("ADE_IK_CLOSEST", "24")]
-
 
 def _extensions() -> list[Extension]:
     """One extension module per precision over the same sources (relative paths, as setuptools wants)."""
@@ -56,7 +51,7 @@ def _extensions() -> list[Extension]:
             f"derive.native.{name}",
             sources=[*units, "derive/native/batch.c", "derive/native/module.c"],
             include_dirs=[c_dir.as_posix()],
-            define_macros=[("ADE_MODULE", name), ("ADE_SOURCE_SHA256", digest), *IK_TUNING, *defs],
+            define_macros=[("ADE_MODULE", name), ("ADE_SOURCE_SHA256", digest), *defs],
             extra_compile_args=["-std=c99", "-O2"] if posix else [],
             libraries=["m"] if posix else [],
             py_limited_api=True,

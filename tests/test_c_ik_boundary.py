@@ -120,12 +120,11 @@ def test_closeness_random_and_tracking(arm: str, precision: str) -> None:
 
 
 @pytest.mark.parametrize("precision", ["double", "float"])
-def test_optional_search_steps_build_and_solve(precision: str) -> None:
-    """The search's compile-time options (Brent in the pan, regula falsi on the limit crossings, and the
-    size-optimised choices: no branch skipping, libm atan2, no secant curvature) build with the
-    library's warnings as errors and still reach every boundary target of a small set."""
-    extra = ("-DADE_IK_BRENT=6", "-DADE_IK_SECANT=6", "-DADE_IK_SKIP=0", "-DADE_IK_FAST_ATAN2=0",
-             "-DADE_IK_SECANT_CURV=0")
+def test_small_search_builds_and_solves(precision: str) -> None:
+    """The search's one compile-time choice, ADE_IK_SMALL=1 (the size-optimised variant: libm atan2, no
+    branch skipping, no secant curvature, no certified tracking start), built at -O2 with the
+    library's warnings as errors, still reaches every boundary target of a small set."""
+    extra = ("-DADE_IK_SMALL=1",)
     lib = cbridge.CLib(precision, extra=extra)
     arm = "left"
     lo, hi = _limits(arm)

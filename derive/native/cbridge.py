@@ -4,7 +4,7 @@ on NumPy arrays (derive.native.clib), in double or float.
 
     lib = CLib("double")                       # or CLib("float") (ADE_SINGLE_PRECISION)
     T, status = lib.where(q, "left")           # q (N, 4) rad -> T (N, 4, 4), status (N,) ade_status
-    lib = CLib("double", extra=("-DADE_IK_SAMPLES=48",), opt="-O0")   # other flags, other build
+    lib = CLib("double", extra=("-DADE_IK_SMALL=1",), opt="-O0")   # other flags, other build
 
 This is the route for tests that vary the compiler, its flags or the sources; the installed package
 also holds the library compiled at install time (derive.native.compiled), which needs no compiler.

@@ -898,7 +898,7 @@ ade_status ade_check_limits(ade_arm arm, const ade_real q[4])
  *      far is skipped) or theta4 at the edge of its domain; optionally the crossings of a joint limit
  *      between grid samples (regula falsi) and Brent's minimisation in the pan;
  *   3. the candidates: the best sample of each branch, in cost order, while its cost is below
- *      ADE_IK_REFINE_RATIO times the best refined cost (c_local to begin with);
+ *      IK_REFINE_RATIO times the best refined cost (c_local to begin with);
  *   4. each candidate polished onto the curve by Newton steps, then moved along the curve's tangent
  *      (the null vector of the position Jacobian) by Newton steps on the cost, with the curve's
  *      curvature estimated by secants; the lowest cost wins, accepted if its error is within
@@ -906,27 +906,21 @@ ade_status ade_check_limits(ade_arm arm, const ade_real q[4])
  * With no in-limit solution at all, projected Levenberg-Marquardt from each branch's least violating
  * point gives the closest configuration (ADE_E_UNREACHABLE). */
 
-#ifndef ADE_IK_SAMPLES
-#define ADE_IK_SAMPLES 13 /* pan grid points over the full pan range (fewer over a narrower window) */
-#endif
-#ifndef ADE_IK_DENSE
-#define ADE_IK_DENSE 97 /* pan grid points of a second pass when the first finds no in-limit point */
-#endif
-#ifndef ADE_IK_BRENT
-#define ADE_IK_BRENT 0 /* evaluations of the Brent minimisation in the pan, per refined branch
-                         * (0: off, 0.8 KiB less .text; the steps along the curve do its job) */
-#endif
-/* Size-optimised builds (-Os: GCC and Clang define __OPTIMIZE_SIZE__) take the compact variants: libm
- * atan2 in the search, no branch skipping (ADE_IK_SKIP), no secant curvature (ADE_IK_SECANT_CURV), and
- * the small helpers of the branch evaluation out of line (the 8 KiB firmware budget). */
-#ifndef ADE_IK_FAST_ATAN2
+/* The one choice of the search, size against speed: ADE_IK_SMALL 1 (the default of size-optimised
+ * builds, -Os: GCC and Clang define __OPTIMIZE_SIZE__; the 8 KiB firmware budget) takes libm atan2 in
+ * the search, evaluates every branch to its end, steps along the curve without secant curvature,
+ * keeps the small helpers of the branch evaluation out of line and starts from the seed with the
+ * descent of step 4 instead of the certified tracking start (ik_local): about 1.1 KiB less .text,
+ * twice the instructions when tracking (docs/c-ik.md). ADE_IK_SMALL 0 (every other build): the fast
+ * variants. Every count below is fixed: the default build is the one tested and benchmarked. */
+#ifndef ADE_IK_SMALL
 #if defined(__OPTIMIZE_SIZE__)
-#define ADE_IK_FAST_ATAN2 0
+#define ADE_IK_SMALL 1
 #else
-#define ADE_IK_FAST_ATAN2 1 /* 1: polynomial atan2 in the branch evaluation (fewer instructions, +0.2 KiB) */
+#define ADE_IK_SMALL 0
 #endif
 #endif
-#if defined(__OPTIMIZE_SIZE__)
+#if ADE_IK_SMALL
 #define IK_SMALL ADE_NOINLINE
 #else
 #define IK_SMALL
@@ -936,46 +930,24 @@ ade_status ade_check_limits(ade_arm arm, const ade_real q[4])
 #else
 #define IK_FINISH
 #endif
-#ifndef ADE_IK_SKIP /* 1: a branch whose theta4 or theta3 is out of its limits is not evaluated further */
-#if defined(__OPTIMIZE_SIZE__)
-#define ADE_IK_SKIP 0
-#else
-#define ADE_IK_SKIP 1
-#endif
-#endif
-#ifndef ADE_IK_SECANT_CURV /* 1: the curve's curvature estimated by secants in the steps along it */
-#if defined(__OPTIMIZE_SIZE__)
-#define ADE_IK_SECANT_CURV 0
-#else
-#define ADE_IK_SECANT_CURV 1
-#endif
-#endif
-#ifndef ADE_IK_REFINE
-#define ADE_IK_REFINE 4 /* branches refined (the most promising first) */
-#endif
-#ifndef ADE_IK_REFINE_RATIO
-#define ADE_IK_REFINE_RATIO ADE_R(1.25) /* a further branch is refined only if its best sampled cost is
-                                          * below this many times the best refined cost (1.0: about 20 %
-                                          * fewer instructions from random seeds, 2.5 times as many
-                                          * answers farther from the seed than the generating q) */
-#endif
-#ifndef ADE_IK_SECANT
-#define ADE_IK_SECANT 0 /* regula falsi steps locating a joint-limit crossing */
-#endif
-#ifndef ADE_IK_NEWTON
-#define ADE_IK_NEWTON 4 /* Newton polish steps */
-#endif
-#ifndef ADE_IK_CLOSEST
-#define ADE_IK_CLOSEST 8 /* Newton steps along the solution curve towards the seed (final closeness) */
-#endif
-#ifndef ADE_IK_LM
-#define ADE_IK_LM 40 /* projected Levenberg-Marquardt iterations (unreachable / fallback) */
-#endif
+#define IK_FAST_ATAN2 (!ADE_IK_SMALL) /* polynomial atan2 in the branch evaluation (+0.2 KiB) */
+#define IK_SKIP (!ADE_IK_SMALL)       /* a branch whose theta4 or theta3 leaves its limits stops there */
+#define IK_SECANT_CURV (!ADE_IK_SMALL) /* the curve's curvature estimated by secants along it */
+#define IK_TRACK (!ADE_IK_SMALL)      /* the certified tracking start (ik_local, +1.1 KiB) */
+#define IK_SAMPLES 13   /* pan grid points over the full pan range (fewer over a narrower window) */
+#define IK_DENSE 97     /* pan grid points of a second pass when the first finds no in-limit point */
+#define IK_REFINE 4     /* candidate branches refined at most (the most promising first) */
+/* a further candidate is refined only if its best sampled cost is below this many times the best
+ * refined cost (1.0: about 20 % fewer instructions from random seeds, 2.5 times as many answers
+ * farther from the seed than the generating q) */
+#define IK_REFINE_RATIO ADE_R(1.25)
+#define IK_NEWTON 4     /* Newton polish steps */
+#define IK_CLOSEST 8    /* Newton steps along the solution curve towards the seed (final closeness) */
+#define IK_LM 40        /* projected Levenberg-Marquardt iterations (unreachable / fallback) */
 #define ADE_IK_BIG ADE_R(1e20)      /* objective scale of infeasible points: BIG (1 + violation) */
 #define ADE_IK_R3_MIN ADE_R(1e-12)  /* m: below, the theta3 equation is degenerate */
 #define ADE_IK_LAMBDA0 ADE_R(1e-3)  /* m^2: initial LM damping of the fallback */
 #define ADE_IK_FAR ADE_R(100.0)     /* m: farther targets are solved for their direction (see ade_ik) */
-#define ADE_IK_CG ADE_R(0.3819660112501051) /* golden-section fraction (3 - sqrt 5) / 2 */
 #define ADE_IK_HALF ADE_R(0.5)
 #define ADE_IK_STEP_MAX ADE_R(0.2) /* rad: longest step along the solution curve's tangent */
 #define ADE_IK_BACKTRACK ADE_R(0.25) /* step factor along the curve after a rejected step */
@@ -989,6 +961,7 @@ ade_status ade_check_limits(ade_arm arm, const ade_real q[4])
  * sqrt(unit roundoff) = 2.4e-4 rad. */
 #define ADE_IK_FEAS_EPS ADE_R(3e-4)
 #define ADE_IK_PAN_TOL ADE_R(1e-4) /* rad: pan resolution of the local minimisation */
+#define ADE_IK_TRACK_STEP ADE_R(1e-3) /* rad: the tracking start stops after a step this short */
 /* m: rounding bound of the float error |target - p_T(q)| (the FK entry bound 8e-7 m, see
  * tests/firmware/main.c, plus the subtraction and norm): ADE_OK needs err <= ADE_IK_TOL_M - this, so
  * that the true error, measured in double, is within ADE_IK_TOL_M. */
@@ -998,10 +971,11 @@ ade_status ade_check_limits(ade_arm arm, const ade_real q[4])
 #define ADE_IK_LAMBDA_MIN ADE_R(1e-18)
 #define ADE_IK_FEAS_EPS ADE_R(1e-7)
 #define ADE_IK_PAN_TOL ADE_R(1e-6)
+#define ADE_IK_TRACK_STEP ADE_R(1e-4)
 #define ADE_IK_ERR_ROUND ADE_R(1e-13)
 #endif
 #define ADE_IK_ACCEPT_M (ADE_IK_TOL_M - ADE_IK_ERR_ROUND)
-#define ADE_IK_ROOT_TOL (ADE_R(0.25) * ADE_IK_FEAS_EPS) /* rad: a limit crossing is located this closely */
+#define IK_TRACK_IT 8 /* Gauss-Newton steps of the tracking start at most */
 
 /* atan(a) ~ a P(a^2) on |a| <= tan(pi/8), P fitted (weighted least squares) on that interval; the
  * maximum error over a dense grid of the interval: 1.2e-10 rad (double: 6 terms), 1.1e-7 rad (float:
@@ -1070,7 +1044,7 @@ static IK_SMALL ade_real wrap_joint(ade_real x, ade_real lo, ade_real hi)
     return limit_excess(y, lo, hi) < limit_excess(x, lo, hi) ? y : x;
 }
 
-#if ADE_IK_FAST_ATAN2
+#if IK_FAST_ATAN2
 /* atan2(y, x) of the search (never a returned angle: the answer is polished by Newton steps on the
  * exact kernels): octant reduction to |a| <= tan(pi/8), then the polynomial above. */
 static ade_real ik_atan2(ade_real y, ade_real x)
@@ -1165,7 +1139,7 @@ static void ik_eval_pan(const ik_ctx *c, ade_real c1, ade_real s1, ik_pan *p)
             const ade_real th4 = wrap_joint(ik_atan2(s4, c4), ik_lo[3], ik_hi[3]);
             const ade_real x4 = limit_excess(th4, ik_lo[3], ik_hi[3]);
             ade_real plane[3], a3, v3, sa3, cg = ADE_R(1.0), sg = ADE_R(0.0);
-            if (ADE_IK_SKIP && !IK_FEASIBLE(x4)) { /* theta4 out of its limits: the pair is infeasible whatever theta2, theta3 */
+            if (IK_SKIP && !IK_FEASIBLE(x4)) { /* theta4 out of its limits: the pair is infeasible whatever theta2, theta3 */
                 for (i3 = 0; i3 < 2; ++i3) {
                     ik_skip(c, p, i4 | (i3 << 1), th4, v4 + x4);
                 }
@@ -1193,7 +1167,7 @@ static void ik_eval_pan(const ik_ctx *c, ade_real c1, ade_real s1, ik_pan *p)
                 ade_real p2[2], v = v4 + v3;
                 const ade_real th3 = wrap_joint(ik_atan2(s3, c3), ik_lo[2], ik_hi[2]);
                 const ade_real x3 = limit_excess(th3, ik_lo[2], ik_hi[2]);
-                if (ADE_IK_SKIP && !IK_FEASIBLE(x3)) {
+                if (IK_SKIP && !IK_FEASIBLE(x3)) {
                     ik_skip(c, p, b, th4, v + x4 + x3);
                     p->q[b][1] = th3;
                     continue;
@@ -1325,185 +1299,22 @@ static ADE_NOINLINE int ik_critical(const ik_ctx *c, int i, ade_real bound, ade_
     return *t1 >= c->lo && *t1 <= c->hi;
 }
 
-#if ADE_IK_SECANT > 0
-#define IK_BRACKETS ik_brackets
-/* Regula falsi (Illinois) on g(t) = q_branch,j(t) - lim between ta and tb (g of opposite signs):
- * the pan where branch's joint j crosses its limit; every point evaluated is recorded. */
-static void ik_crossing(const ik_ctx *c, int branch, int j, ade_real lim, ade_real ta, ade_real ga,
-                                     ade_real tb, ade_real gb, ik_best *best, ik_pan *p)
-{
-    int it, side = 0;
-    for (it = 0; it < ADE_IK_SECANT; ++it) {
-        const ade_real t = (ta * gb - tb * ga) / (gb - ga);
-        ade_real g;
-        (void)ik_visit(c, t, best, p, -1);
-        g = p->q[branch][j - 1] - lim;
-        if (ADE_FABS(g) < ADE_IK_ROOT_TOL) {
-            break;
-        }
-        if ((g < ADE_R(0.0)) == (ga < ADE_R(0.0))) {
-            ta = t;
-            ga = g;
-            if (side == -1) {
-                gb *= ADE_IK_HALF;
-            }
-            side = -1;
-        } else {
-            tb = t;
-            gb = g;
-            if (side == 1) {
-                ga *= ADE_IK_HALF;
-            }
-            side = 1;
-        }
-    }
-}
-
-/* Between two grid samples ta < tb, locate the limit crossings of ``branch`` (whose in-limit status
- * changes there). Both ends are evaluated again into the one scratch pan *p, keeping only the
- * branch's joints: the grid then holds a single pan state (ade_ik's stack budget). */
-static void ik_brackets(const ik_ctx *c, int branch, ade_real ta, ade_real tb, ik_best *best, ik_pan *p)
-{
-    ade_real qa[3], qb[3];
-    int j, i;
-    (void)ik_visit(c, ta, best, p, -1);
-    copy_n(qa, p->q[branch], 3);
-    (void)ik_visit(c, tb, best, p, -1);
-    copy_n(qb, p->q[branch], 3);
-    for (j = 1; j < 4; ++j) {
-        for (i = 0; i < 2; ++i) {
-            const ade_real lim = i ? ik_hi[j] : ik_lo[j];
-            const ade_real ga = qa[j - 1] - lim;
-            const ade_real gb = qb[j - 1] - lim;
-            if ((ga < ADE_R(0.0)) != (gb < ADE_R(0.0)) && ADE_FABS(ga - gb) < ADE_R(1.0)) {
-                ik_crossing(c, branch, j, lim, ta, ga, tb, gb, best, p);
-            }
-        }
-    }
-}
-#endif
-
-#if !(ADE_IK_SECANT > 0)
-#define IK_BRACKETS(c, b, ta, tb, best, p) ((void)0)
-#endif
-
-/* bit b set: branch b of *p is within the limits */
-static unsigned ik_feasible_mask(const ik_pan *p)
-{
-    unsigned m = 0u;
-    int b;
-    for (b = 0; b < 4; ++b) {
-        m |= IK_FEASIBLE(p->v[b]) ? (1u << b) : 0u;
-    }
-    return m;
-}
-
 /* The pan grid over the window [c->lo, c->hi]: at most ``samples`` points, spaced no wider than the
- * full range's grid of that many; returns the spacing. *p is scratch. */
-static ADE_NOINLINE ade_real ik_grid(const ik_ctx *c, ik_best *best, int samples, ik_pan *p)
+ * full range's grid of that many. *p is scratch. */
+static ADE_NOINLINE void ik_grid(const ik_ctx *c, ik_best *best, int samples, ik_pan *p)
 {
     const ade_real hmax = (ik_hi[0] - ik_lo[0]) / (ade_real)(samples - 1);
     const ade_real width = c->hi - c->lo;
     const ade_real cells = width / hmax; /* in [0, samples - 1]: the window lies within the pan limits */
     int n, k;
-    ade_real h, t = c->lo;
-    unsigned prev;
+    ade_real h;
     /* (int)cells + 2 capped at samples, converted to int only within range (else undefined) */
     n = (cells >= ADE_R(0.0) && cells < (ade_real)(samples - 2)) ? (int)cells + 2 : samples;
     h = width / (ade_real)(n - 1);
-    (void)ik_visit(c, t, best, p, -1);
-    prev = ik_feasible_mask(p);
-    for (k = 1; k < n; ++k) {
-        const ade_real tn = (k == n - 1) ? c->hi : c->lo + (ade_real)k * h;
-        unsigned cur;
-        int b;
-        (void)ik_visit(c, tn, best, p, -1);
-        cur = ik_feasible_mask(p);
-        for (b = 0; b < 4 && ADE_IK_SECANT > 0; ++b) {
-            if (((prev ^ cur) >> b) & 1u) {
-                IK_BRACKETS(c, b, t, tn, best, p);
-            }
-        }
-        prev = cur;
-        t = tn;
-    }
-    return h;
-}
-
-#if ADE_IK_BRENT > 0
-/* Brent's minimisation of ``branch``'s objective over [a, b] from x (objective fx): parabolic
- * steps through the three best points, golden-section steps when the parabola is not trusted. */
-static ADE_NOINLINE void ik_brent(const ik_ctx *c, int branch, ade_real a, ade_real b, ade_real x, ade_real fx,
-                                  ik_best *best, ik_pan *p)
-{
-    ade_real w = x, v = x, fw = fx, fv = fx, d = ADE_R(0.0), e = ADE_R(0.0);
-    int it;
-    for (it = 0; it < ADE_IK_BRENT; ++it) {
-        const ade_real m = ADE_IK_HALF * (a + b);
-        const ade_real tol = ADE_IK_PAN_TOL;
-        ade_real u, fu;
-        int golden = 1;
-        if (ADE_FABS(x - m) <= ADE_R(2.0) * tol - ADE_IK_HALF * (b - a)) {
-            break;
-        }
-        if (ADE_FABS(e) > tol) {
-            ade_real r = (x - w) * (fx - fv);
-            ade_real q = (x - v) * (fx - fw);
-            ade_real pp = (x - v) * q - (x - w) * r;
-            const ade_real etemp = e;
-            q = ADE_R(2.0) * (q - r);
-            if (q > ADE_R(0.0)) {
-                pp = -pp;
-            }
-            q = ADE_FABS(q);
-            if (ADE_FABS(pp) < ADE_FABS(ADE_IK_HALF * q * etemp) && pp > q * (a - x) && pp < q * (b - x)) {
-                e = d;
-                d = pp / q;
-                u = x + d;
-                if (u - a < ADE_R(2.0) * tol || b - u < ADE_R(2.0) * tol) {
-                    d = (m > x) ? tol : -tol;
-                }
-                golden = 0;
-            }
-        }
-        if (golden) {
-            e = (x >= m) ? a - x : b - x;
-            d = ADE_IK_CG * e;
-        }
-        u = ADE_FABS(d) >= tol ? x + d : x + (d > ADE_R(0.0) ? tol : -tol);
-        fu = ik_visit(c, u, best, p, branch);
-        if (fu <= fx) {
-            if (u >= x) {
-                a = x;
-            } else {
-                b = x;
-            }
-            v = w;
-            fv = fw;
-            w = x;
-            fw = fx;
-            x = u;
-            fx = fu;
-        } else {
-            if (u < x) {
-                a = u;
-            } else {
-                b = u;
-            }
-            if (fu <= fw || w == x) {
-                v = w;
-                fv = fw;
-                w = u;
-                fw = fu;
-            } else if (fu <= fv || v == x || v == w) {
-                v = u;
-                fv = fu;
-            }
-        }
+    for (k = 0; k < n; ++k) {
+        (void)ik_visit(c, (k == n - 1) ? c->hi : c->lo + (ade_real)k * h, best, p, -1);
     }
 }
-
-#endif
 
 /* index of the branch with the least objective below ``bound`` not yet done (bit b of ``done``), or
  * -1: bound ADE_IK_BIG takes in-limit points only, ADE_REAL_MAX any point evaluated */
@@ -1534,9 +1345,8 @@ static ade_real ik_least_cost(const ik_best *best, ade_real c0)
 static ADE_NOINLINE void ik_search(ik_ctx *c, ik_best *best, ade_real c_local)
 {
     ik_pan p;
-    ade_real s1 = c->seed[0], h, c0 = c_local;
+    ade_real s1 = c->seed[0], c0 = c_local;
     int b, k;
-    unsigned done = 0u;
     for (b = 0; b < 4; ++b) {
         best->f[b] = ADE_REAL_MAX;
         best->tf[b] = ADE_R(0.0);
@@ -1552,7 +1362,7 @@ static ADE_NOINLINE void ik_search(ik_ctx *c, ik_best *best, ade_real c_local)
         c->lo = s1 - r > c->lo ? s1 - r : c->lo;
         c->hi = s1 + r < c->hi ? s1 + r : c->hi;
     }
-    h = ik_grid(c, best, ADE_IK_SAMPLES, &p);
+    ik_grid(c, best, IK_SAMPLES, &p);
     {
         const ade_real bound = ik_least_cost(best, c0);
         ade_real t;
@@ -1562,25 +1372,9 @@ static ADE_NOINLINE void ik_search(ik_ctx *c, ik_best *best, ade_real c_local)
             }
         }
     }
-    if (ik_least(best, ADE_IK_BIG, done) < 0) { /* no in-limit point: narrow feasible pan intervals, look closer */
-        h = ik_grid(c, best, ADE_IK_DENSE, &p);
+    if (ik_least(best, ADE_IK_BIG, 0u) < 0) { /* no in-limit point: narrow feasible pan intervals, look closer */
+        ik_grid(c, best, IK_DENSE, &p);
     }
-#if ADE_IK_BRENT > 0
-    for (k = 0; k < ADE_IK_REFINE; ++k) {
-        const int pick = ik_least(best, ADE_IK_BIG, done);
-        if (pick < 0) {
-            break;
-        }
-        done |= 1u << pick;
-        {
-            const ade_real t = best->tf[pick];
-            ik_brent(c, pick, t - h > c->lo ? t - h : c->lo, t + h < c->hi ? t + h : c->hi, t, best->f[pick], best, &p);
-        }
-    }
-#else
-    (void)h;
-    (void)done;
-#endif
 }
 
 /* J[0..11] = the position Jacobian at q (m/rad, row-major 3x4) and J[12..14] = e = target - p_T(q)
@@ -1603,25 +1397,33 @@ static ade_real pos_jac_error(const ik_ctx *c, const ade_real q[4], ade_real J[2
     return ADE_SQRT(e0 * e0 + e1 * e1 + e2 * e2);
 }
 
-/* One damped least-squares step dq = Jf^T (Jf Jf^T + lambda I)^-1 e (J and e as pos_jac_error leaves
- * them) on the free joints: a joint at a limit whose gradient J^T e pushes it outwards is frozen (its
- * column counts as zero; J itself is left as it is, for the caller's tangent). The 3x3 system is
- * solved by its adjugate, in scalars (no array: ade_ik's stack budget). Returns 0 if it is not
- * positive definite (or not finite). */
-static ADE_NOINLINE int dls_step(const ade_real q[4], const ade_real J[24], ade_real lambda, ade_real dq[4])
+/* The step dq = d + Jf^T (Jf Jf^T + lambda I)^-1 (e - Jf d) over the joints not frozen (bit j of
+ * ``frozen``: dq_j = 0, its column counts as zero; J itself is left as it is, for the caller's
+ * tangent), J and e as pos_jac_error leaves them: the point closest to q + d on the linearised set
+ * J dq = e. d = 0 (pull 0): the damped least-squares step Jf^T (Jf Jf^T + lambda I)^-1 e of the
+ * polish; d = seed - q (pull 1): a Gauss-Newton step of the seed's projection onto the solution set,
+ * whose fixed points are the solutions where the cost's gradient is normal to the curve (feasibility
+ * converges quadratically, the tangential part linearly, at the rate |q - seed| times the curve's
+ * curvature). The 3x3 system is solved by its adjugate, in scalars (no array: ade_ik's stack budget).
+ * Returns 0 if it is not positive definite (or not finite). */
+static ADE_NOINLINE int ik_lsq_step(const ik_ctx *c, const ade_real q[4], const ade_real J[24], unsigned frozen,
+                                    ade_real lambda, int pull, ade_real dq[4])
 {
     const ade_real *const e = J + 12; /* see pos_jac_error */
     ade_real a00 = lambda, a10 = ADE_R(0.0), a11 = lambda, a20 = ADE_R(0.0), a21 = ADE_R(0.0), a22 = lambda;
-    ade_real y0, y1, y2;
-    unsigned frozen = 0u;
+    ade_real r0 = e[0], r1 = e[1], r2 = e[2], y0, y1, y2;
     int j;
     for (j = 0; j < 4; ++j) {
         const ade_real x = J[j], y = J[4 + j], z = J[8 + j];
-        const ade_real g = x * e[0] + y * e[1] + z * e[2];
-        if ((q[j] <= ik_lo[j] && g < ADE_R(0.0)) || (q[j] >= ik_hi[j] && g > ADE_R(0.0))) {
-            frozen |= 1u << j;
+        const ade_real d = pull ? c->seed[j] - q[j] : ADE_R(0.0);
+        dq[j] = ADE_R(0.0);
+        if ((frozen >> j) & 1u) {
             continue;
         }
+        dq[j] = d;
+        r0 -= x * d;
+        r1 -= y * d;
+        r2 -= z * d;
         a00 += x * x;
         a10 += y * x;
         a11 += y * y;
@@ -1629,7 +1431,7 @@ static ADE_NOINLINE int dls_step(const ade_real q[4], const ade_real J[24], ade_
         a21 += z * y;
         a22 += z * z;
     }
-    /* y = A^-1 e by the adjugate (symmetric: six cofactors); A must be positive definite, by
+    /* y = A^-1 r by the adjugate (symmetric: six cofactors); A must be positive definite, by
      * Sylvester's criterion its leading minors a00, m2 and det are > 0 (NaN fails the tests) */
     {
         const ade_real c00 = a11 * a22 - a21 * a21, c01 = a21 * a20 - a10 * a22;
@@ -1639,14 +1441,31 @@ static ADE_NOINLINE int dls_step(const ade_real q[4], const ade_real J[24], ade_
         if (!(a00 > ADE_R(0.0)) || !(m2 > ADE_R(0.0)) || !(det > ADE_R(0.0))) {
             return 0;
         }
-        y0 = (c00 * e[0] + c01 * e[1] + c02 * e[2]) / det;
-        y1 = (c01 * e[0] + c11 * e[1] + c12 * e[2]) / det;
-        y2 = (c02 * e[0] + c12 * e[1] + m2 * e[2]) / det;
+        y0 = (c00 * r0 + c01 * r1 + c02 * r2) / det;
+        y1 = (c01 * r0 + c11 * r1 + c12 * r2) / det;
+        y2 = (c02 * r0 + c12 * r1 + m2 * r2) / det;
     }
     for (j = 0; j < 4; ++j) {
-        dq[j] = ((frozen >> j) & 1u) ? ADE_R(0.0) : J[j] * y0 + J[4 + j] * y1 + J[8 + j] * y2;
+        dq[j] = ((frozen >> j) & 1u) ? ADE_R(0.0) : dq[j] + J[j] * y0 + J[4 + j] * y1 + J[8 + j] * y2;
     }
     return all_finite(dq, 4);
+}
+
+/* One damped least-squares step of the polish (ik_lsq_step, d = 0) on the free joints: a joint at a
+ * limit whose gradient J^T e pushes it outwards is frozen. Returns 0 if the system is not positive
+ * definite (or not finite). */
+static int dls_step(const ik_ctx *c, const ade_real q[4], const ade_real J[24], ade_real lambda, ade_real dq[4])
+{
+    const ade_real *const e = J + 12; /* see pos_jac_error */
+    unsigned frozen = 0u;
+    int j;
+    for (j = 0; j < 4; ++j) {
+        const ade_real g = J[j] * e[0] + J[4 + j] * e[1] + J[8 + j] * e[2];
+        if ((q[j] <= ik_lo[j] && g < ADE_R(0.0)) || (q[j] >= ik_hi[j] && g > ADE_R(0.0))) {
+            frozen |= 1u << j;
+        }
+    }
+    return ik_lsq_step(c, q, J, frozen, lambda, 0, dq);
 }
 
 /* Damped least squares within the box limits, from q (in place, clamped first). Accepts only steps
@@ -1676,7 +1495,7 @@ static ade_real ik_refine(const ik_ctx *c, ade_real q[4], int iterations, ade_re
             x = q;
             continue;
         }
-        if (!(it < iterations && err > ADE_R(0.01) * ADE_IK_TOL_M) || !dls_step(q, J, lambda, trial)) {
+        if (!(it < iterations && err > ADE_R(0.01) * ADE_IK_TOL_M) || !dls_step(c, q, J, lambda, trial)) {
             return err;
         }
         for (j = 0; j < 4; ++j) {
@@ -1757,7 +1576,7 @@ static ADE_NOINLINE ade_real ik_curve_trial(const ik_ctx *c, const ade_real q[4]
     for (j = 0; j < 4; ++j) {
         g += n[j] * (c->seed[j] - q[j]);
     }
-    if (ADE_IK_SECANT_CURV && st->s_prev != ADE_R(0.0)) {
+    if (IK_SECANT_CURV && st->s_prev != ADE_R(0.0)) {
         a = (st->g_prev - g) / st->s_prev;
         a = a < ADE_IK_CURV_MIN ? ADE_IK_CURV_MIN : (a > ADE_IK_CURV_MAX ? ADE_IK_CURV_MAX : a);
     }
@@ -1796,7 +1615,7 @@ static ADE_NOINLINE ade_real ik_descend(const ik_ctx *c, ade_real q[4], int lm)
     for (;;) {
         /* n: q itself (at the start, or back after a rejected step: J becomes q's again), else the
          * trial point; one refine call site (see ik_refine) */
-        const ade_real e = ik_refine(c, n, back ? 0 : (lm ? ADE_IK_LM : ADE_IK_NEWTON),
+        const ade_real e = ik_refine(c, n, back ? 0 : (lm ? IK_LM : IK_NEWTON),
                                      lm ? ADE_IK_LAMBDA0 : ADE_IK_LAMBDA_MIN, J);
         if (back) {
             back = 0;
@@ -1826,12 +1645,147 @@ static ADE_NOINLINE ade_real ik_descend(const ik_ctx *c, ade_real q[4], int lm)
             st.s_prev = step;
             st.shrink = ADE_R(1.0);
         }
-        if (++it >= (lm ? 0 : ADE_IK_CLOSEST) || (step = ik_curve_trial(c, q, J, &st, n)) == ADE_R(0.0)) {
+        if (++it >= (lm ? 0 : IK_CLOSEST) || (step = ik_curve_trial(c, q, J, &st, n)) == ADE_R(0.0)) {
             break;
         }
     }
     return err;
 }
+
+#if IK_TRACK
+/* The Gauss-Newton step of the seed's projection from q (ik_lsq_step, pull 1; J: q's Jacobian), with
+ * the joints at a limit that it pushes outwards frozen there: the step to the constrained minimum
+ * (at most 4 passes). Returns 0 if the system is not positive definite (or not finite). */
+static ADE_NOINLINE int ik_gn_dq(const ik_ctx *c, const ade_real q[4], const ade_real J[24], ade_real dq[4])
+{
+    unsigned frozen = 0u, push;
+    int j;
+    for (;;) {
+        if (!ik_lsq_step(c, q, J, frozen, ADE_IK_LAMBDA_MIN, 1, dq)) {
+            return 0;
+        }
+        push = 0u;
+        for (j = 0; j < 4; ++j) {
+            if ((q[j] <= ik_lo[j] && dq[j] < ADE_R(0.0)) || (q[j] >= ik_hi[j] && dq[j] > ADE_R(0.0))) {
+                push |= 1u << j;
+            }
+        }
+        if ((push & ~frozen) == 0u) {
+            return 1;
+        }
+        frozen |= push;
+    }
+}
+
+/* The tracking start: Gauss-Newton steps of the seed's projection (ik_lsq_step) from the seed itself,
+ * in place in q; a joint at a limit that the step pushes outwards is frozen there (the constrained
+ * minimum). Stops when a step below ADE_IK_TRACK_STEP follows an error within the acceptance bound,
+ * or after IK_TRACK_IT steps, or when the error grows. Returns the error at q (m); *ratio: 0 if the
+ * last step was at most half the one before (the tangential part contracts at about r kappa per step,
+ * r = |q - seed|, kappa the curve's curvature: the cost is convex along the curve at q with a margin
+ * of 2), 1 if not, ADE_REAL_MAX if it did not converge. */
+static ADE_NOINLINE ade_real ik_track(const ik_ctx *c, ade_real q[4], ade_real *ratio)
+{
+    ade_real J[24], dq[4], err = ADE_REAL_MAX, last = ADE_REAL_MAX, prev = ADE_REAL_MAX;
+    int it, j;
+    *ratio = ADE_REAL_MAX;
+    for (it = 0;; ++it) {
+        const ade_real e = pos_jac_error(c, q, J);
+        if (!(e < err || e <= ADE_IK_ACCEPT_M)) {
+            return e; /* diverging: a far seed, the search takes over */
+        }
+        err = e;
+        if ((err <= ADE_IK_ACCEPT_M && last <= ADE_IK_TRACK_STEP) || it >= IK_TRACK_IT) {
+            *ratio = last <= ADE_IK_HALF * prev ? ADE_R(0.0) : ADE_R(1.0);
+            return err;
+        }
+        if (!ik_gn_dq(c, q, J, dq)) {
+            return err;
+        }
+        prev = last;
+        last = ADE_R(0.0);
+        for (j = 0; j < 4; ++j) {
+            const ade_real x = clamp_joint(q[j] + dq[j], j);
+            const ade_real d = ADE_FABS(x - q[j]);
+            last = d > last ? d : last;
+            q[j] = x;
+        }
+    }
+}
+
+/* Nonzero if no solution can be closer to the seed than q (a local minimum of the cost on its curve,
+ * cost c0; ratio as ik_track's). Every closer solution q' lies within r = sqrt(c0) of the
+ * seed in each joint, so |q'_j - q_j| < 2 r:
+ *   (a) the other theta4 branch is theta4 = beta4 -/+ alpha4' against beta4 +/- alpha4 here, at least
+ *       min(alpha4, pi - alpha4) away (mod 2 pi): excluded if |cos alpha4| <= 1 - (2 r)^2 / 2, which
+ *       implies 2 r <= alpha4 <= pi - 2 r;
+ *   (b) the other theta3 branch is theta3 = gamma(theta4') -/+ alpha3', gamma = atan2(S, P) moving by
+ *       at most 2 r L, L = |d(P, S)/d theta4| / min |(P, S)| over theta4 within 2 r: excluded if
+ *       2 r (1 + L) <= alpha3 <= pi - 2 r (1 + L), by the same cosine test;
+ *   (c) the same branch: along the curve (arc length) the cost's second derivative is
+ *       2 (1 + (q - seed).q''), at least 1 where r kappa <= 1/2 (kappa the curvature): then q is the
+ *       only minimum of its piece of curve within the ball. ik_track's step ratio estimates r kappa
+ *       at q; across the ball it is assumed, not bounded (a bound from sigma_min(J) and the arm's
+ *       reach is about 10 times too loose to pass when tracking: docs/c-ik.md). */
+static ADE_NOINLINE int ik_certify(const ade_real q[4], ade_real c0, ade_real ratio)
+{
+    ade_real k[4], pl[3], p0[3], pc[3], ps[3], d2 = ADE_R(2.0) * ADE_SQRT(c0);
+    ade_sc s4, s3;
+    ade_real r4, a4, r3, a3, ds, w;
+    if (!(ratio == ADE_R(0.0))) {
+        return 0; /* (c): the cost may not be convex along the curve */
+    }
+    ik_const_left(k);
+    s4 = ade_sincos_near(q[3]);
+    s3 = ade_sincos_near(q[2]);
+    /* (a) cos alpha4 = cos(theta4 - beta4) = (k1 c4 + k2 s4) / r4; |cos alpha4| <= cos(d2) is implied by
+     * |cos alpha4| <= 1 - d2^2 / 2 */
+    r4 = ADE_SQRT(k[1] * k[1] + k[2] * k[2]);
+    a4 = (k[1] * s4.c + k[2] * s4.s) / r4;
+    w = ADE_R(1.0) - ADE_IK_HALF * d2 * d2;
+    if (!(ADE_FABS(a4) <= w)) {
+        return 0;
+    }
+    /* (b) cos alpha3 = (P c3 + S s3) / r3 with X = (P, S) = X0 + A (c4, s4) (ik_pz_affine's structure):
+     * gamma' = (X x X') / |X|^2, X' = A (-s4, c4), X'' = -A (c4, s4); over theta4 within d2 of q's, |X|
+     * moves by at most d2 m and X x X' by at most d2 m (|X| + d2 m) (its derivative is X x X''), m the
+     * Frobenius norm of A */
+    ik_plane_left(s4.c, s4.s, pl);
+    ik_plane_left(ADE_R(0.0), ADE_R(0.0), p0);
+    ik_plane_left(ADE_R(1.0), ADE_R(0.0), pc);
+    ik_plane_left(ADE_R(0.0), ADE_R(1.0), ps);
+    {
+        const ade_real acx = pc[0] - p0[0], acy = pc[1] - p0[1], asx = ps[0] - p0[0], asy = ps[1] - p0[1];
+        const ade_real dx = asx * s4.c - acx * s4.s, dy = asy * s4.c - acy * s4.s; /* X' */
+        const ade_real dm = d2 * ADE_SQRT(acx * acx + acy * acy + asx * asx + asy * asy);
+        const ade_real cross = ADE_FABS(pl[0] * dy - pl[1] * dx);
+        r3 = ADE_SQRT(pl[0] * pl[0] + pl[1] * pl[1]);
+        if (!(r3 - dm > ADE_IK_R3_MIN)) {
+            return 0;
+        }
+        a3 = (pl[0] * s3.c + pl[1] * s3.s) / r3;
+        ds = d2 + d2 * (cross + dm * (r3 + dm)) / ((r3 - dm) * (r3 - dm)); /* 2 r (1 + L) */
+    }
+    return ds < ADE_R(1.0) && ADE_FABS(a3) <= ADE_R(1.0) - ADE_IK_HALF * ds * ds;
+}
+
+/* The tracking start from the seed (ik_track) into q; *certified: q is the answer (ik_certify), no
+ * search is needed. Returns q's error (m). */
+static ADE_NOINLINE ade_real ik_local(const ik_ctx *c, ade_real q[4], int *certified)
+{
+    ade_real ratio;
+    const ade_real err = ik_track(c, q, &ratio);
+    *certified = err <= ADE_IK_ACCEPT_M && ik_certify(q, seed_cost(c, q), ratio);
+    return err;
+}
+#else
+/* The small build's start (ADE_IK_SMALL): the descent of step 4 from the seed, never certified. */
+static ade_real ik_local(const ik_ctx *c, ade_real q[4], int *certified)
+{
+    *certified = 0;
+    return ik_descend(c, q, 0);
+}
+#endif
 
 /* q of branch b at pan t1 (the closed-form branch, recomputed) */
 static ADE_NOINLINE void ik_recall(const ik_ctx *c, ade_real t1, int b, ade_real q[4])
@@ -1842,7 +1796,7 @@ static ADE_NOINLINE void ik_recall(const ik_ctx *c, ade_real t1, int b, ade_real
     copy_n(q + 1, p.q[b], 3);
 }
 
-/* The search turned into q (left-arm joints) and its distance to the target (m): the ADE_IK_REFINE
+/* The search turned into q (left-arm joints) and its distance to the target (m): the IK_REFINE
  * best branches' best points, each polished by Newton steps and moved along its curve towards the
  * seed (ik_descend), the lowest cost winning; if none reaches the acceptance bound, projected LM from
  * each branch's best or least violating point, least violating first, keeping the closest. */
@@ -1857,8 +1811,8 @@ static IK_FINISH ade_real ik_finish(const ik_ctx *c, const ik_best *best, ade_re
     } else {
         err = ADE_REAL_MAX;
     }
-    for (k = 0; k < ADE_IK_REFINE && (cand = ik_least(best, ADE_IK_BIG, done)) >= 0; ++k) {
-        if (!(best->f[cand] < ADE_IK_REFINE_RATIO * cb)) {
+    for (k = 0; k < IK_REFINE && (cand = ik_least(best, ADE_IK_BIG, done)) >= 0; ++k) {
+        if (!(best->f[cand] < IK_REFINE_RATIO * cb)) {
             break; /* the candidates come in cost order: no later one is promising either */
         }
         done |= 1u << cand;
@@ -1920,12 +1874,12 @@ ade_status ade_ik(ade_arm arm, const ade_real target[3], const ade_real q_seed[4
         c.target[ADE_MIRROR_AXIS] = -c.target[ADE_MIRROR_AXIS];
     }
     copy_n(q, c.seed, 4); /* the tracking start: the local answer from the seed bounds the search */
-    err = ik_descend(&c, q, 0);
-    {
+    err = ik_local(&c, q, &i);
+    if (!i) { /* not certified: the search, within the window that the local answer's cost gives */
         const ade_real c_local = err <= ADE_IK_ACCEPT_M ? seed_cost(&c, q) : ADE_IK_BIG;
         ik_search(&c, &best, c_local);
+        err = ik_finish(&c, &best, q, err);
     }
-    err = ik_finish(&c, &best, q, err);
     if (far > ADE_IK_FAR) {
         err = far_distance(&c, q, far);
     }

@@ -1,7 +1,8 @@
 """Benchmark of the generated C library (not a test), in ONE process with interleaved rounds.
 
 bench/c/bench_all.cpp holds three builds of ade_arm.c side by side (every public symbol renamed by -D
-macros): "today", the library before the IK search redesign (commit 94de798, double), this checkout in double and in float;
+macros): "before", the library before issue 24's IK work (commit a60ee95, double; the column is left out, with a note,
+when git history is unavailable), this checkout in double and in float;
 and the peers: Pinocchio C++ (the arm built from the model numbers), Orocos KDL (chain from the URDF by
 kdl_parser: FK, Jacobian, gravity, ChainIkSolverPos_LMA with position-only weights and random in-limit
 restarts), the hand-written 4x4 DH chain and the damped-least-squares IK with restarts (bench/c). In
@@ -15,7 +16,7 @@ called from Python: it runs in this process, interleaved per round with ade_ik t
 same targets, each with its call overhead measured and subtracted. Progress goes to stderr.
 
     .venv/bin/python bench/bench_c.py [--quick] [--rounds 15] [--n 1000] [--n-ik 1000] [--n-rtb 300]
-                                      [--no-callgrind] [--no-rtb] [--out FILE.md]
+                                      [--no-callgrind] [--no-rtb] [--no-m4f] [--out FILE.md]
 
 Needs g++, the Pinocchio wheel (`pin`, with cmeel-eigen and cmeel-urdfdom-headers: the `bench` extra),
 Debian's liborocos-kdl-dev and libkdl-parser-dev, git (for the baseline's sources), valgrind for the
@@ -53,9 +54,10 @@ from ik_support import CLOSE_EPS, TOL, boundary_sets  # noqa: E402
 GEN = ROOT / "generated" / "c"
 BENCH_C = ROOT / "bench" / "c"
 ARM = "left"
-BASELINE = "94de798"  # "today": the library before the IK search redesign and the kernels
+BASELINE = "a60ee95"  # "before": the library before issue 24 (the tracking start, the options removed)
 IK_SETS = ["random", "tracking", "at1", "at2", "at3", "near", "elbow"]  # order = bench_all.cpp's SET_NAMES
 #: variant tag -> (label, precision); the tags prefix the renamed symbols (td_ade_ik, ...)
+#: (the case names keep "today" for the baseline; the report calls it "before (BASELINE)")
 VARIANTS = {"td": ("today", "double"), "nd": ("new_double", "double"), "nf": ("new_float", "float")}
 PIN_DEFS = ["-DBOOST_MPL_LIMIT_LIST_SIZE=30", "-DBOOST_MPL_LIMIT_VECTOR_SIZE=30", "-DBOOST_MPL_CFG_NO_PREPROCESSED_HEADERS",
             "-DBOOST_FUSION_INVOKE_MAX_ARITY=12", "-DPINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION", "-DNDEBUG"]
@@ -97,12 +99,26 @@ def pin_prefix() -> Path:
 
 
 def baseline_sources(build: Path) -> Path:
-    """generated/c/ade_arm.{c,h} at the baseline commit, into build/today/."""
+    """generated/c/ade_arm.{c,h} at the baseline commit, into build/today/ (without git history: the
+    checkout's own sources stand in, and the report leaves the column out, see HAVE_BASELINE)."""
     out = build / "today"
     out.mkdir(exist_ok=True)
     for name in ("ade_arm.c", "ade_arm.h"):
-        (out / name).write_text(_run(["git", "-C", str(ROOT), "show", f"{BASELINE}:generated/c/{name}"]))
+        (out / name).write_text(_baseline_text(name))
     return out
+
+
+def _baseline_text(name: str) -> str:
+    """generated/c/NAME at BASELINE, or the checkout's copy when git or the commit is unavailable."""
+    global HAVE_BASELINE
+    try:
+        return _run(["git", "-C", str(ROOT), "show", f"{BASELINE}:generated/c/{name}"])
+    except (OSError, subprocess.CalledProcessError, RuntimeError):
+        HAVE_BASELINE = False
+        return (GEN / name).read_text()
+
+
+HAVE_BASELINE = True  # False when git history is unavailable: the "before" column is not reported
 
 
 def _globals(obj: Path) -> list[str]:
@@ -161,7 +177,7 @@ def _cache_dir(cc: str, today: str) -> Path:
 
 def build_all(cc: str) -> tuple[Path, dict[str, Path]]:
     """The one-process harness and a ctypes library per variant (for the RTB comparison)."""
-    today = _run(["git", "-C", str(ROOT), "show", f"{BASELINE}:generated/c/ade_arm.c"])
+    today = _baseline_text("ade_arm.c")
     build = _cache_dir(cc, today)
     exe = build / "bench_all"
     sos = {tag: build / f"{tag}_ade_arm.so" for tag in VARIANTS}
@@ -437,8 +453,43 @@ def _fmt_ir(v: float | None) -> str:
     return f"{v / 1000:.1f}k" if v >= 10000 else f"{v:,.0f}"
 
 
+def m4f_rows() -> str:
+    """ade_ik on the emulated Cortex-M4F, float -Os, before (BASELINE) and now: mean (max) instructions over
+    the calls of tests/firmware/icount.c (QEMU -icount, tests/firmware/fwbuild.py); "" without the ARM
+    toolchain or QEMU (a note says so)."""
+    sys.path.insert(0, str(ROOT / "tests" / "firmware"))
+    import fwbuild  # noqa: E402 (tests/firmware: the harness the firmware tests use)
+    if fwbuild.missing_tools():
+        return f"M4F rows left out: {fwbuild.toolchain_message(fwbuild.missing_tools())}"
+    work = Path(tempfile.mkdtemp(prefix="ade_bench_m4f_"))
+    res, keep = {}, fwbuild.LIB_DIR
+    try:
+        src_before = work / "before"
+        src_before.mkdir()
+        for f in GEN.glob("*"):
+            shutil.copy(f, src_before / f.name)
+        for name in ("ade_arm.c", "ade_arm.h"):
+            (src_before / name).write_text(_baseline_text(name))
+        for tag, src in (("before", src_before), ("new", GEN)):
+            if tag == "before" and not HAVE_BASELINE:
+                continue
+            log(f"M4F: float -Os, {tag} (QEMU icount)")
+            fwbuild.LIB_DIR = src
+            res[tag] = fwbuild.count_instructions(work / tag, fwbuild.compile_library(work / tag, "float", "-Os"))
+    finally:
+        fwbuild.LIB_DIR = keep
+        shutil.rmtree(work, ignore_errors=True)
+    out = [f"| M4F float -Os (QEMU icount, mean (max) over the calls of tests/firmware/icount.c) | before ({BASELINE}) | new | goal |",
+           "| --- | ---: | ---: | --- |"]
+    goals = {"ade_ik_random": "<= 20k", "ade_ik_tracking": "<= 4k"}
+    for name, goal in goals.items():
+        cells = [f"{res[t][name][0]:,.0f} ({res[t][name][1]:,.0f})" if t in res else "-" for t in ("before", "new")]
+        out.append(f"| `{name}` | {cells[0]} | {cells[1]} | {goal} |")
+    return "\n".join(out)
+
+
 def report(ns: dict[str, list[float]], ir: dict[str, float], ok: dict[str, dict[str, float]], rtb: dict | None,
-           checks: dict[str, float], args: argparse.Namespace, wall: float) -> str:
+           checks: dict[str, float], args: argparse.Namespace, wall: float, m4f: str = "") -> str:
     med = {c: float(np.median(v)) for c, v in ns.items()}
     mn = {c: float(np.min(v)) for c, v in ns.items()}
     rtb_net = {}
@@ -448,7 +499,7 @@ def report(ns: dict[str, list[float]], ir: dict[str, float], ok: dict[str, dict[
             rtb_net[s] = {"rtb": t[f"{s}/rtb"] - t[f"{s}/rtb_overhead"], "rtb_raw": t[f"{s}/rtb"],
                           "rtb_overhead": t[f"{s}/rtb_overhead"], "nd": t[f"{s}/nd_ik"] - t[f"{s}/nd_null"],
                           "td": t[f"{s}/td_ik"] - t[f"{s}/td_null"], "nd_raw": t[f"{s}/nd_ik"], "ctypes": t[f"{s}/nd_null"]}
-    rows = ["| | today (94de798) Ir | today ns | new Ir (double) | new ns (double) | new Ir (float) | new ns (float) | peer ns | ratio today -> new (double) | goal |",
+    rows = [f"| | before ({BASELINE}) Ir | before ns | new Ir (double) | new ns (double) | new Ir (float) | new ns (float) | peer ns | ratio before -> new (double) | goal |",
             "| --- | ---: | ---: | ---: | ---: | ---: | ---: | --- | --- | --- |"]
     heads = [("ik_random", "`ade_ik`, random in-limit seeds"), ("ik_tracking", "`ade_ik`, tracking seeds"),
              ("where", "`ade_where`"), ("jacobian", "`ade_jacobian`"), ("gravity", "`ade_gravity`")]
@@ -459,13 +510,22 @@ def report(ns: dict[str, list[float]], ir: dict[str, float], ok: dict[str, dict[
             # RTB against ade_ik called the same way (from Python, both overheads subtracted)
             peers = [("RTB C++ ik_LM", rtb_net[s]["rtb"], rtb_net[s]["td"], rtb_net[s]["nd"])] if s in rtb_net else []
             peers.append(("KDL LMA", med[f"{g}/kdl_lma"], t, d))
+            if f"{g}/dls_1start" in med:  # the generic damped least squares from the seed alone (bench/c/ik_dls.c)
+                peers.append((f"DLS 1 start ({_fmt_ir(ir.get(f'{g}/dls_1start'))} Ir)", med[f"{g}/dls_1start"], t, d))
         else:
             peers = [("Pinocchio", med[f"{g}/pinocchio"], t, d)]
         peer = "; ".join(f"{p} {_fmt_ns(v)}" for p, v, _, _ in peers)
         ratio = "; ".join(f"{p}: {v / vt:.2f}x -> {v / vd:.1f}x" for p, v, vt, vd in peers)
-        rows.append(f"| {label} | {_fmt_ir(ir.get(f'{g}/today'))} | {_fmt_ns(t)} | {_fmt_ir(ir.get(f'{g}/new_double'))} | {_fmt_ns(d)} | "
+        before = (f"{_fmt_ir(ir.get(f'{g}/today'))} | {_fmt_ns(t)}" if HAVE_BASELINE else "- | -")
+        if not HAVE_BASELINE:
+            ratio = "; ".join(f"{p}: {v / vd:.1f}x" for p, v, _, vd in peers)
+        rows.append(f"| {label} | {before} | {_fmt_ir(ir.get(f'{g}/new_double'))} | {_fmt_ns(d)} | "
                     f"{_fmt_ir(ir.get(f'{g}/new_float'))} | {_fmt_ns(f)} | {peer} | {ratio} | {GOALS[g]} |")
     n_k, n_ik = args.n, args.n_ik
+    if not HAVE_BASELINE:
+        rows.append(f"\nNo git history (or no commit {BASELINE}): the before column is left out.")
+    if m4f:
+        rows += ["", m4f]
     lines = ["\n".join(rows), "",
              f"One process (bench/c/bench_all.cpp, gcc/g++ {OPT}, x86-64), left arm; {args.rounds} interleaved rounds, every case over "
              f"the same inputs each round (order rotated): ns = median of the rounds' ns per call ({n_k} random in-limit configurations "
@@ -488,7 +548,7 @@ def report(ns: dict[str, list[float]], ir: dict[str, float], ok: dict[str, dict[
         if case in checks:
             note.append(f"max diff vs new double {checks[case]:.1e}")
         rows_ir = _fmt_ir(ir.get(case))
-        lines.append(f"| {case} | {_fmt_ns(mn[case])} | {_fmt_ns(med[case])} | {rows_ir} | {succ} | {far} | {'; '.join(note)} |")
+        lines.append(f"| {case.replace('/today', '/before')} | {_fmt_ns(mn[case])} | {_fmt_ns(med[case])} | {rows_ir} | {succ} | {far} | {'; '.join(note)} |")
     lines += ["", "IK success is judged by the model (derive.where; |dp| <= 1e-9 m double, 1e-5 m float, measured in double) and "
               "the joint limits, not by the solver's flag; `farther than q_true`: share of the successes farther from the seed "
               "than the configuration that generated the target (margins of tests/test_c_ik_boundary.py). IK sets: random "
@@ -524,6 +584,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--cg-ik", type=int, default=100, help="calls per IK case under callgrind")
     ap.add_argument("--no-callgrind", action="store_true")
     ap.add_argument("--no-rtb", action="store_true", help="skip Robotics Toolbox's ik_LM")
+    ap.add_argument("--no-m4f", action="store_true", help="skip the Cortex-M4F rows (QEMU)")
     ap.add_argument("--out", type=Path, default=None, help="also write the Markdown report here")
     args = ap.parse_args(argv)
     if args.quick:
@@ -552,7 +613,8 @@ def main(argv: list[str] | None = None) -> int:
             log("callgrind: instructions per call, every case in one run")
             ir = callgrind(exe, data, urdf, work, args.cg_kernel, args.cg_ik)
         rtb = None if args.no_rtb else rtb_compare(sets, sos, min(args.n_rtb, args.n_ik), args.rounds)
-        table = report(ns, ir, ok, rtb, checks, args, time.perf_counter() - t_start)
+        m4f = "" if args.no_m4f else m4f_rows()
+        table = report(ns, ir, ok, rtb, checks, args, time.perf_counter() - t_start, m4f)
     finally:
         shutil.rmtree(work, ignore_errors=True)
     print(table)

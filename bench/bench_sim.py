@@ -9,8 +9,8 @@ the loop costs, whatever else shares the machine: on a shared machine the wall-c
 and the line (a Cartesian reference: one tracking ade_ik more), each with the cycle in MuJoCo's control
 callback (what `derive sim` runs) and in the Python loop (what a controller other than the library's, or
 an emulated firmware, plugs into), and MuJoCo alone (mj_step with zero torque, the plant's share).
-The compiled-in library is the one `derive sim` calls: its ade_ik carries the package's tuning
-(setup.py IK_TUNING), not the firmware's defaults.
+The compiled-in library is the one `derive sim` calls: its ade_ik is the library's default -O2 build
+(the fast variant, docs/c-ik.md), not the firmware's -Os one.
 """
 
 from __future__ import annotations

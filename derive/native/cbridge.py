@@ -43,7 +43,7 @@ def find_cc(cc: str | None = None) -> str:
 def build_shared(precision: str = "double", source_dir: Path = GENERATED_C, cc: str | None = None,
                  opt: str = "-O2", build_root: Path | None = None, extra: tuple[str, ...] = ()) -> Path:
     """Compile the library's units (ade_*.c) + the batch shim into a shared library (cached); returns its path.
-    ``extra``: more compiler flags, e.g. ("-DADE_IK_SAMPLES=48",) to try IK tunings."""
+    ``extra``: more compiler flags, e.g. ("-DADE_IK_SMALL=1",) for the size-optimised IK."""
     check_precision(precision)
     compiler = find_cc(cc)
     units = sorted(Path(source_dir).glob("ade_*.c"))  # ade_arm.c and any further unit of the library

@@ -6,18 +6,19 @@
  * theta2: (u_x, -u_z) = RotZ(theta2) (p_2x, p_2y). The in-limit solutions form four curves q_b(t1);
  * the one closest to the seed (sum of squared joint differences, the "cost"; the seed is first
  * clamped into the joint limits) is searched:
- *   0. the tracking start: Newton (damped least squares) steps from the seed itself onto the curve,
- *      then steps along it (step 4) to a local minimum of the cost, c_local;
+ *   0. the tracking start (ik_local): Gauss-Newton steps of the seed's projection onto the solution
+ *      set, from the seed itself, to a local minimum of the cost, c_local; it is the answer, with no
+ *      search, when ik_certify proves that no other solution lies within sqrt(c_local) of the seed
+ *      (the other theta4 and theta3 branches are too far from their folds, the cost is convex along
+ *      the answer's curve). ADE_IK_SMALL builds start with step 4 from the seed instead;
  *   1. the window: any q costs at least (t1 - seed_1)^2, so only pans with |t1 - seed_1| < sqrt(c0)
- *      can do better, c0 being c_local, or else the best cost at the seed's pan. A seed next to a
- *      solution thus searches a narrow window (sampled at its two ends): that is the fast path, and
- *      the bound is its fallback criterion (a wider window is searched whenever c0 is larger);
+ *      can do better, c0 being c_local, or else the best cost at the seed's pan (a seed next to a
+ *      solution searches a narrow window, sampled at its two ends);
  *   2. a pan grid over the window, the four branches of a pan evaluated together (shared theta4 and,
  *      by pairs, theta3; a branch whose theta4 or theta3 leaves the limits is not evaluated further),
  *      plus the closed-form pans where theta4 or theta3 sits exactly at a limit (isolated solutions
  *      with joints at limits live there; a limit whose (seed_j - limit)^2 is above the best cost so
- *      far is skipped) or theta4 at the edge of its domain; optionally the crossings of a joint limit
- *      between grid samples (regula falsi) and Brent's minimisation in the pan;
+ *      far is skipped) or theta4 at the edge of its domain;
  *   3. the candidates: the best sample of each branch, in cost order, while its cost is below
  *      IK_REFINE_RATIO times the best refined cost (c_local to begin with);
  *   4. each candidate polished onto the curve by Newton steps, then moved along the curve's tangent
@@ -31,8 +32,8 @@
  * builds, -Os: GCC and Clang define __OPTIMIZE_SIZE__; the 8 KiB firmware budget) takes libm atan2 in
  * the search, evaluates every branch to its end, steps along the curve without secant curvature,
  * keeps the small helpers of the branch evaluation out of line and starts from the seed with the
- * descent of step 4 instead of the certified tracking start (ik_local): about 1.1 KiB less .text,
- * twice the instructions when tracking (docs/c-ik.md). ADE_IK_SMALL 0 (every other build): the fast
+ * descent of step 4 instead of the certified tracking start (ik_local): at float -Os 1.5 KiB less
+ * .text than ADE_IK_SMALL 0, twice the instructions when tracking (docs/c-ik.md). ADE_IK_SMALL 0 (every other build): the fast
  * variants. Every count below is fixed: the default build is the one tested and benchmarked. */
 #ifndef ADE_IK_SMALL
 #if defined(__OPTIMIZE_SIZE__)
@@ -54,7 +55,7 @@
 #define IK_FAST_ATAN2 (!ADE_IK_SMALL) /* polynomial atan2 in the branch evaluation (+0.2 KiB) */
 #define IK_SKIP (!ADE_IK_SMALL)       /* a branch whose theta4 or theta3 leaves its limits stops there */
 #define IK_SECANT_CURV (!ADE_IK_SMALL) /* the curve's curvature estimated by secants along it */
-#define IK_TRACK (!ADE_IK_SMALL)      /* the certified tracking start (ik_local, +1.1 KiB) */
+#define IK_TRACK (!ADE_IK_SMALL)      /* the certified tracking start (ik_local) */
 #define IK_SAMPLES 13   /* pan grid points over the full pan range (fewer over a narrower window) */
 #define IK_DENSE 97     /* pan grid points of a second pass when the first finds no in-limit point */
 #define IK_REFINE 4     /* candidate branches refined at most (the most promising first) */

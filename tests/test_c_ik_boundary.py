@@ -120,6 +120,24 @@ def test_closeness_random_and_tracking(arm: str, precision: str) -> None:
 
 
 @pytest.mark.parametrize("precision", ["double", "float"])
+def test_closeness_from_seeds_a_step_away(arm: str, precision: str) -> None:
+    """Seeds a control step or a short jump away (q_true + N(0, 0.05 rad), clipped): every call is a
+    success and at most 0.5 % of the answers are farther from the seed than q_true. (The former
+    start from the seed, damped least squares then curve steps, gave 1.1-1.2 % in double on this
+    draw; the Gauss-Newton projection of the seed lands on the closest solution far more often.)"""
+    lo, hi = _limits(arm)
+    rng = np.random.default_rng(35)
+    n = 4000
+    q_true = rng.uniform(lo, hi, (n, 4))
+    seeds = np.clip(q_true + rng.normal(0.0, 0.05, (n, 4)), lo, hi)
+    q, s, status, true_err, in_lim = _solve(arm, precision, derive.where(q_true, arm)[:, :3, 3], seeds)
+    ok = (status == OK) & (true_err <= TOL[precision]) & in_lim
+    assert ok.all(), f"{np.sum(~ok)} misses"
+    share = _farther(q, q_true, s, precision).mean()
+    assert share <= 0.005, f"{arm} {precision}: {share:.4f} farther from the seed than q_true"
+
+
+@pytest.mark.parametrize("precision", ["double", "float"])
 def test_small_search_builds_and_solves(precision: str) -> None:
     """The search's one compile-time choice, ADE_IK_SMALL=1 (the size-optimised variant: libm atan2, no
     branch skipping, no secant curvature, no certified tracking start), built at -O2 with the

@@ -68,6 +68,8 @@ MUTANTS: tuple[Mutant, ...] = (
     Mutant("ik-dense-skipped", IKS, "if (ik_least(best, ADE_IK_BIG, 0u) < 0) { /* no in-limit point",
            "if (0) { /* no in-limit point", "branch"),
     Mutant("ik-newton-steps", IKS, "#define IK_NEWTON 4 ", "#define IK_NEWTON 1 ", "constant"),
+    Mutant("ik-track-no-pull", IKS, "const ade_real d = pull ? c->seed[j] - q[j] : ADE_R(0.0);",
+           "const ade_real d = pull > 1 ? c->seed[j] - q[j] : ADE_R(0.0);", "dropped"),
     Mutant("ik-clamp-swap", IKS, "return x < ik_lo[j] ? ik_lo[j] : (x > ik_hi[j] ? ik_hi[j] : x);",
            "return x < ik_lo[j] ? ik_lo[j] : (x > ik_hi[j] ? ik_lo[j] : x);", "constant"),
     Mutant("ik-error-z-dropped", IKS, "return ADE_SQRT(e0 * e0 + e1 * e1 + e2 * e2);", "return ADE_SQRT(e0 * e0 + e1 * e1);",

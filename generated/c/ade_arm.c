@@ -1714,43 +1714,26 @@ static ADE_NOINLINE ade_real ik_track(const ik_ctx *c, ade_real q[4], ade_real *
     }
 }
 
-/* Nonzero if no solution can be closer to the seed than q (a local minimum of the cost on its curve,
- * cost c0; ratio as ik_track's). Every closer solution q' lies within r = sqrt(c0) of the
- * seed in each joint, so |q'_j - q_j| < 2 r:
- *   (a) the other theta4 branch is theta4 = beta4 -/+ alpha4' against beta4 +/- alpha4 here, at least
- *       min(alpha4, pi - alpha4) away (mod 2 pi): excluded if |cos alpha4| <= 1 - (2 r)^2 / 2, which
- *       implies 2 r <= alpha4 <= pi - 2 r;
- *   (b) the other theta3 branch is theta3 = gamma(theta4') -/+ alpha3', gamma = atan2(S, P) moving by
- *       at most 2 r L, L = |d(P, S)/d theta4| / min |(P, S)| over theta4 within 2 r: excluded if
- *       2 r (1 + L) <= alpha3 <= pi - 2 r (1 + L), by the same cosine test;
- *   (c) the same branch: along the curve (arc length) the cost's second derivative is
- *       2 (1 + (q - seed).q''), at least 1 where r kappa <= 1/2 (kappa the curvature): then q is the
- *       only minimum of its piece of curve within the ball. ik_track's step ratio estimates r kappa
- *       at q; across the ball it is assumed, not bounded (a bound from sigma_min(J) and the arm's
- *       reach is about 10 times too loose to pass when tracking: docs/c-ik.md). */
-static ADE_NOINLINE int ik_certify(const ade_real q[4], ade_real c0, ade_real ratio)
+/* (a): the other theta4 branch is at least d2 (= 2 r) from q in theta4. cos alpha4 = cos(theta4 -
+ * beta4) = (k1 c4 + k2 s4) / r4; |cos alpha4| <= cos(d2) is implied by |cos alpha4| <= 1 - d2^2 / 2. */
+static int ik_cert_theta4(ade_sc s4, ade_real d2)
 {
-    ade_real k[4], pl[3], p0[3], pc[3], ps[3], d2 = ADE_R(2.0) * ADE_SQRT(c0);
-    ade_sc s4, s3;
-    ade_real r4, a4, r3, a3, ds, w;
-    if (!(ratio == ADE_R(0.0))) {
-        return 0; /* (c): the cost may not be convex along the curve */
-    }
+    ade_real k[4], r4, a4, w;
     ik_const_left(k);
-    s4 = ade_sincos_near(q[3]);
-    s3 = ade_sincos_near(q[2]);
-    /* (a) cos alpha4 = cos(theta4 - beta4) = (k1 c4 + k2 s4) / r4; |cos alpha4| <= cos(d2) is implied by
-     * |cos alpha4| <= 1 - d2^2 / 2 */
     r4 = ADE_SQRT(k[1] * k[1] + k[2] * k[2]);
     a4 = (k[1] * s4.c + k[2] * s4.s) / r4;
     w = ADE_R(1.0) - ADE_IK_HALF * d2 * d2;
-    if (!(ADE_FABS(a4) <= w)) {
-        return 0;
-    }
-    /* (b) cos alpha3 = (P c3 + S s3) / r3 with X = (P, S) = X0 + A (c4, s4) (ik_pz_affine's structure):
-     * gamma' = (X x X') / |X|^2, X' = A (-s4, c4), X'' = -A (c4, s4); over theta4 within d2 of q's, |X|
-     * moves by at most d2 m and X x X' by at most d2 m (|X| + d2 m) (its derivative is X x X''), m the
-     * Frobenius norm of A */
+    return ADE_FABS(a4) <= w;
+}
+
+/* (b): the other theta3 branch is at least d2 from q in theta3 for every theta4 within d2 of q's.
+ * cos alpha3 = (P c3 + S s3) / r3 with X = (P, S) = X0 + A (c4, s4) (ik_pz_affine's structure):
+ * gamma' = (X x X') / |X|^2, X' = A (-s4, c4), X'' = -A (c4, s4); over theta4 within d2 of q's, |X|
+ * moves by at most d2 m and X x X' by at most d2 m (|X| + d2 m) (its derivative is X x X''), m the
+ * Frobenius norm of A. */
+static int ik_cert_theta3(ade_sc s4, ade_sc s3, ade_real d2)
+{
+    ade_real pl[3], p0[3], pc[3], ps[3], r3, a3, ds;
     ik_plane_left(s4.c, s4.s, pl);
     ik_plane_left(ADE_R(0.0), ADE_R(0.0), p0);
     ik_plane_left(ADE_R(1.0), ADE_R(0.0), pc);
@@ -1769,6 +1752,58 @@ static ADE_NOINLINE int ik_certify(const ade_real q[4], ade_real c0, ade_real ra
     }
     return ds < ADE_R(1.0) && ADE_FABS(a3) <= ADE_R(1.0) - ADE_IK_HALF * ds * ds;
 }
+
+/* (c): ik_track's step ratio says the cost is convex along the curve at q (see ik_certify) */
+static int ik_cert_convex(ade_real ratio)
+{
+    return ratio == ADE_R(0.0);
+}
+
+/* Nonzero if no solution can be closer to the seed than q (a local minimum of the cost on its curve,
+ * cost c0; ratio as ik_track's). Every closer solution q' lies within r = sqrt(c0) of the
+ * seed in each joint, so |q'_j - q_j| < 2 r:
+ *   (a) the other theta4 branch is theta4 = beta4 -/+ alpha4' against beta4 +/- alpha4 here, at least
+ *       min(alpha4, pi - alpha4) away (mod 2 pi): excluded if |cos alpha4| <= 1 - (2 r)^2 / 2, which
+ *       implies 2 r <= alpha4 <= pi - 2 r (ik_cert_theta4);
+ *   (b) the other theta3 branch is theta3 = gamma(theta4') -/+ alpha3', gamma = atan2(S, P) moving by
+ *       at most 2 r L, L = |d(P, S)/d theta4| / min |(P, S)| over theta4 within 2 r: excluded if
+ *       2 r (1 + L) <= alpha3 <= pi - 2 r (1 + L), by the same cosine test (ik_cert_theta3);
+ *   (c) the same branch: along the curve (arc length) the cost's second derivative is
+ *       2 (1 + (q - seed).q''), at least 1 where r kappa <= 1/2 (kappa the curvature): then q is the
+ *       only minimum of its piece of curve within the ball. ik_track's step ratio estimates r kappa
+ *       at q; across the ball it is assumed, not bounded (a bound from sigma_min(J) and the arm's
+ *       reach is about 10 times too loose to pass when tracking: docs/c-ik.md).
+ * ik_cert_checks: the three checks as bits 0 (a), 1 (b), 2 (c), each evaluated on its own. */
+static int ik_cert_checks(const ade_real q[4], ade_real c0, ade_real ratio)
+{
+    const ade_real d2 = ADE_R(2.0) * ADE_SQRT(c0);
+    const ade_sc s4 = ade_sincos_near(q[3]), s3 = ade_sincos_near(q[2]);
+    return ik_cert_theta4(s4, d2) | (ik_cert_theta3(s4, s3, d2) << 1) | (ik_cert_convex(ratio) << 2);
+}
+
+static ADE_NOINLINE int ik_certify(const ade_real q[4], ade_real c0, ade_real ratio)
+{
+    return ik_cert_checks(q, c0, ratio) == 7;
+}
+
+#ifdef ADE_IK_PROBE
+/* Test builds only (-DADE_IK_PROBE, tests/test_c_ik_certify.py): the tracking start (ik_track) from
+ * seed (left arm, rad, taken as in limits) towards target (left-arm base frame, m) into q_out, and
+ * each check of ik_certify evaluated on its own at q_out: bit 0 (a), bit 1 (b), bit 2 (c), bit 3 the
+ * start's error within the acceptance bound. */
+int ade_ik_probe(const ade_real target[3], const ade_real seed[4], ade_real q_out[4]);
+int ade_ik_probe(const ade_real target[3], const ade_real seed[4], ade_real q_out[4])
+{
+    ik_ctx c;
+    ade_real ratio, err;
+    copy_n(c.target, target, 3);
+    copy_n(c.seed, seed, 4);
+    c.lo = c.hi = ADE_R(0.0);
+    copy_n(q_out, seed, 4);
+    err = ik_track(&c, q_out, &ratio);
+    return ik_cert_checks(q_out, seed_cost(&c, q_out), ratio) | ((err <= ADE_IK_ACCEPT_M) << 3);
+}
+#endif
 
 /* The tracking start from the seed (ik_track) into q; *certified: q is the answer (ik_certify), no
  * search is needed. Returns q's error (m). */

@@ -79,6 +79,15 @@ MUTANTS: tuple[Mutant, ...] = (
     Mutant("ik-atan2-quadrant", IKS, "r = x < ADE_R(0.0) ? ADE_PI - r : r;", "r = x < ADE_R(0.0) ? ADE_PI + r : r;", "sign"),
     Mutant("ik-frozen-skipped", IKS, "if ((q[j] <= ik_lo[j] && g < ADE_R(0.0)) || (q[j] >= ik_hi[j] && g > ADE_R(0.0))) {",
            "if (0) {", "branch"),
+    # the tracking start's certificate (ik_certify): each check weakened (tests/test_c_ik_certify.py)
+    Mutant("ik-cert-theta4-sign", IKS, "w = ADE_R(1.0) - ADE_IK_HALF * d2 * d2;", "w = ADE_R(1.0) + ADE_IK_HALF * d2 * d2;",
+           "sign"),
+    Mutant("ik-cert-theta3-sign", IKS, "ADE_FABS(a3) <= ADE_R(1.0) - ADE_IK_HALF * ds * ds;",
+           "ADE_FABS(a3) <= ADE_R(1.0) + ADE_IK_HALF * ds * ds;", "sign"),
+    Mutant("ik-cert-theta3-slope-dropped", IKS, "ds = d2 + d2 * (cross", "ds = d2 + ADE_R(0.0) * (cross", "dropped"),
+    Mutant("ik-cert-radius", IKS, "const ade_real d2 = ADE_R(2.0) * ADE_SQRT(c0);", "const ade_real d2 = ADE_SQRT(c0);",
+           "constant"),
+    Mutant("ik-cert-convex-loosened", IKS, "return ratio == ADE_R(0.0);", "return ratio <= ADE_R(1.0);", "tolerance"),
     # ---- the sine/cosine kernel (hand-written, in ade_arm.c and ade_dynamics.c) ----
     Mutant("sc-coefficient", SC, "#define ADE_SC_S5 ADE_R(0.008333333333333333)    /* +1/5! */",
            "#define ADE_SC_S5 ADE_R(0.00833333)    /* +1/5! */", "constant"),
@@ -146,6 +155,10 @@ SAMPLE = ("ik-clamp-swap", "sc-quadrant-sign", "arm-last-row", "dyn-symmetry-dro
 EQUIVALENT: dict[str, str] = {
     "sc-range-loosened": "the fast path up to 1e9 rad stays within the 1e-6 rad that docs/kernels.md states beyond "
                          "2^19 rad (Cody-Waite error about k ulp(pi/2) <= 1.2e-7 there); the promise is unchanged",
+    "ik-cert-convex-loosened": "measured, not proved: it certifies in addition only starts whose last Gauss-Newton step "
+                               "was more than half the one before after 8 steps; on the weakly convex set of "
+                               "tests/test_c_ik_certify.py those have a = 1.5 to 1.7 (more convex than the 1/2 margin, "
+                               "the tangential iteration overshooting), every start accepted within 8 steps has a >= 0.8",
     "traj-sync-tol": "double: every synchronised profile the families build already ends within 1e-9 of the duration, "
                      "and the root-search tolerance is min(ftol, TR_SYNC_TOL ...) = ftol; test_traj_c's unsynced "
                      "share (tol 1e-8) stays 0",

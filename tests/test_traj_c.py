@@ -14,6 +14,8 @@ plus the status contract of ade_traj_plan / ade_traj_sample / ade_traj_limits_of
 
 from __future__ import annotations
 
+from fractions import Fraction
+
 import numpy as np
 import pytest
 
@@ -271,3 +273,43 @@ def test_a_slow_jerk_with_high_limits_ends_at_the_goal(libs, precision: str, v1:
     assert np.abs(q[0, 0] - goal[0]).max() <= tol_q
     # the start's 1e-3 rad/s shortens the move by about v1 * T / (2 d) of T (the rest move's mean speed)
     assert abs(T - T_rest) <= (0.01 if v1 > 1e-6 else 1e-9 if precision == "double" else 1e-5) * T_rest
+
+
+@pytest.mark.parametrize("precision", ["double", "float"])
+def test_a_subnormal_start_acceleration_samples_as_its_rounded_ramp(libs, precision: str) -> None:
+    """At rest but for a subnormal acceleration (49 x the smallest subnormal) on a slow jerk (0.390625 rad/s^3),
+    every joint at its goal (the fuzzer's case, float -Os): the stop's ramp lasts about 125 subnormal time
+    units. The samples are the exact profile of the stored segments (in rationals), each within one
+    subnormal spacing (their rounding there is absolute); so consecutive samples differ by the profile's
+    slope times the step plus at most one spacing (the float sample one ulp before the ramp's end is one
+    spacing, at its end 0: the harness's continuity bound, relative only, did not allow for it). The ramp is
+    the stop from a0: duration a0 / J within one time unit, slope -J, the end at rest."""
+    lib = libs[precision]
+    u = float(np.finfo(np.float64 if precision == "double" else np.float32).smallest_subnormal)
+    a0, J = 49 * u, 0.390625
+    lim = lib.traj_limits_of("left").astype(float)
+    lim[2], lim[3], lim[4] = [2.0**-10, 2.0**-11, 2.0**-11, 2.0**-11], [5 * 2.0**-10] + [5 * 2.0**-11] * 3, [12800.0, J, 800.0, 0.0244140625]
+    q0 = np.array([[-1.0, -1.0, -1.0, -0.75]])
+    tr, st = lib.traj_plan(lim, q0, np.zeros((1, 4)), np.array([[0.0, a0, 0.0, 0.0]]), q0)
+    assert st[0] == OK
+    f = traj_fields(tr)
+    t_seg, j_seg, a_seg = (f[k][0, 1].astype(float).tolist() for k in ("t", "j", "a"))
+    T = t_seg[-1]
+    assert abs(Fraction(T) - Fraction(a0) / Fraction(J)) <= Fraction(u)
+    n = round(T / u)
+    times = [k * u for k in range(n + 3)]
+
+    def exact(t: float) -> Fraction:
+        """The acceleration of the stored segments at t, in rationals (t clamped to the joint's end)."""
+        t = min(t, T)
+        k = max(i for i in range(7) if t_seg[i] <= t)
+        return Fraction(a_seg[k]) + Fraction(j_seg[k]) * (Fraction(t) - Fraction(t_seg[k]))
+
+    q, qd, qdd, s = lib.traj_sample(tr, np.array([times]))
+    assert np.all(s == OK)
+    a = qdd[0, :, 1].astype(float).tolist()
+    assert a[0] == a0 and a[-1] == 0.0 and np.all(qd[0, :, 1] == 0.0) and np.all(q[0] == lib.dtype(q0[0]))
+    assert all(abs(Fraction(x) - exact(t)) <= Fraction(u) for x, t in zip(a, times))
+    assert all(abs(exact(t1) - exact(t0)) <= Fraction(J) * Fraction(t1 - t0) + Fraction(u) for t0, t1 in zip(times, times[1:]))
+    assert all(abs(y - x) <= J * u + u for x, y in zip(a, a[1:]))
+

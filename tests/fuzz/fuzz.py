@@ -286,6 +286,18 @@ def _traj_ctrl_regressions(variant: str, big: float) -> dict[str, dict[str, byte
         case = bytes([0, 0x3B]) + r(*[x for row in lim for x in row], *q0, *goal, *qd0, *qdd0)
         out["traj_plan"][f"cruise_drift_{k}"] = b"\x00" + case  # nulls byte first
         out["traj_sample"][f"cruise_drift_{k}"] = b"\x00" + bytes([0x34]) + case + r(0.999)  # t = 1.1 duration
+    # ade_traj_plan at rest but for a subnormal acceleration (49 x the smallest subnormal) on a slow jerk: the
+    # stop's ramp is 125 subnormal time units long; its acceleration one ulp before its end samples as one
+    # subnormal, at its end 0, past the harness's continuity bound (relative only; the planner's profile is
+    # the exact one, correctly rounded). The fuzzer's case (float -Os, 194k runs), in the encoding of mode
+    # 0x3b; the same subnormal count in double.
+    a_sub = 49 * (2.0 ** -149 if variant != "double" else 2.0 ** -1074)
+    lim = ([-1.5707963267948966] * 4, [1.5707963267948966] * 4, [2.0 ** -10, 2.0 ** -11, 2.0 ** -11, 2.0 ** -11],
+           [2.0 ** -10 * 5, 2.0 ** -11 * 5, 2.0 ** -11 * 5, 2.0 ** -11 * 5], [12800.0, 0.390625, 800.0, 0.0244140625])
+    q0 = [-1.5707963267948966] * 3 + [-0.75049155950546265]
+    for k, qdd0 in enumerate(([0.0, a_sub, 0.0, 0.0], [a_sub, -a_sub, a_sub, -a_sub])):
+        case = bytes([0, 0x3B]) + r(*[x for row in lim for x in row], *q0, *q0, *[0.0] * 4, *qdd0)
+        out["traj_plan"][f"subnormal_ramp_{k}"] = b"\x00" + case
     # ade_traj_sample of a plan from q0 at the largest finite value: the sum of the 12 magnitudes, the
     # finiteness test, overflowed (ADE_E_NONFINITE for a finite state). Mode 0x1c: model limits, q0 raw,
     # on the velocity limit.

@@ -370,6 +370,7 @@ static void fz_traj_properties(const fz_traj_case *c, const ade_traj *tr, fz_in 
     }
     for (i = 0; i < 4; ++i) { /* the boundaries of joint i: every joint sampled there */
         const ade_traj_joint *jt = &tr->joint[i];
+        const double sub = 4 * (double)(FZ_MIN * (ade_real)FZ_EPS); /* 4 x the smallest subnormal */
         double sq, sv, sa;
         fz_traj_seg_scale(jt, &sq, &sv, &sa);
         for (k = 1; k <= ADE_TRAJ_SEGMENTS; ++k) {
@@ -385,9 +386,14 @@ static void fz_traj_properties(const fz_traj_case *c, const ade_traj *tr, fz_in 
             dt = (double)tb - (double)tm;
             /* plus the step of one ulp of t (and the rounding of t - t[k]: 4 eps t) times the derivative */
             dt += 4 * FZ_EPS * (double)tb;
-            FZ_CHECK(fabs((double)q[i] - (double)q1[i]) <= 64 * FZ_EPS * sq + (double)c->lim->vel[i] * 2 * dt);
-            FZ_CHECK(fabs((double)qd[i] - (double)qd1[i]) <= 64 * FZ_EPS * sv + (double)c->lim->acc[i] * 2 * dt);
-            FZ_CHECK(fabs((double)qdd[i] - (double)qdd1[i]) <= 64 * FZ_EPS * sa + (double)c->lim->jerk[i] * 2 * dt);
+            /* plus the subnormal spacing: below the smallest normal a sample's rounding is absolute, half
+             * the smallest subnormal per operation, which 64 eps of a subnormal scale does not cover. Two
+             * correctly rounded samples of an exact profile may differ by one spacing more than the
+             * profile does (a ramp of 0.39 rad/s^3 from 6.9e-44 rad/s^2 in float: the sample one ulp
+             * before its end is 1.4e-45, at its end 0; the exact values 7.9e-46 and 2.4e-46). */
+            FZ_CHECK(fabs((double)q[i] - (double)q1[i]) <= 64 * FZ_EPS * sq + (double)c->lim->vel[i] * 2 * dt + sub);
+            FZ_CHECK(fabs((double)qd[i] - (double)qd1[i]) <= 64 * FZ_EPS * sv + (double)c->lim->acc[i] * 2 * dt + sub);
+            FZ_CHECK(fabs((double)qdd[i] - (double)qdd1[i]) <= 64 * FZ_EPS * sa + (double)c->lim->jerk[i] * 2 * dt + sub);
         }
     }
     for (k = 0; k < 3; ++k) { /* decoded times in [0, duration] */

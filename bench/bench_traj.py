@@ -254,8 +254,9 @@ def main(argv: list[str] | None = None) -> int:
                 # given (a negative time is noise, not a measurement); the instruction counts stand
                 timed = np.median(rk) > 0
                 print(f"| {k} {what} | {o.min():.0f} / {np.median(o):.0f} | {io:,.0f} |" if io is not None else f"| {k} {what} | {o.min():.0f} / {np.median(o):.0f} | - |",
-                      f"{rk.min():.0f} / {np.median(rk):.0f} |" if timed else "below the timing noise |",
-                      f"{ir:,.0f} |" if ir is not None else "- |",
+                      (f"{rk.min():.0f}" if rk.min() > 0 else "-") + f" / {np.median(rk):.0f} |" if timed else "below the timing noise |",
+                      # the overhead's instructions (at_time of a zero-duration trajectory) can exceed a call's
+                      (f"{ir:,.0f} |" if ir > 0 else "below the overhead |") if ir is not None else "- |",
                       f"{np.median(rk) / np.median(o):.1f} |" if timed else "- |")
         over = {w: np.median(times["rest", "ruckig_overhead", w]) for w in ("plan", "sample")}
         print()

@@ -1,7 +1,7 @@
 """Benchmark of the generated C library (not a test), in ONE process with interleaved rounds.
 
 bench/c/bench_all.cpp holds three builds of ade_arm.c side by side (every public symbol renamed by -D
-macros): "before", the library before issue 24's IK work (commit a60ee95, double; the column is left out, with a note,
+macros): "before", the library before the certified tracking start (commit a60ee95, double; the column is left out, with a note,
 when git history is unavailable), this checkout in double and in float;
 for the kernel rows (ade_where, ade_jacobian, ade_gravity, ade_inverse_dynamics) also "old", generated/c at
 a60ee95 (objects with every symbol prefixed old_ by objcopy; skipped with a note without git history),
@@ -58,8 +58,8 @@ from ik_support import CLOSE_EPS, TOL, boundary_sets  # noqa: E402
 GEN = ROOT / "generated" / "c"
 BENCH_C = ROOT / "bench" / "c"
 ARM = "left"
-BASELINE = "a60ee95"  # "before": the library before issue 24 (the tracking start, the options removed)
-#: "old": the kernels before issue 24 (ade_where, ade_jacobian, ade_gravity, ade_inverse_dynamics), linked
+BASELINE = "a60ee95"  # "before": the library before the certified tracking start and the options removed
+#: "old": the kernels before the 2026-12-20 kernel work (ade_where, ade_jacobian, ade_gravity, ade_inverse_dynamics), linked
 #: as one more peer: its objects' symbols prefixed with old_ by objcopy
 KERNEL_BASELINE = "a60ee95"
 #: the kernel rows: case group -> (public function, goal in instructions, goal against Pinocchio's Ir)
@@ -652,7 +652,7 @@ def kernel_report(ns: dict[str, list[float]], ir: dict[str, float]) -> str:
                     + " | ".join(_fmt_ns(v) if v is not None else "-" for v in t)
                     + f" | {goal} | {'yes' if met else ('NO' if n_new else '-')} |")
     note = (f"Kernels, left arm, no payload, the same run and binary: old = generated/c at {KERNEL_BASELINE} (the kernels "
-            "before issue 24), linked into this process with its symbols prefixed (objcopy)"
+            "before the 2026-12-20 kernel work), linked into this process with its symbols prefixed (objcopy)"
             + ("" if any(c.endswith("/old") for c in ns) else "; NOT BUILT in this run (no git history)")
             + ". flops: the floating-point operations of the bodies each kernel evaluates, counted on their CSE output "
             "(derive.emit.opcount: additions, multiplications, divisions, square roots; constant products folded), "

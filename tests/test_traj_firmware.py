@@ -2,7 +2,7 @@
 (static analysis, -fstack-usage), no heap and only libm (sqrtf) and memcpy undefined, and its
 instructions per call under QEMU -icount (tests/firmware/traj_icount.c: rest-to-rest plans and
 re-plans from the middle of a move; 64 samples per plan). README's firmware table shows today's
-figures. The issue's budgets: planning <= 30k instructions, sampling <= 500."""
+figures. The firmware budgets: planning <= 30k instructions, sampling <= 500."""
 
 from __future__ import annotations
 
@@ -17,8 +17,8 @@ from fwtest import fwbuild, require_library, require_toolchain  # noqa: E402
 
 HERE = Path(__file__).resolve().parent / "firmware"
 ROOTS = ("ade_traj_plan", "ade_traj_sample", "ade_traj_limits_of")
-SAMPLE_BUDGET = 500  # instructions, the issue's budget for the largest call (406 measured, -Os)
-PLAN_BUDGET = 30_000  # instructions, the issue's budget for the largest plan, rest to rest or re-plan (29.1k, -Os)
+SAMPLE_BUDGET = 500  # instructions, the budget for the largest call (406 measured, -Os)
+PLAN_BUDGET = 30_000  # instructions, the budget for the largest plan, rest to rest or re-plan (29.1k, -Os)
 #: regression bounds: the evaluations without building profiles and the Newton searches take ~1.7 kB
 #: more than the searches they replaced (9370 B -Os / 11112 B -O2 measured)
 TEXT_BOUND = {"-Os": 9_600, "-O2": 11_400}

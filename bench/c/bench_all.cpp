@@ -161,7 +161,7 @@ std::vector<Case> build_cases(const std::map<std::string, Mat> &d, std::vector<I
         cs.push_back(make_case("gravity/pinocchio", "gravity", n, 4, [Q](int i, double *o) { pin_gravity(Q + 4 * i, o); }));
         cs.push_back(make_case("gravity/kdl", "gravity", n, 4, [Q](int i, double *o) { kdl_gravity(Q + 4 * i, o); }));
 #ifdef BENCH_HAVE_OLD
-        // the kernels before issue 24 (old = generated/c at a60ee95, symbols prefixed by objcopy)
+        // the kernels before the 2026-12-20 kernel work (old = generated/c at a60ee95, symbols prefixed by objcopy)
         cs.push_back(make_case("where/old", "where", n, 3, [Q](int i, double *o) {
             double T[16]; old::old_ade_where(old::ADE_LEFT, Q + 4 * i, T); o[0] = T[3]; o[1] = T[7]; o[2] = T[11]; }));
         cs.push_back(make_case("jacobian/old", "jacobian", n, 24, [Q](int i, double *o) { old::old_ade_jacobian(old::ADE_LEFT, Q + 4 * i, o); }));
